@@ -1,0 +1,17 @@
+#pragma once
+// Each camnet subcommand registers itself on the root CLI11 app. A subcommand
+// parses and validates its options, calls the library, prints, and sets its
+// exit code through SetExitCode; it holds no algorithm.
+
+#include <CLI/CLI.hpp>
+
+namespace camnet::cli {
+
+// The process exit code chosen by the subcommand that ran (0 when none set one).
+void SetExitCode(int code);
+int ExitCode();
+
+void AddVersionCommand(CLI::App& app);
+void AddTargetCommand(CLI::App& app);
+
+}  // namespace camnet::cli

@@ -1,0 +1,46 @@
+include(GoogleTest)
+
+# Extra modules that a module's tests use beyond the module itself.
+set(CAMNET_TEST_EXTRA_sim detection)
+set(CAMNET_TEST_EXTRA_calib sim detection)
+set(CAMNET_TEST_EXTRA_estimation sim calib)
+set(CAMNET_TEST_EXTRA_explore sim calib estimation)
+set(CAMNET_TEST_EXTRA_eval sim calib estimation)
+set(CAMNET_TEST_EXTRA_apps sim detection calib estimation eval io)
+
+# One test executable per module folder: tests/<module>/*.cpp -> test_<module>.
+file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS test_dirs)
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "bench")
+    continue()
+  endif()
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  string(REPLACE "/" "_" name ${dir})
+  add_executable(test_${name} ${srcs})
+  # Link only the module under test (its dependencies come with it) plus the
+  # extra modules a test folder names, so one module's build never waits on another's.
+  set(mods "")
+  foreach(m IN ITEMS ${name} ${CAMNET_TEST_EXTRA_${name}})
+    if(TARGET camnet_${m})
+      list(APPEND mods camnet_${m})
+    endif()
+  endforeach()
+  target_link_libraries(test_${name} PRIVATE ${mods} GTest::gtest_main GTest::gmock
+                                             Ceres::ceres ${OpenCV_LIBS} apriltag::apriltag
+                                             apriltag::apriltag-utils yaml-cpp
+                                             nlohmann_json::nlohmann_json)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${name} PRIVATE
+    CAMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CAMNET_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "CAMNET_BIN=${PROJECT_BINARY_DIR}/bin/camnet")
+endforeach()
+
+if(CAMNET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
