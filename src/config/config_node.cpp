@@ -56,10 +56,7 @@ T ConvertScalar(const ConfigNode& node) {
     in.imbue(std::locale::classic());
     double value = 0.0;
     in >> value;
-    if (in.fail() || !in.eof()) {
-      if (text == ".inf" || text == "inf") return std::numeric_limits<double>::infinity();
-      node.Fail("expected a number, got '" + text + "'");
-    }
+    if (in.fail() || !in.eof()) node.Fail("expected a number, got '" + text + "'");
     if (!std::isfinite(value)) node.Fail("expected a finite number, got '" + text + "'");
     return static_cast<T>(value);
   } else {
