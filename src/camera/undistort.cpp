@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/LU>
+
 #include "camnet/camera/camera_model.h"
 
 namespace camnet {
