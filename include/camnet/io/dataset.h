@@ -8,8 +8,16 @@
 //   <dir>/cam<i>/data.csv       #timestamp [ns],filename  (EuRoC camera layout)
 //   <dir>/cam<i>/data/<t_ns>.png
 //   <dir>/detections.csv        #cam,t_ns,tag_id,corner,u,v   (optional; OpenCV pixels)
-//   <dir>/groundtruth/robot.tum      t x y z qx qy qz qw (t in seconds; optional)
+//   <dir>/groundtruth/robot.csv      #t_ns,x,y,theta  (exact; optional)
+//   <dir>/groundtruth/robot.tum      t x y z qx qy qz qw (t in seconds, for evo; same poses)
 //   <dir>/groundtruth/cameras.yaml   per camera T_world_cam and intrinsics (optional)
+//
+// dataset.yaml also records how many rows every file has, so a file cut short
+// at a line boundary is reported as truncated, not silently read.
+//
+// Simulated datasets (camnet simulate) have an odometry record at every image
+// time (a zero increment while the robot stands still), so the robot pose of
+// an image is the pose after the odometry record with the same t_ns.
 //
 // Doubles are written with 17 significant digits, so a write -> read round
 // trip reproduces every value bit for bit. TUM times are seconds by
@@ -61,6 +69,16 @@ struct GroundTruth {
   std::vector<CameraTruth> cameras;  // ordered by cam id
 };
 
+// A stretch of the run in which the robot performed a local calibration
+// manoeuvre in front of one camera: the images that camera took in
+// [t_begin_ns, t_end_ns] are its calibration set.
+struct CalibrationSegment {
+  int cam = 0;
+  std::string manoeuvre;  // e.g. "rotation" (camnet/sim/manoeuvre.h names)
+  std::int64_t t_begin_ns = 0;
+  std::int64_t t_end_ns = 0;  // inclusive
+};
+
 struct Dataset {
   std::string name;
   int version = kDatasetFormatVersion;
@@ -75,6 +93,7 @@ struct Dataset {
   std::map<int, std::vector<ImageRecord>> images;           // per camera; may be empty (no images)
   std::optional<std::vector<ImageObservation>> detections;  // detections.csv, time-ordered
   std::optional<GroundTruth> groundtruth;
+  std::vector<CalibrationSegment> calibration;  // time-ordered; empty if unknown
 };
 
 // Reads a dataset folder. Throws ConfigError "file:line: what is wrong" for a
