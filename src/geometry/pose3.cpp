@@ -89,4 +89,17 @@ Mat6 TangentToXyzRpy(const Vec6& xyz_rpy) {
   return J;
 }
 
+Vec6 TangentFromCeresTangent(const Vec6& xi_ceres) {
+  Vec6 xi = xi_ceres;
+  xi.tail<3>() *= kCeresQuaternionTangentScale;
+  return xi;
+}
+
+Mat6 CovarianceFromCeresTangent(const Mat6& cov_ceres_tangent) {
+  Vec6 scale;
+  scale << 1.0, 1.0, 1.0, kCeresQuaternionTangentScale, kCeresQuaternionTangentScale,
+      kCeresQuaternionTangentScale;
+  return scale.asDiagonal() * cov_ceres_tangent * scale.asDiagonal();
+}
+
 }  // namespace camnet

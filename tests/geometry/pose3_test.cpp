@@ -71,6 +71,36 @@ TEST(Pose3Test, BoxPlusIsCeresProductManifoldWithHalfAngleRotationTangent) {
   }
 }
 
+TEST(Pose3Test, CeresTangentCovarianceConvertsThroughTheManifoldJacobian) {
+  // Sigma = J Sigma_ceres J^T with J = d BoxMinus(CeresPlus(x, d), x) / d d at 0.
+  const ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>
+      manifold;
+  std::mt19937_64 rng(50);
+  for (int i = 0; i < kRandomPoints; ++i) {
+    const Pose3 T = RandomPose3(rng);
+    Eigen::Matrix<double, 7, 1> x;
+    x << T.translation(), Eigen::Quaterniond(T.linear()).coeffs();
+    const auto ceres_plus = [&](const Eigen::Matrix<double, 7, 1>& block, const Vec6& d) {
+      Eigen::Matrix<double, 7, 1> out;
+      manifold.Plus(block.data(), d.data(), out.data());
+      return out;
+    };
+    const auto to_pose = [](const Eigen::Matrix<double, 7, 1>& block) {
+      Pose3 P = Pose3::Identity();
+      P.translation() = block.head<3>();
+      P.linear() = Eigen::Quaterniond(block.tail<4>()).normalized().toRotationMatrix();
+      return P;
+    };
+    const auto J = NumericJacobian<6, 6>(x, to_pose, ceres_plus, Minus);
+    Mat6 A;
+    for (int k = 0; k < 36; ++k) A(k) = Uniform(rng, -1, 1);
+    const Mat6 cov_ceres = A * A.transpose() + Mat6::Identity();
+    EXPECT_TRUE(JacobianNear(CovarianceFromCeresTangent(cov_ceres), J * cov_ceres * J.transpose()));
+    const Vec6 d = A.col(0);
+    EXPECT_TRUE(JacobianNear(TangentFromCeresTangent(d), J * d));
+  }
+}
+
 TEST(Pose3Test, BoxPlusRotatesInTheWorldFrame) {
   // A left perturbation about world z turns the body x axis about world z,
   // whatever the body orientation; the translation is not rotated.

@@ -3,12 +3,16 @@
 //
 // Tangent vector xi = (dt, dphi) in R^6, translation first:
 //   T [+] xi = ( t + dt , Exp(dphi) * R )
-// i.e. additive translation and a LEFT (world-frame) rotation perturbation.
-// This is exactly Ceres' ProductManifold<EuclideanManifold<3>,
-// EigenQuaternionManifold> on (t, q) (its quaternion Plus is q_delta * q), so
-// the EKF, the smoother and every 6x6 pose covariance (ordered x, y, z, rx, ry,
-// rz) use the same tangent space. All Jacobians below are with respect to this
-// tangent on both input and output. See docs/conventions.md.
+// i.e. additive translation and a LEFT (world-frame) rotation perturbation,
+// with dphi a rotation vector in radians. Every 6x6 pose covariance is over
+// this tangent, ordered (x, y, z, rx, ry, rz). All Jacobians below are with
+// respect to this tangent on both input and output. See docs/conventions.md.
+//
+// Ceres: ProductManifold<EuclideanManifold<3>, EigenQuaternionManifold> on
+// (t, q) is the same LEFT perturbation, but its quaternion tangent is HALF the
+// rotation vector (Plus is [cos|d|, sin|d| d/|d|] * q, i.e. Exp(2 d) * R).
+// So xi = diag(1,1,1,2,2,2) * xi_ceres; convert Ceres tangent-space covariances
+// with CovarianceFromCeresTangent (tested in tests/geometry/pose3_test.cpp).
 
 #include "camnet/geometry/types.h"
 
@@ -44,5 +48,15 @@ Mat6 XyzRpyToTangent(const Vec6& xyz_rpy);
 // Its inverse, blockdiag(I, LeftTangentToRpyRate(rpy)); throws
 // std::domain_error at pitch +-90 deg.
 Mat6 TangentToXyzRpy(const Vec6& xyz_rpy);
+
+// The rotation vector per unit of Ceres' EigenQuaternionManifold tangent.
+inline constexpr double kCeresQuaternionTangentScale = 2.0;
+// xi from a Ceres ProductManifold<EuclideanManifold<3>, EigenQuaternionManifold>
+// tangent (translation unchanged, rotation doubled).
+Vec6 TangentFromCeresTangent(const Vec6& xi_ceres);
+// S * cov * S with S = diag(1, 1, 1, 2, 2, 2): a covariance that Ceres reports in
+// that manifold's tangent space (e.g. Covariance::GetCovarianceBlockInTangentSpace),
+// expressed in camnet's (dt, dphi).
+Mat6 CovarianceFromCeresTangent(const Mat6& cov_ceres_tangent);
 
 }  // namespace camnet
