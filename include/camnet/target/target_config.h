@@ -15,7 +15,12 @@
 //         - {id: 0, center: [0.0, 0.0], size: 0.055}
 //       # tags: {grid: {rows: 3, cols: 3, tag_size: 0.055, gap: 0.015, first_id: 0}}
 //   plates:                       # ... and/or the compact form for vertical plates
-//     azimuths_deg: [0, 100, 220] # that meet on one vertical axis (see the example)
+//     azimuths_deg: [0, 100, 220] # that meet on one vertical axis (see the example);
+//     ...                         # their panels come first, then the `panels` list
+//
+// Grid ids run in reading order (left to right, then top to bottom as printed)
+// from first_id; `gap` is the distance between neighbouring black squares.
+// Tags must fit on their panel with their white quiet border (one module wide).
 //
 // Every key is checked: unknown or missing keys, wrong types, duplicate ids, a
 // tag outside its panel, overlapping panels or an unsupported family throw

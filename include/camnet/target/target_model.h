@@ -26,7 +26,7 @@ namespace camnet {
 
 struct TargetTag {
   int id = -1;
-  int panel = -1;  // index into TargetModel::panels()
+  int panel = -1;                                          // index into TargetModel::panels()
   Eigen::Vector2d center_panel = Eigen::Vector2d::Zero();  // metres, panel frame
   double size = 0.0;  // side of the black square (AprilTag tag_size), metres
   std::array<Eigen::Vector3d, 4> corners_panel;  // detection order p0..p3, z = 0
@@ -36,8 +36,8 @@ struct TargetPanel {
   int index = -1;  // position in TargetModel::panels()
   std::string name;
   Eigen::Isometry3d T_robot_panel = Eigen::Isometry3d::Identity();
-  double width = 0.0;   // along panel x, metres
-  double height = 0.0;  // along panel y, metres
+  double width = 0.0;        // along panel x, metres
+  double height = 0.0;       // along panel y, metres
   std::vector<int> tag_ids;  // the tags printed on this panel
 };
 
