@@ -114,8 +114,8 @@ void DrawCaption(const TargetModel& target, const TargetPanel& panel, double px_
   std::ostringstream text;
   text << "camnet panel " << panel.index << " '" << panel.name << "'  " << target.family();
   if (!panel.tag_ids.empty()) {
-    text << " ids " << IdList(panel.tag_ids) << "  tag " << std::fixed << std::setprecision(1)
-         << tag_size * 1e3 << " mm";
+    text << " ids " << IdList(panel.tag_ids) << "  black square " << std::fixed
+         << std::setprecision(1) << tag_size * 1e3 << " mm";
   }
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   int baseline = 0;
