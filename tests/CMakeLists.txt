@@ -5,7 +5,8 @@ set(CAMNET_TEST_EXTRA_sim detection)
 set(CAMNET_TEST_EXTRA_calib sim detection)
 set(CAMNET_TEST_EXTRA_estimation sim calib)
 set(CAMNET_TEST_EXTRA_explore sim calib estimation)
-set(CAMNET_TEST_EXTRA_eval sim calib estimation)
+set(CAMNET_TEST_EXTRA_eval sim calib estimation pipeline)
+set(CAMNET_TEST_EXTRA_pipeline sim eval)
 set(CAMNET_TEST_EXTRA_apps sim detection calib estimation eval io)
 
 # One test executable per module folder: tests/<module>/*.cpp -> test_<module>.
