@@ -7,7 +7,6 @@ set(CAMNET_TEST_EXTRA_estimation sim calib)
 set(CAMNET_TEST_EXTRA_explore sim calib estimation)
 set(CAMNET_TEST_EXTRA_eval sim calib estimation pipeline)
 set(CAMNET_TEST_EXTRA_pipeline sim eval)
-set(CAMNET_TEST_EXTRA_apps sim detection calib estimation eval io)
 
 # One test executable per module folder: tests/<module>/*.cpp -> test_<module>.
 file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
@@ -38,6 +37,10 @@ foreach(dir IN LISTS test_dirs)
   target_compile_definitions(test_${name} PRIVATE
     CAMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAMNET_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(name STREQUAL "apps")
+    # End-to-end tests run the camnet executable itself.
+    add_dependencies(test_apps camnet)
+  endif()
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "CAMNET_BIN=${PROJECT_BINARY_DIR}/bin/camnet")
 endforeach()

@@ -1,0 +1,39 @@
+#pragma once
+// Runs the installed-by-build `camnet` executable the way a user would and
+// captures what it prints, for end-to-end tests of the subcommands.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace camnet::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+inline std::string CamnetBinary() {
+  if (const char* env = std::getenv("CAMNET_BIN"); env != nullptr && *env != '\0') return env;
+  return std::string(CAMNET_BINARY_DIR) + "/bin/camnet";
+}
+
+// Runs `camnet <args>` from the source directory (so config/ paths resolve).
+inline CliResult RunCamnet(const std::string& args) {
+  const std::string cmd = "cd '" + std::string(CAMNET_SOURCE_DIR) + "' && '" + CamnetBinary() +
+                          "' " + args + " 2>&1";
+  CliResult result;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+}  // namespace camnet::testing
