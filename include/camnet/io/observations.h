@@ -14,7 +14,8 @@ struct TagObservation {
   int tag_id = -1;
   // OpenCV pixels (centres on integers), AprilTag detection order p0..p3
   // (see camnet/target/target_model.h for where each corner sits on the tag).
-  std::array<Eigen::Vector2d, 4> corners;
+  std::array<Eigen::Vector2d, 4> corners = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                            Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
 };
 
 struct ImageObservation {
