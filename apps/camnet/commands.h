@@ -13,5 +13,7 @@ int ExitCode();
 
 void AddVersionCommand(CLI::App& app);
 void AddTargetCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
+void AddDetectCommand(CLI::App& app);
 
 }  // namespace camnet::cli

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
 
   camnet::cli::AddVersionCommand(app);
   camnet::cli::AddTargetCommand(app);
+  camnet::cli::AddSimulateCommand(app);
+  camnet::cli::AddDetectCommand(app);
 
   try {
     app.parse(argc, argv);
