@@ -40,6 +40,10 @@ class OdometryModel {
   // J = d(dx, dy, dtheta)/d(n_r, n_d, n_drift) at zero noise. The nominal
   // (dtheta, d) are recovered from the increment; a step that drives
   // backwards (dx < 0 with |dtheta| small) is read as d < 0.
+  // The matrix is singular by construction for a straight step (no turn, so
+  // no lateral noise: rank 2) and zero for a zero increment (the robot standing
+  // still): a consumer that inverts it must add a floor or drop those
+  // directions.
   Eigen::Matrix3d IncrementCovariance(const Pose2& increment) const;
 
   // A noisy measured increment drawn from the model.
