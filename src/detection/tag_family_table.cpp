@@ -1,0 +1,48 @@
+#include "detection/tag_family_table.h"
+
+#include <apriltag/tag16h5.h>
+#include <apriltag/tag25h9.h>
+#include <apriltag/tag36h10.h>
+#include <apriltag/tag36h11.h>
+#include <apriltag/tagCircle21h7.h>
+#include <apriltag/tagCircle49h12.h>
+#include <apriltag/tagCustom48h12.h>
+#include <apriltag/tagStandard41h12.h>
+#include <apriltag/tagStandard52h13.h>
+
+#include <array>
+
+namespace camnet::detection_internal {
+namespace {
+
+constexpr std::array<TagFamilyFunctions, 9> kFamilies = {{
+    {"tag36h11", &tag36h11_create, &tag36h11_destroy},
+    {"tag36h10", &tag36h10_create, &tag36h10_destroy},
+    {"tag25h9", &tag25h9_create, &tag25h9_destroy},
+    {"tag16h5", &tag16h5_create, &tag16h5_destroy},
+    {"tagStandard41h12", &tagStandard41h12_create, &tagStandard41h12_destroy},
+    {"tagStandard52h13", &tagStandard52h13_create, &tagStandard52h13_destroy},
+    {"tagCircle21h7", &tagCircle21h7_create, &tagCircle21h7_destroy},
+    {"tagCircle49h12", &tagCircle49h12_create, &tagCircle49h12_destroy},
+    {"tagCustom48h12", &tagCustom48h12_create, &tagCustom48h12_destroy},
+}};
+
+}  // namespace
+
+const TagFamilyFunctions* FindTagFamilyFunctions(const std::string& name) {
+  for (const auto& family : kFamilies) {
+    if (name == family.name) return &family;
+  }
+  return nullptr;
+}
+
+std::string TagFamilyNames() {
+  std::string names;
+  for (const auto& family : kFamilies) {
+    if (!names.empty()) names += ", ";
+    names += family.name;
+  }
+  return names;
+}
+
+}  // namespace camnet::detection_internal
