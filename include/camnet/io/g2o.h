@@ -1,0 +1,83 @@
+#pragma once
+// Pose graphs in g2o's text format, the lingua franca of the pose-graph SLAM benchmarks
+// (SE-Sync's data/, Ceres' pose_graph examples). Supported lines (ids are integers >= 0):
+//
+//   VERTEX_SE2      id x y theta
+//   EDGE_SE2        i j dx dy dtheta  I11 I12 I13 I22 I23 I33
+//   VERTEX_SE3:QUAT id x y z qx qy qz qw
+//   EDGE_SE3:QUAT   i j x y z qx qy qz qw  + the 21 upper-triangular entries of the 6x6 information
+//   FIX             id [id ...]            (vertices held constant; optional)
+//
+// Blank lines and lines starting with '#' are skipped. An edge's measurement is T_i_j (the
+// pose of j in i's frame); its information is stored exactly as the file gives it, i.e. on
+// g2o's own error (EDGE_SE2: (R(θ̃)ᵀ(t_ij − t̃), Δθ); EDGE_SE3:QUAT: (t, vec(q)) of
+// T̃_ij⁻¹ T_i⁻¹ T_j). The pose-graph optimizer converts it to its factors' errors.
+//
+// Files without any VERTEX line (SE-Sync's manhattan, CSAIL) are valid: every id used by an
+// edge becomes a vertex with an identity placeholder and has_vertex_estimates = false.
+
+#include <filesystem>
+#include <iosfwd>
+#include <map>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "camnet/geometry/pose2.h"
+#include "camnet/geometry/types.h"
+
+namespace camnet {
+
+struct PoseGraph2dEdge {
+  int from = 0;
+  int to = 0;
+  Pose2 T_from_to;                      // measured pose of `to` in `from`
+  Mat3 information = Mat3::Identity();  // g2o order (x, y, theta), symmetric
+  int line = 0;                         // 1-based line in the source file (0 when built in code)
+};
+
+struct PoseGraph2d {
+  std::map<int, Pose2> poses;  // vertex id -> T_world_vertex
+  std::vector<PoseGraph2dEdge> edges;
+  std::set<int> fixed;  // FIX lines
+  bool has_vertex_estimates = true;
+};
+
+struct PoseGraph3dEdge {
+  int from = 0;
+  int to = 0;
+  Pose3 T_from_to = Pose3::Identity();
+  Mat6 information = Mat6::Identity();  // g2o order (x, y, z, qx, qy, qz), symmetric
+  int line = 0;
+};
+
+struct PoseGraph3d {
+  std::map<int, Pose3> poses;
+  std::vector<PoseGraph3dEdge> edges;
+  std::set<int> fixed;
+  bool has_vertex_estimates = true;
+};
+
+using PoseGraph = std::variant<PoseGraph2d, PoseGraph3d>;
+
+// Reads a g2o file. Throws camnet::ConfigError "file:line:col: what is wrong" for an unknown
+// element, a wrong number of values, a malformed or non-finite number, a bad id, a duplicate
+// vertex, an edge from a vertex to itself, an edge or FIX naming a vertex that has no VERTEX
+// line (when the file has VERTEX lines), a quaternion whose norm is not ~1, an information
+// matrix that is not positive definite, SE(2) and SE(3) elements in one file, or a file with
+// no element at all.
+PoseGraph ReadG2o(const std::filesystem::path& path);
+// The same from a stream; `source_name` stands in for the file name in messages.
+PoseGraph ParseG2o(std::istream& in, const std::string& source_name);
+
+// Writes VERTEX lines for every pose (ascending id), the edges in order and a FIX line when
+// vertices are fixed, with 17 significant digits so that reading the file back gives the same
+// doubles. Throws std::runtime_error if the file cannot be written.
+void WriteG2o(const PoseGraph2d& graph, const std::filesystem::path& path);
+void WriteG2o(const PoseGraph3d& graph, const std::filesystem::path& path);
+void WriteG2o(const PoseGraph& graph, const std::filesystem::path& path);
+void WriteG2o(const PoseGraph2d& graph, std::ostream& out);
+void WriteG2o(const PoseGraph3d& graph, std::ostream& out);
+
+}  // namespace camnet
