@@ -15,7 +15,9 @@ struct DetectorOptions {
   std::string family = "tag36h11";
   // Quads are searched on an image this many times smaller (>= 1; 1 = full
   // resolution). Faster, at a cost in detection rate for small tags; the
-  // payload is always decoded at full resolution.
+  // payload is always decoded at full resolution. The paper's 15-30 px tags
+  // need 1: on the office scenario's rendered images 2 finds 29 % of the
+  // visible target tags, 1 finds 99.6 % (about 4x slower, bench_detection).
   double quad_decimate = 2.0;
   // Standard deviation (pixels, >= 0) of the Gaussian blur applied before
   // segmentation; 0 = none. Noisy images benefit from about 0.8.
