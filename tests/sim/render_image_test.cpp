@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <random>
 #include <thread>
 #include <vector>
@@ -240,6 +241,18 @@ TEST(RendererImage, ConcurrentRendersMatchSequentialOnes) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(parallel[i].pixels, renderer.Render(TestCamera(), pose, 100 + i).pixels);
   }
+}
+
+TEST(RendererImage, OpenCVsThreadCountDoesNotChangeThePixels) {
+  const Eigen::Isometry3d pose = InFrontOfPanel0(1.7);
+  const int threads = cv::getNumThreads();
+  const RenderedImage pooled =
+      Renderer(PaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 8);
+  cv::setNumThreads(1);
+  const RenderedImage single =
+      Renderer(PaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 8);
+  cv::setNumThreads(threads);
+  EXPECT_EQ(single.pixels, pooled.pixels);
 }
 
 TEST(RendererImage, RejectsBadCamerasPosesAndOptions) {

@@ -19,7 +19,10 @@
 // render agree with CameraModel::Project of the true corners.
 //
 // Thread safety: Render is const and may run on several threads at once; the
-// per-camera maps are built once under a lock and shared.
+// per-camera maps are built once and shared. The OpenCV calls inside use
+// OpenCV's own thread pool unless the application sets cv::setNumThreads(1)
+// (advisable when it renders on several threads itself); the pixels are the
+// same either way.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -49,9 +52,9 @@ class Renderer {
 
   // One image of the target at pose T_cam_robot, camera.width x camera.height. `seed` drives
   // the exposure gain and the sensor noise: the same seed gives the same pixels. The first
-  // image of a camera builds its distortion maps and background (a few hundred ms at
-  // 640x480); later ones reuse them. Throws std::invalid_argument for an invalid camera
-  // (CameraModel::Validate) or one whose distortion folds over inside the image.
+  // image of a camera builds its distortion maps and background (about 0.1 s of CPU at
+  // 640x480); later ones reuse them (about 5 ms per image). Throws std::invalid_argument for an
+  // invalid camera (CameraModel::Validate) or one whose distortion folds over inside the image.
   RenderedImage Render(const CameraModel& camera, const Eigen::Isometry3d& T_cam_robot,
                        std::uint64_t seed) const;
 
