@@ -121,25 +121,33 @@ CameraGraph DelaunayGraph(const std::vector<Eigen::Vector2d>& nodes) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const cv::Rect rect(static_cast<int>(std::floor(lo.x())) - 1,
-                      static_cast<int>(std::floor(lo.y())) - 1,
-                      static_cast<int>(std::ceil(hi.x() - lo.x())) + 3,
-                      static_cast<int>(std::ceil(hi.y() - lo.y())) + 3);
+  // Subdiv2D puts three virtual vertices about 3x the rectangle's size away;
+  // close ones cut off nearly collinear hull edges, so the rectangle is made
+  // much larger than the points' extent.
+  const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1.0});
+  const Eigen::Vector2d mid = (lo + hi) / 2;
+  const int half = static_cast<int>(std::ceil(50.0 * span));
+  const cv::Rect rect(static_cast<int>(std::floor(mid.x())) - half,
+                      static_cast<int>(std::floor(mid.y())) - half, 2 * half, 2 * half);
   cv::Subdiv2D subdiv(rect);
-  std::map<int, int> node_of_vertex;
+  // Vertices are matched back to nodes by their (float) coordinates: the
+  // edge list names points, and the outer virtual vertices match no node.
+  std::map<std::pair<float, float>, int> node_at;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const int vertex = subdiv.insert(
-        cv::Point2f(static_cast<float>(nodes[i].x()), static_cast<float>(nodes[i].y())));
-    node_of_vertex[vertex] = static_cast<int>(i);
+    const cv::Point2f p(static_cast<float>(nodes[i].x()), static_cast<float>(nodes[i].y()));
+    if (!node_at.emplace(std::make_pair(p.x, p.y), static_cast<int>(i)).second) {
+      throw std::invalid_argument("DelaunayGraph: nodes " + std::to_string(node_at[{p.x, p.y}]) +
+                                  " and " + std::to_string(i) + " coincide");
+    }
+    subdiv.insert(p);
   }
-  std::vector<int> leading;
-  subdiv.getLeadingEdgeList(leading);
+  std::vector<cv::Vec4f> edge_list;
+  subdiv.getEdgeList(edge_list);
   std::set<std::pair<int, int>> seen;
-  for (int edge : leading) {
-    const auto a = node_of_vertex.find(subdiv.edgeOrg(edge));
-    const auto b = node_of_vertex.find(subdiv.edgeDst(edge));
-    // Edges to the triangulation's virtual outer vertices are not real.
-    if (a == node_of_vertex.end() || b == node_of_vertex.end() || a->second == b->second) continue;
+  for (const cv::Vec4f& e : edge_list) {
+    const auto a = node_at.find({e[0], e[1]});
+    const auto b = node_at.find({e[2], e[3]});
+    if (a == node_at.end() || b == node_at.end() || a->second == b->second) continue;
     const auto key = std::minmax(a->second, b->second);
     if (!seen.insert(key).second) continue;
     graph.edges.push_back(GraphEdge{key.first,

@@ -1,9 +1,10 @@
 #pragma once
 // Hanging a camera over a node of a generated world (random graphs, floor
-// plans): 2.0-2.5 m up, a little over a metre away horizontally, looking down
-// at the height of the target's centre so the target passes about 2 m from the
-// lens. Intrinsics are a webcam's with small per-camera differences and mild
-// distortion, drawn from the world's generator.
+// plans): 2.0-2.15 m up, 1.4-1.7 m away horizontally, looking down at the
+// height of the target's centre, so the target passes 2.0-2.3 m from the lens
+// about 45 deg below it. Higher or closer cameras see the 5.5 cm tags too
+// foreshortened to reach 15 px (sqrt of the area). Intrinsics are a webcam's with small per-camera
+// differences and mild distortion, drawn from the world's generator.
 
 #include <Eigen/Core>
 #include <random>
@@ -15,9 +16,9 @@ namespace camnet {
 
 struct CameraPlacement {
   double height_min_m = 2.0;  // lens height range, m
-  double height_max_m = 2.3;
-  double standoff_min_m = 1.3;  // horizontal lens-to-node distance range, m
-  double standoff_max_m = 1.6;
+  double height_max_m = 2.15;
+  double standoff_min_m = 1.4;  // horizontal lens-to-node distance range, m
+  double standoff_max_m = 1.7;
   double look_at_height_m = 0.49;      // height of the point the optical axis goes through
   CameraModel lens = DefaultWebcam();  // nominal intrinsics
   double focal_jitter = 0.02;          // relative, fx and fy drawn in (1 +- jitter) * nominal
