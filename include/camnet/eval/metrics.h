@@ -1,0 +1,90 @@
+#pragma once
+// Accuracy and consistency of a mapping run against ground truth, computed from the in-memory
+// results (camnet/io/results.h), so experiments need no disk; `camnet eval` reads the files and
+// calls the same functions.
+//
+// No alignment is applied anywhere: the world frame is fixed by the robot's first pose, which
+// every estimator shares with the ground truth.
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camnet/geometry/types.h"
+#include "camnet/io/dataset.h"
+#include "camnet/io/results.h"
+
+namespace camnet {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct TrajectoryMetrics {
+  int num_poses = 0;         // estimated poses compared (those inside the ground-truth span)
+  double ate_rmse_m = kNaN;  // sqrt(mean |p_est - p_true|^2) over those poses
+  double ate_max_m = kNaN;
+  double final_position_error_m = kNaN;
+  double final_heading_error_deg = kNaN;  // |wrap(theta_est - theta_true)| of the last pose
+  double final_nees = kNaN;               // 3 dof, (x, y, theta)
+  // The largest correction between consecutive poses: |p_k - p(pose_{k-1} o odometry)|, the
+  // "jump" a filter makes when it sees a camera again; 0 for dead reckoning. NaN without
+  // odometry.
+  double max_jump_m = kNaN;
+};
+
+struct CameraMetrics {
+  int cam = 0;
+  Vec6 error = Vec6::Zero();  // BoxMinus(estimate, truth)
+  double position_error_m = kNaN;
+  double orientation_error_deg = kNaN;
+  double nees = kNaN;  // 6 dof, box-plus tangent
+  double ellipse_area_3sigma_m2 = kNaN;
+  Vec3 position_std_m = Vec3::Constant(kNaN);  // sqrt of the covariance diagonal
+  Vec3 orientation_std_deg = Vec3::Constant(kNaN);
+};
+
+struct MapMetrics {
+  std::string source;
+  TrajectoryMetrics robot;
+  std::vector<CameraMetrics> cameras;  // mapped cameras that have ground truth, ascending id
+  std::vector<int> unmapped_cameras;   // in the ground truth but not in the estimate
+  double camera_position_rmse_m = kNaN;
+  double camera_position_max_m = kNaN;
+  double camera_orientation_rmse_deg = kNaN;
+  double camera_orientation_max_deg = kNaN;
+  double camera_nees_mean = kNaN;            // mean over the mapped cameras
+  double ellipse_area_3sigma_sum_m2 = kNaN;  // over the mapped cameras (0 when none)
+};
+
+struct InnovationStatistics {
+  int num_observations = 0;
+  int num_accepted = 0;
+  int num_rejected = 0;
+  double mean_chi2 = kNaN;           // over all observations with a chi2 (accepted or not)
+  double mean_chi2_accepted = kNaN;  // 6 for a consistent filter
+};
+
+struct Evaluation {
+  std::string dataset_name;
+  MapMetrics estimate;
+  std::optional<MapMetrics> dead_reckoning;
+  InnovationStatistics innovations;
+};
+
+// Metrics of one map. Throws std::invalid_argument when the ground truth has no robot
+// trajectory or the estimate's trajectory does not overlap it. `odometry` (the dataset's
+// records) enables max_jump_m.
+MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
+                             const std::vector<OdometryRecord>* odometry = nullptr);
+
+InnovationStatistics ComputeInnovationStatistics(const std::vector<InnovationRecord>& records);
+
+// Everything `camnet eval` reports. Throws std::invalid_argument if the dataset has no ground
+// truth.
+Evaluation Evaluate(const Dataset& dataset, const MappingResults& results);
+
+// The ground-truth robot pose at t_ns: exact at a recorded time, linearly interpolated
+// (heading along the shorter arc) in between; nullopt outside the recorded span.
+std::optional<Pose2> TruthAt(const std::vector<StampedPose2>& truth, std::int64_t t_ns);
+
+}  // namespace camnet
