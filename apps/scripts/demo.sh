@@ -12,3 +12,11 @@ echo "== camnet version"
 echo "== the robot's target (config/target_paper.yaml)"
 "$CAMNET" target --config config/target_paper.yaml | tee "$OUT/target.txt"
 "$CAMNET" target --config config/target_paper.yaml --render-panel 0 --dpi 300 --out "$OUT/panel0.png"
+
+echo "== simulate the office scenario with rendered images (config/office.yaml)"
+"$CAMNET" simulate --scenario config/office.yaml --out "$OUT/office" --seed 1 --render --overwrite
+
+echo "== detect the target's tags in every rendered image (config/detector.yaml)"
+"$CAMNET" detect --dataset "$OUT/office" --config config/detector.yaml
+
+echo "== done: results in $OUT (the calibration, EKF and smoother stages are not in the demo yet)"
