@@ -45,9 +45,14 @@ void WriteInnovationsCsv(const std::filesystem::path& path,
         throw std::invalid_argument("WriteInnovationsCsv: infinite innovation of camera " +
                                     std::to_string(r.cam));
       }
-      text += "," + FormatOrNan(r.innovation[i]);
+      // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "," + std::string.
+      text += ',';
+      text += FormatOrNan(r.innovation[i]);
     }
-    for (int i = 0; i < 6; ++i) text += "," + FormatOrNan(r.whitened_innovation[i]);
+    for (int i = 0; i < 6; ++i) {
+      text += ',';
+      text += FormatOrNan(r.whitened_innovation[i]);
+    }
     text += "\n";
   }
   dataset_files::WriteFileAtomically(path, text);
