@@ -25,8 +25,8 @@ inline std::filesystem::path SourceDir() { return CAMNET_SOURCE_DIR; }
 }  // namespace camnet::testing
 
 // Skips the current test when ../shared/data (or the named sub-folder) is missing.
-#define CAMNET_REQUIRE_SHARED_DATA(sub)                                              \
+#define CAMNET_REQUIRE_SHARED_DATA(sub)                                             \
   const std::filesystem::path shared_data_dir = ::camnet::testing::SharedDataDir(); \
   if (shared_data_dir.empty() || !std::filesystem::exists(shared_data_dir / (sub))) \
-  GTEST_SKIP() << "external data '" << (sub)                                       \
+  GTEST_SKIP() << "external data '" << (sub)                                        \
                << "' not found (set CAMNET_SHARED_DATA or place ../shared/data)"

@@ -3,8 +3,8 @@
 
 #include <ceres/types.h>
 #include <ceres/version.h>
-#include <opencv2/core/version.hpp>
 #include <spdlog/version.h>
+#include <opencv2/core/version.hpp>
 
 #include <Eigen/Core>
 #include <iostream>
@@ -17,8 +17,7 @@ namespace camnet::cli {
 void AddVersionCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("version", "Print camnet's and its libraries' versions");
   cmd->callback([] {
-    const bool suitesparse =
-        ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE);
+    const bool suitesparse = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE);
     std::cout << "camnet        " << CAMNET_VERSION_STRING << "\n"
               << "Eigen         " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
               << EIGEN_MINOR_VERSION << "\n"

@@ -41,8 +41,9 @@ TEST(CamnetCli, TargetSummaryCountsThePapersTarget) {
 TEST(CamnetCli, RenderPanelWritesAPng) {
   const auto out = std::filesystem::temp_directory_path() / "camnet_cli_panel0.png";
   std::filesystem::remove(out);
-  const CliResult r = RunCamnet("target --config config/target_paper.yaml --render-panel 0 --dpi 100 --out '" +
-                                out.string() + "'");
+  const CliResult r =
+      RunCamnet("target --config config/target_paper.yaml --render-panel 0 --dpi 100 --out '" +
+                out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(std::filesystem::exists(out));
   // A PNG file starts with the 8-byte signature.

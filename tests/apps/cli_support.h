@@ -24,8 +24,8 @@ inline std::string CamnetBinary() {
 
 // Runs `camnet <args>` from the source directory (so config/ paths resolve).
 inline CliResult RunCamnet(const std::string& args) {
-  const std::string cmd = "cd '" + std::string(CAMNET_SOURCE_DIR) + "' && '" + CamnetBinary() +
-                          "' " + args + " 2>&1";
+  const std::string cmd =
+      "cd '" + std::string(CAMNET_SOURCE_DIR) + "' && '" + CamnetBinary() + "' " + args + " 2>&1";
   CliResult result;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return result;

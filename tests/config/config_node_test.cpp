@@ -72,7 +72,8 @@ TEST(ConfigNode, BadNumberIsRejectedNotTruncated) {
 
 TEST(ConfigNode, IntegerOutOfRangeIsAnError) {
   const ConfigNode root = ConfigNode::LoadString("n: 99999999999\n", "big.yaml");
-  EXPECT_THAT(ErrorOf([&] { root.Get<int>("n"); }), HasSubstr("big.yaml:1:4: n: integer out of range"));
+  EXPECT_THAT(ErrorOf([&] { root.Get<int>("n"); }),
+              HasSubstr("big.yaml:1:4: n: integer out of range"));
   EXPECT_EQ(root.Get<std::int64_t>("n"), 99999999999LL);
 }
 
@@ -96,7 +97,8 @@ TEST(ConfigNode, SequenceAccessChecksShapeAndRange) {
   EXPECT_EQ(root["list"].at(1).As<int>(), 2);
   EXPECT_EQ(root["list"].at(1).Path(), "list[1]");
   EXPECT_THAT(ErrorOf([&] { root["list"].at(2); }), HasSubstr("index 2 out of range"));
-  EXPECT_THAT(ErrorOf([&] { root["map"].size(); }), HasSubstr("seq.yaml:2:6: map: expected a sequence"));
+  EXPECT_THAT(ErrorOf([&] { root["map"].size(); }),
+              HasSubstr("seq.yaml:2:6: map: expected a sequence"));
 }
 
 TEST(ConfigNode, MissingOrEmptyFileIsAClearError) {
