@@ -15,5 +15,6 @@ void AddVersionCommand(CLI::App& app);
 void AddTargetCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);
+void AddPosegraphCommand(CLI::App& app);
 
 }  // namespace camnet::cli

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   camnet::cli::AddTargetCommand(app);
   camnet::cli::AddSimulateCommand(app);
   camnet::cli::AddDetectCommand(app);
+  camnet::cli::AddPosegraphCommand(app);
 
   try {
     app.parse(argc, argv);
