@@ -47,8 +47,9 @@ void PrintSummary(const PoseGraphSummary& s, const PoseGraphOptions& options, bo
   if (!std::isnan(s.file_half_chi2)) line("file estimate", s.file_half_chi2, s.file_sesync);
   line("initial", s.initial_half_chi2, s.initial_sesync);
   line("final", s.final_half_chi2, s.final_sesync);
-  std::printf("iterations: %d, solve time: %.3f s, %s\n", s.iterations, s.solve_seconds,
-              s.termination.c_str());
+  std::printf("iterations: %d, solve time: %.3f s (linear solver %.3f s, evaluation %.3f s)\n",
+              s.iterations, s.solve_seconds, s.linear_solver_seconds, s.evaluation_seconds);
+  std::printf("%s\n", s.termination.c_str());
 }
 
 }  // namespace

@@ -136,6 +136,9 @@ PoseGraphSummary Optimize(const PoseGraphOptions& options, typename Traits::Grap
   const Clock::time_point solve_start = Clock::now();
   ceres::Solve(solver_options, &problem, &ceres_summary);
   summary.solve_seconds = SecondsSince(solve_start);
+  summary.linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
+  summary.evaluation_seconds = ceres_summary.residual_evaluation_time_in_seconds +
+                               ceres_summary.jacobian_evaluation_time_in_seconds;
   if (!ceres_summary.IsSolutionUsable()) {
     throw std::runtime_error("pose graph optimization failed: " + ceres_summary.message);
   }

@@ -29,7 +29,9 @@ struct PoseGraphSummary {
   double final_sesync = 0.0;
   int iterations = 0;                   // Levenberg-Marquardt iterations (including rejected)
   double initialization_seconds = 0.0;  // wall time of the initializer
-  double solve_seconds = 0.0;           // wall time of Ceres' Solve
+  double solve_seconds = 0.0;           // wall time of Ceres' Solve, of which:
+  double linear_solver_seconds = 0.0;   //   factorizing and solving the normal equations
+  double evaluation_seconds = 0.0;      //   residuals and Jacobians
   bool converged = false;               // Ceres reported CONVERGENCE
   std::string termination;              // Ceres' message
 };
