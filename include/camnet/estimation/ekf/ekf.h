@@ -1,0 +1,78 @@
+#pragma once
+// The paper's 6-DOF EKF (Rekleitis, Meger & Dudek 2006, DESIGN §1 and §4) behind the Estimator
+// seam: odometry propagation, camera augmentation with full cross-covariances, and the
+// relative-pose update with an SO(3) innovation, Mahalanobis gating and a Joseph-form
+// covariance update that costs one pass over P. Math and cost argument: docs/ekf.md.
+
+#include <cstdint>
+#include <vector>
+
+#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/estimation/ekf/ekf_options.h"
+#include "camnet/estimation/ekf/ekf_state.h"
+#include "camnet/estimation/estimator.h"
+
+namespace camnet {
+
+class Ekf final : public Estimator {
+ public:
+  // Starts with the robot at T_world_robot (covariance in (x, y, theta); zero is fine and fixes
+  // the world frame to the first pose) at time t_ns, and no cameras. Validates the options.
+  Ekf(const Pose2& T_world_robot, const Mat3& robot_covariance, std::int64_t t_ns,
+      const EkfOptions& options = EkfOptions());
+
+  // Robot <- robot o increment with the SE(2) compose Jacobians F (robot) and G (increment):
+  // P_rr <- F P_rr F^T + G Q G^T, P_r,map <- F P_r,map; cameras are static. O(Dim()).
+  void Propagate(std::int64_t t_ns, const Pose2& increment,
+                 const Mat3& increment_covariance) override;
+
+  // Estimator::AddCamera; the intrinsics are not part of the paper's state and are ignored.
+  void AddCamera(const Observation& observation, const CameraModel* intrinsics) override;
+  // Adds camera z.cam from T_world_cam = Lift(T_world_robot) * (T_cam_robot)^-1 with
+  // P_new,new = G_r P_rr G_r^T + G_z Cw G_z^T and P_new,others = G_r P_r,others.
+  // Throws std::invalid_argument for a mapped camera or a bad covariance, std::runtime_error
+  // when the camera looks (almost) straight up or down (see EkfOptions::min_cos_pitch).
+  void AugmentCamera(const RelativePoseMeasurement& z);
+
+  // Estimator::Observe: the relative-pose update below (the raw corners are not used).
+  ObservationResult Observe(const Observation& observation) override;
+  // One update with z = T_cam_robot and Cw = z.covariance. Gated out (state untouched,
+  // counted) when r^T S^-1 r > options.gate_chi2. Throws std::invalid_argument for an unmapped
+  // camera or a covariance that is not symmetric positive definite.
+  ObservationResult Update(const RelativePoseMeasurement& z);
+
+  std::int64_t TimeNs() const override { return state_.TimeNs(); }
+  Pose2 RobotPose() const override { return state_.Robot(); }
+  Mat3 RobotCovariance() const override { return state_.RobotCovariance(); }
+  std::vector<int> Cameras() const override;
+  bool HasCamera(int cam) const override { return state_.FindCamera(cam) != nullptr; }
+  Pose3 CameraPose(int cam) const override;
+  // The xyz-rpy block mapped to the box-plus tangent with XyzRpyToTangent.
+  Mat6 CameraCovariance(int cam) const override;
+  Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
+
+  // Makes room for this many cameras in total, so later augmentations do not reallocate P.
+  void ReserveCameras(int num_cameras) { state_.ReserveCameras(num_cameras); }
+
+  const EkfState& State() const { return state_; }
+  const EkfOptions& Options() const { return options_; }
+  int NumAccepted() const { return num_accepted_; }
+  int NumRejected() const { return num_rejected_; }
+
+ private:
+  // Joseph-form update of P given P H^T, the gain K, S and its lower Cholesky factor L, in one
+  // pass over the upper triangle.
+  void JosephUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& K, const Mat6& S,
+                    const Mat6& L);
+  // Adds dx to the state and brings each camera's angles back to roll, yaw in (-pi, pi] and
+  // pitch in [-pi/2, pi/2] (flipping the sign of the pitch row / column of P when needed).
+  void ApplyCorrection(const Eigen::VectorXd& dx);
+  void CheckMeasurementCovariance(const RelativePoseMeasurement& z, const char* where) const;
+
+  EkfOptions options_;
+  EkfState state_;
+  int num_accepted_ = 0;
+  int num_rejected_ = 0;
+};
+
+}  // namespace camnet

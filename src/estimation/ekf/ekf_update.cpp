@@ -1,0 +1,152 @@
+// The EKF's measurement update. H is zero outside the robot block (3 columns) and one camera
+// block (6 columns), so everything the update needs comes from those 9 columns of P:
+//   P H^T = P[:, robot] H_r^T + P[:, cam] H_c^T          (n x 6, O(n))
+//   S     = H (P H^T)[touched rows] + Cw                 (6 x 6)
+//   K     = P H^T S^-1                                   (n x 6, O(n))
+// and the Joseph form expands into rank-6 outer products (docs/ekf.md):
+//   (I - K H) P (I - K H)^T + K Cw K^T = P - K (P H^T)^T - (P H^T) K^T + K S K^T,
+// added to P in one pass over its upper triangle (JosephUpdate). No n x n product, no n x n
+// temporary.
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "camnet/estimation/ekf/ekf.h"
+#include "camnet/estimation/ekf/relative_pose_model.h"
+#include "camnet/geometry/pose3.h"
+
+namespace camnet {
+
+namespace {
+
+constexpr int kR = EkfState::kRobotSize;
+constexpr int kC = EkfState::kCameraSize;
+
+// Copies the strict upper triangle of the square matrix P onto its lower triangle, tile by
+// tile so both the row-wise reads and the column-wise writes stay in cache.
+template <typename Matrix>
+void MirrorUpperToLower(Matrix& P) {
+  constexpr int kTile = 32;
+  const int n = static_cast<int>(P.rows());
+  for (int jb = 0; jb < n; jb += kTile) {
+    const int j_end = std::min(jb + kTile, n);
+    for (int ib = 0; ib <= jb; ib += kTile) {
+      const int i_end = std::min(ib + kTile, n);
+      for (int j = jb; j < j_end; ++j) {
+        for (int i = ib; i < std::min(i_end, j); ++i) P(j, i) = P(i, j);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+ObservationResult Ekf::Observe(const Observation& observation) {
+  return Update(observation.measurement);
+}
+
+ObservationResult Ekf::Update(const RelativePoseMeasurement& z) {
+  const EkfCamera& camera = state_.Camera(z.cam);
+  CheckMeasurementCovariance(z, "Ekf::Update");
+  const int o = camera.offset;
+  const auto P = state_.Covariance();
+
+  // The innovation always uses the current estimate; H uses the first estimates when asked to
+  // (EkfOptions::first_estimate_jacobians), which keeps the filter from inventing information
+  // about the unobservable global frame.
+  const Vec6 r = BoxMinus(z.T_cam_robot, PredictRelativePose(state_.robot_, camera.xyz_rpy));
+  const RelativePoseJacobians H = options_.first_estimate_jacobians
+                                      ? PredictRelativePoseJacobians(state_.robot_first_estimate_,
+                                                                     camera.xyz_rpy_first_estimate)
+                                      : PredictRelativePoseJacobians(state_.robot_, camera.xyz_rpy);
+
+  Eigen::MatrixXd PHt(P.rows(), kC);
+  PHt.noalias() = P.leftCols<kR>() * H.robot.transpose();
+  PHt.noalias() += P.middleCols<kC>(o) * H.camera.transpose();
+  Mat6 S = H.robot * PHt.topRows<kR>() + H.camera * PHt.middleRows<kC>(o) + z.covariance;
+  S = 0.5 * (S + S.transpose());
+  const Eigen::LLT<Mat6> llt(S);
+  if (llt.info() != Eigen::Success) {
+    throw std::invalid_argument("Ekf::Update: innovation covariance of camera " +
+                                std::to_string(z.cam) +
+                                " is not positive definite (is the measurement covariance?)");
+  }
+
+  ObservationResult result;
+  result.cam = z.cam;
+  result.t_ns = z.t_ns;
+  result.innovation = r;
+  result.whitened_innovation = llt.matrixL().solve(r);
+  result.chi2 = result.whitened_innovation.squaredNorm();
+  result.accepted = result.chi2 <= options_.gate_chi2;
+  if (!result.accepted) {
+    ++num_rejected_;
+    return result;
+  }
+  ++num_accepted_;
+
+  // K = P H^T S^-1, solved as S K^T = (P H^T)^T (S is symmetric).
+  const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
+  const Eigen::VectorXd dx = K * r;
+  JosephUpdate(PHt, K, S, llt.matrixL());
+  ApplyCorrection(dx);
+  return result;
+}
+
+void Ekf::JosephUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& K, const Mat6& S,
+                       const Mat6& L) {
+  // For any gain K, with S = L L^T,
+  //   -K (P H^T)^T - (P H^T) K^T + K S K^T = E E^T - F F^T,
+  //   F = (P H^T) L^-T,  E = (P H^T - K S) L^-T.
+  // F F^T is the information the detection brings; E E^T >= 0 is what an imperfect K costs, and
+  // it is second order in the error of K: the Joseph form's robustness. Both terms go into one
+  // product of inner dimension 12 on the upper triangle, which is then mirrored: one pass over P.
+  const int n = static_cast<int>(PHt.rows());
+  const auto L_lower = L.triangularView<Eigen::Lower>();
+  Eigen::MatrixXd A(n, 2 * kC);
+  A.leftCols<kC>() = L_lower.solve((PHt - K * S).transpose()).transpose();
+  A.rightCols<kC>() = L_lower.solve(PHt.transpose()).transpose();
+  Eigen::MatrixXd B = A;
+  B.rightCols<kC>() *= -1.0;
+  auto P = state_.MutableCovariance();
+  P.triangularView<Eigen::Upper>() += A * B.transpose();
+  MirrorUpperToLower(P);
+}
+
+void Ekf::ApplyCorrection(const Eigen::VectorXd& dx) {
+  Pose2& robot = state_.robot_;
+  robot.x += dx[0];
+  robot.y += dx[1];
+  robot.theta = WrapAngle(robot.theta + dx[2]);
+
+  auto P = state_.MutableCovariance();
+  for (EkfCamera& camera : state_.cameras_) {
+    Vec6& c = camera.xyz_rpy;
+    c += dx.segment<kC>(camera.offset);
+    // Past +-90 deg, (roll, pitch, yaw) and (roll + pi, +-pi - pitch, yaw + pi) are the same
+    // rotation; switching to the second keeps pitch in range, and since d(+-pi - pitch) =
+    // -d pitch the pitch row and column of P change sign.
+    if (std::abs(c[4]) > 0.5 * std::numbers::pi) {
+      c[4] = std::copysign(std::numbers::pi, c[4]) - c[4];
+      c[3] += std::numbers::pi;
+      c[5] += std::numbers::pi;
+      // The first estimate is a linearization point in the same chart: move it with the
+      // same map so H stays the Jacobian in the state's (new) coordinates.
+      Vec6& first = camera.xyz_rpy_first_estimate;
+      first[4] = std::copysign(std::numbers::pi, c[4]) - first[4];
+      first[3] += std::numbers::pi;
+      first[5] += std::numbers::pi;
+      const int pitch = camera.offset + 4;
+      P.row(pitch) *= -1.0;
+      P.col(pitch) *= -1.0;
+    }
+    c[3] = WrapAngle(c[3]);
+    c[5] = WrapAngle(c[5]);
+  }
+}
+
+}  // namespace camnet
