@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <numbers>
@@ -246,7 +247,8 @@ TEST(EkfUpdateTest, GatingRejectsOutlierAndAcceptsTrueDetection) {
 }
 
 // A camera whose true pitch is within 1e-4 deg of vertical: its estimated pitch crosses
-// +-90 deg back and forth; the SO(3) innovation and the pitch flip keep the estimate right.
+// +-90 deg back and forth (by ~0.06 deg, its standard deviation); the SO(3) innovation and the
+// chart switch keep the estimate right.
 TEST(EkfUpdateTest, CameraLookingStraightDownOrUpStaysConsistent) {
   for (double pitch_deg : {89.9999, -89.9999}) {
     std::mt19937_64 rng(1005);
@@ -259,8 +261,6 @@ TEST(EkfUpdateTest, CameraLookingStraightDownOrUpStaysConsistent) {
     Pose2 robot_true{1.1, 0.4, 0.2};
     Ekf ekf(robot_true, Mat3::Zero(), 0);
     ekf.AugmentCamera(NoisyMeasurement(2, T_world_cam, robot_true, C, rng));
-    int flips_seen = 0;
-    double previous_pitch = ekf.State().Camera(2).xyz_rpy[4];
     for (int step = 1; step <= 100; ++step) {
       const Pose2 u{0.01, 0.0, 0.05};
       const Mat3 Q = Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal();
@@ -274,19 +274,81 @@ TEST(EkfUpdateTest, CameraLookingStraightDownOrUpStaysConsistent) {
       ASSERT_TRUE(result.innovation.allFinite());
       const double pitch = ekf.State().Camera(2).xyz_rpy[4];
       ASSERT_LE(std::abs(pitch), 0.5 * std::numbers::pi);
-      if (std::abs(pitch - previous_pitch) > 1.0) ++flips_seen;
-      previous_pitch = pitch;
     }
     const Vec6 error = BoxMinus(T_world_cam, ekf.CameraPose(2));
     const Mat6 Sigma = ekf.CameraCovariance(2);
     const double nees = error.dot(Sigma.ldlt().solve(error));
-    std::cout << "pitch " << pitch_deg << " deg: rotation error " << error.tail<3>().norm()
-              << " rad, translation error " << error.head<3>().norm() << " m, NEES " << nees
-              << ", accepted " << ekf.NumAccepted() << "/100\n";
+    std::cout << std::setprecision(7) << "pitch " << pitch_deg << std::setprecision(3)
+              << " deg: rotation error " << error.tail<3>().norm() << " rad, translation error "
+              << error.head<3>().norm() << " m, NEES " << nees << ", accepted " << ekf.NumAccepted()
+              << "/100\n"
+              << std::setprecision(6);
     EXPECT_LT(error.tail<3>().norm(), 1e-3);
     EXPECT_LT(error.head<3>().norm(), 5e-3);
     EXPECT_LT(nees, ekf_testing::Chi2Quantile(0.9999, 6.0));
     EXPECT_GE(ekf.NumAccepted(), 95);
+  }
+}
+
+// An update that carries a camera's pitch past +90 deg: the filter switches the camera to the
+// equivalent angles (roll + pi, pi - pitch, yaw + pi) and negates the pitch row and column of P.
+// The rotation and the box-plus covariance must be those of the dense update in the old angles.
+TEST(EkfUpdateTest, PitchPastVerticalSwitchesAnglesAndKeepsCovariance) {
+  for (bool first_estimate_jacobians : {true, false}) {
+    std::mt19937_64 rng(1009);
+    EkfOptions options;
+    options.first_estimate_jacobians = first_estimate_jacobians;
+    const Pose2 robot{0.2, -0.1, 0.4};
+    Vec6 camera;
+    camera << 0.3, 0.0, 2.5, 0.4, 89.9 * kDeg, -0.7;
+    Mat6 C_augment = Mat6::Zero();
+    C_augment.diagonal() << 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4;
+    Ekf ekf(robot, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal(), 0, options);
+    RelativePoseMeasurement first;
+    first.cam = 5;
+    first.T_cam_robot = PredictRelativePose(robot, camera);
+    first.covariance = C_augment;
+    ekf.AugmentCamera(first);
+
+    // The camera is really pitched 90.2 deg (written with those angles): a precise detection
+    // pulls the estimate past vertical.
+    Vec6 camera_true = camera;
+    camera_true[4] = 90.2 * kDeg;
+    RelativePoseMeasurement z;
+    z.cam = 5;
+    z.T_cam_robot = PredictRelativePose(robot, camera_true);
+    z.covariance = 1e-4 * C_augment;
+
+    const EkfState& state = ekf.State();
+    const EkfCamera before = state.Camera(5);
+    const Eigen::MatrixXd P = state.Covariance();
+    const RelativePoseJacobians J = FilterJacobians(ekf, before);
+    Eigen::Matrix<double, 6, 9> H;
+    H << J.robot, J.camera;
+    const Mat6 S = H * P * H.transpose() + z.covariance;
+    const Eigen::Matrix<double, 9, 6> K = P * H.transpose() * S.inverse();
+    const Eigen::Matrix<double, 9, 9> I_KH = Eigen::Matrix<double, 9, 9>::Identity() - K * H;
+    const Eigen::Matrix<double, 9, 9> P_expected =
+        I_KH * P * I_KH.transpose() + K * z.covariance * K.transpose();
+    const Vec6 r = BoxMinus(z.T_cam_robot, PredictRelativePose(state.Robot(), before.xyz_rpy));
+    const Vec6 camera_expected = before.xyz_rpy + (K * r).tail<6>();
+    ASSERT_GT(camera_expected[4], 0.5 * std::numbers::pi);  // the dense update leaves the range
+
+    ASSERT_TRUE(ekf.Update(z).accepted);
+    const EkfCamera& after = ekf.State().Camera(5);
+    EXPECT_LE(after.xyz_rpy[4], 0.5 * std::numbers::pi);
+    EXPECT_LT(BoxMinus(FromXyzRpy(after.xyz_rpy), FromXyzRpy(camera_expected)).norm(), 1e-12);
+    EXPECT_LT(BoxMinus(FromXyzRpy(after.xyz_rpy), FromXyzRpy(camera_true)).norm(), 1e-3);
+
+    Eigen::Matrix<double, 9, 9> T = Eigen::Matrix<double, 9, 9>::Identity();
+    T.bottomRightCorner<6, 6>() = XyzRpyToTangent(camera_expected);
+    const Eigen::Matrix<double, 9, 9> joint_expected = T * P_expected * T.transpose();
+    const Eigen::Matrix<double, 9, 9> joint = ekf.RobotCameraCovariance(5);
+    EXPECT_LT((joint - joint_expected).cwiseAbs().maxCoeff(),
+              1e-9 * joint_expected.cwiseAbs().maxCoeff())
+        << "filter\n"
+        << joint << "\nexpected\n"
+        << joint_expected;
   }
 }
 
