@@ -1,0 +1,125 @@
+#pragma once
+// The mapping pipeline of the paper (DESIGN §1, issue 5), as library code that `camnet map`, the
+// experiments and the tests share:
+//
+//   1. Prepare: the dataset's detections (detections.csv, or its images run through the
+//      detector); per camera, intrinsics from its first N usable images (CalibrateCamera); and
+//      for every later detection of a calibrated camera, z = T_cam_robot with its covariance C_w
+//      (EstimateTargetPose). The calibration-finish time of a camera is the time of the last
+//      image its calibration used.
+//   2. Filter: odometry and measurements in time order through an Estimator (the EKF, later the
+//      smoother): Propagate with OdometryModel::IncrementCovariance of the dataset's noise model
+//      at every odometry record; a camera's first measurement after its calibration finished
+//      puts it in the map (AddCamera), every later one is an Observe. The robot pose is
+//      recorded at every odometry time (after the detections of that time), every Observe's
+//      result is logged, and an odometry-only estimate runs alongside: the same propagation and
+//      the same camera placements, never updated (dead reckoning).
+//
+// Prepare is independent of the back-end, so several back-ends can filter one preparation.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "camnet/calib/camera_calibrator.h"
+#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/estimation/estimator.h"
+#include "camnet/io/dataset.h"
+#include "camnet/io/observations.h"
+#include "camnet/io/results.h"
+#include "camnet/pipeline/pipeline_options.h"
+#include "camnet/target/target_model.h"
+
+namespace camnet {
+
+// Called on the calling thread as work finishes: stage is "detect", "calibrate" or
+// "filter"; done counts up to total.
+using PipelineProgress =
+    std::function<void(std::string_view stage, std::size_t done, std::size_t total)>;
+
+struct CameraCalibrationOutcome {
+  int cam = 0;
+  bool calibrated = false;
+  int attempts = 0;                  // calibrator runs (0: never enough usable images)
+  int num_usable_images = 0;         // images with >= min_calibration_points corners, whole run
+  std::int64_t t_calibrated_ns = 0;  // calibration-finish time (meaningful when calibrated)
+  CalibrationResult result;          // of the last attempt
+  std::string message;               // why not calibrated, or the calibrator's summary
+};
+
+struct PreparedRun {
+  std::vector<ImageObservation> detections;              // time-ordered (then by camera)
+  std::map<int, CameraCalibrationOutcome> calibrations;  // every camera with detections
+  // Measurements of calibrated cameras after their calibration-finish time, time-ordered;
+  // measurement_detection[i] indexes the detection measurement i came from.
+  std::vector<RelativePoseMeasurement> measurements;
+  std::vector<std::size_t> measurement_detection;
+  int num_images_detected = 0;     // images run through the detector (0 with detections.csv)
+  int num_pose_failures = 0;       // detections of calibrated cameras that gave no pose
+  int num_before_calibration = 0;  // detections of a camera before its calibration finished
+  double detect_seconds = 0.0;
+  double calibrate_seconds = 0.0;
+  double measure_seconds = 0.0;
+};
+
+struct FilterStatistics {
+  int num_odometry = 0;
+  int num_cameras_added = 0;
+  int num_observations = 0;  // Observe calls
+  int num_accepted = 0;
+  int num_rejected = 0;
+  int num_dropped_for_gap = 0;                // detections too far after their odometry record
+  std::int64_t max_detection_gap_ns = 0;      // largest gap accepted
+  std::map<int, std::string> failed_cameras;  // cameras AddCamera refused, with the reason
+  double seconds = 0.0;
+};
+
+struct MappingRun {
+  MappingResults results;
+  FilterStatistics statistics;
+};
+
+class MappingPipeline {
+ public:
+  // Throws std::invalid_argument for invalid options.
+  explicit MappingPipeline(MappingPipelineOptions options);
+
+  // Stage 1. `dataset_dir` is the folder the dataset was read from: image files are found
+  // under it (it may be empty when the dataset has detections and no images are detected).
+  // A camera's image size comes from its first PNG's header, or else from the ground truth.
+  // Throws ConfigError when the dataset lacks the detections or images the options ask for,
+  // std::runtime_error for unreadable images or a camera whose image size is unknown.
+  PreparedRun Prepare(const Dataset& dataset, const std::filesystem::path& dataset_dir,
+                      const TargetModel& target, const PipelineProgress& progress = {}) const;
+
+  // Stage 1's last step on its own: recomputes run->measurements (and the counts) from
+  // run->detections with run->calibrations, e.g. after an experiment replaced the calibrations.
+  void MeasureDetections(const TargetModel& target, PreparedRun* run) const;
+
+  // Stage 2. `estimator` must start at the dataset's initial pose and time (InitialTimeNs)
+  // with no cameras; `source` names it in the results ("ekf", ...). The preparation must come
+  // from the same dataset.
+  MappingRun Filter(const Dataset& dataset, const PreparedRun& prepared, Estimator& estimator,
+                    const std::string& source, const PipelineProgress& progress = {}) const;
+
+  // Both stages, loading the dataset's target (Dataset::target_config).
+  MappingRun Run(const Dataset& dataset, const std::filesystem::path& dataset_dir,
+                 Estimator& estimator, const std::string& source,
+                 const PipelineProgress& progress = {}) const;
+
+  const MappingPipelineOptions& options() const { return options_; }
+
+ private:
+  MappingPipelineOptions options_;
+};
+
+// The time of the dataset's initial pose: its first odometry record's (whose increment is
+// zero by the format's definition). Throws std::invalid_argument for a dataset without odometry.
+std::int64_t InitialTimeNs(const Dataset& dataset);
+
+}  // namespace camnet

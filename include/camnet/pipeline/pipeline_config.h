@@ -1,0 +1,49 @@
+#pragma once
+// YAML for `camnet map --config FILE`: the pipeline's options and the back-ends' tuning. Every
+// section and key is optional (the defaults of the structs stay); unknown keys and bad values
+// throw ConfigError "file:line:col: what is wrong".
+//
+//   pipeline:
+//     detection_source: auto          # auto | dataset | images
+//     detection_workers: 2
+//     calibration_images: 30
+//     min_calibration_points: 24
+//     calibration_retry_images: 30
+//     max_calibration_attempts: 3
+//     intrinsics_in_measurement_covariance: true
+//     max_detection_odometry_gap_ns: 0
+//   detector: {...}        # camnet/detection/detector_config.h
+//   calibration: {...}     # camnet/calib/calibration_config.h
+//   pose_estimate: {...}   # camnet/calib/calibration_config.h
+//   ekf:
+//     gate_chi2: 22.4577   # chi-square (6 dof) gate on r^T S^-1 r; .inf disables gating
+//     min_cos_pitch: 1.0e-7
+//     symmetry_tolerance: 1.0e-9
+
+#include <filesystem>
+#include <string>
+
+#include "camnet/config/config_node.h"
+#include "camnet/estimation/ekf/ekf_options.h"
+#include "camnet/pipeline/pipeline_options.h"
+
+namespace camnet {
+
+struct MappingConfig {
+  MappingPipelineOptions pipeline;
+  EkfOptions ekf;
+};
+
+// The whole document (a mapping with the optional sections above).
+MappingConfig ParseMappingConfig(const ConfigNode& root);
+MappingConfig LoadMappingConfig(const std::filesystem::path& yaml_path);
+MappingConfig LoadMappingConfigFromString(const std::string& yaml_text,
+                                          const std::string& source_name);
+
+// The sections on their own (each node is the section's mapping). Fields not named keep the
+// values already in `base`.
+MappingPipelineOptions ParsePipelineSection(const ConfigNode& node,
+                                            MappingPipelineOptions base = {});
+EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions base = {});
+
+}  // namespace camnet

@@ -1,0 +1,46 @@
+// MappingPipelineOptions::Validate.
+
+#include "camnet/pipeline/pipeline_options.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace camnet {
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw std::invalid_argument("MappingPipelineOptions::" + field + " " + what);
+}
+
+// The nested options name their own field; prefix where they sit.
+template <typename Options>
+void ValidateNested(const Options& options, const std::string& field) {
+  try {
+    options.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("MappingPipelineOptions::" + field + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void MappingPipelineOptions::Validate() const {
+  Require(detection_workers >= 1, "detection_workers",
+          "must be >= 1, got " + std::to_string(detection_workers));
+  Require(
+      calibration_images >= 3, "calibration_images",
+      "must be >= 3 (Zhang's method needs three views), got " + std::to_string(calibration_images));
+  Require(min_calibration_points >= 4, "min_calibration_points",
+          "must be >= 4, got " + std::to_string(min_calibration_points));
+  Require(calibration_retry_images >= 1, "calibration_retry_images",
+          "must be >= 1, got " + std::to_string(calibration_retry_images));
+  Require(max_calibration_attempts >= 1, "max_calibration_attempts",
+          "must be >= 1, got " + std::to_string(max_calibration_attempts));
+  Require(max_detection_odometry_gap_ns >= 0, "max_detection_odometry_gap_ns",
+          "must be >= 0, got " + std::to_string(max_detection_odometry_gap_ns));
+  ValidateNested(detector, "detector");
+  ValidateNested(calibration, "calibration");
+  ValidateNested(pose_estimate, "pose_estimate");
+}
+
+}  // namespace camnet

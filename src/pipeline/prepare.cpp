@@ -1,0 +1,217 @@
+// Stage 1 of the mapping pipeline: detections, per-camera calibration, and the relative-pose
+// measurement of every later detection (camnet/pipeline/mapping_pipeline.h).
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "camnet/calib/calibration_data.h"
+#include "camnet/calib/pose_estimator.h"
+#include "camnet/config/config_node.h"
+#include "camnet/detection/batch_detection.h"
+#include "camnet/pipeline/mapping_pipeline.h"
+
+namespace camnet {
+namespace {
+
+namespace fs = std::filesystem;
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+fs::path ImagePath(const fs::path& dataset_dir, int cam, const ImageRecord& record) {
+  return dataset_dir / ("cam" + std::to_string(cam)) / "data" / record.file;
+}
+
+// Width and height from a PNG's IHDR chunk (bytes 16-23, big-endian), which every PNG starts
+// with; nothing else of the image is read.
+bool PngSize(const fs::path& file, int* width, int* height) {
+  std::ifstream in(file, std::ios::binary);
+  std::array<unsigned char, 24> h{};
+  if (!in.read(reinterpret_cast<char*>(h.data()), h.size())) return false;
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!std::equal(std::begin(kSignature), std::end(kSignature), h.begin())) return false;
+  if (h[12] != 'I' || h[13] != 'H' || h[14] != 'D' || h[15] != 'R') return false;
+  auto be32 = [&](int at) {
+    return (static_cast<int>(h[at]) << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3];
+  };
+  *width = be32(16);
+  *height = be32(20);
+  return *width > 0 && *height > 0;
+}
+
+void ImageSize(const Dataset& dataset, const fs::path& dataset_dir, int cam, int* width,
+               int* height) {
+  const auto images = dataset.images.find(cam);
+  if (!dataset_dir.empty() && images != dataset.images.end() && !images->second.empty()) {
+    const fs::path file = ImagePath(dataset_dir, cam, images->second.front());
+    if (PngSize(file, width, height)) return;
+  }
+  if (dataset.groundtruth) {
+    for (const CameraTruth& truth : dataset.groundtruth->cameras) {
+      if (truth.cam == cam) {
+        *width = truth.camera.width;
+        *height = truth.camera.height;
+        return;
+      }
+    }
+  }
+  throw std::runtime_error("camera " + std::to_string(cam) +
+                           ": image size unknown (no readable PNG and no ground truth)");
+}
+
+std::vector<ImageObservation> Detections(const Dataset& dataset, const fs::path& dataset_dir,
+                                         const TargetModel& target,
+                                         const MappingPipelineOptions& options,
+                                         const PipelineProgress& progress, int* num_detected) {
+  const bool have_csv = dataset.detections.has_value();
+  bool have_images = false;
+  for (const auto& [cam, records] : dataset.images) have_images |= !records.empty();
+  const bool use_images = options.detection_source == DetectionSource::kImages ||
+                          (options.detection_source == DetectionSource::kAuto && !have_csv);
+  *num_detected = 0;
+  if (!use_images) {
+    if (!have_csv) {
+      throw ConfigError("dataset '" + dataset.name +
+                        "' has no detections.csv (detection_source: dataset)");
+    }
+    return *dataset.detections;
+  }
+  if (!have_images || dataset_dir.empty()) {
+    throw ConfigError("dataset '" + dataset.name + "' has " +
+                      (have_images ? "images but no folder to read them from"
+                                   : "neither detections.csv nor images") +
+                      ": nothing to detect");
+  }
+  std::vector<ImageJob> jobs;
+  for (const auto& [cam, records] : dataset.images) {
+    for (const ImageRecord& r : records)
+      jobs.push_back({cam, r.t_ns, ImagePath(dataset_dir, cam, r)});
+  }
+  DetectionProgress on_progress;
+  if (progress) {
+    on_progress = [&](std::size_t done, std::size_t total) { progress("detect", done, total); };
+  }
+  const std::vector<DetectionResult> results =
+      DetectImageFiles(jobs, options.detector, &target, options.detection_workers, on_progress);
+  *num_detected = static_cast<int>(jobs.size());
+  return TimeOrderedObservations(results);
+}
+
+int NumTargetCorners(const TargetModel& target, const ImageObservation& observation) {
+  return static_cast<int>(MakeTagCalibrationImage(target, observation).NumPoints());
+}
+
+CameraCalibrationOutcome CalibrateOne(const Dataset& dataset, const fs::path& dataset_dir,
+                                      const TargetModel& target,
+                                      const std::vector<ImageObservation>& detections, int cam,
+                                      const MappingPipelineOptions& options) {
+  CameraCalibrationOutcome outcome;
+  outcome.cam = cam;
+  for (const ImageObservation& obs : detections) {
+    if (obs.cam == cam && NumTargetCorners(target, obs) >= options.min_calibration_points) {
+      ++outcome.num_usable_images;
+    }
+  }
+  if (outcome.num_usable_images < options.calibration_images) {
+    outcome.message = "only " + std::to_string(outcome.num_usable_images) +
+                      " images with >= " + std::to_string(options.min_calibration_points) +
+                      " target corners (needs " + std::to_string(options.calibration_images) + ")";
+    return outcome;
+  }
+  int width = 0;
+  int height = 0;
+  ImageSize(dataset, dataset_dir, cam, &width, &height);
+  for (int attempt = 0; attempt < options.max_calibration_attempts; ++attempt) {
+    const int num_images = options.calibration_images + attempt * options.calibration_retry_images;
+    if (num_images > outcome.num_usable_images) break;
+    const CalibrationData data = MakeTagCalibrationData(target, detections, cam, width, height,
+                                                        num_images, options.min_calibration_points);
+    outcome.attempts = attempt + 1;
+    outcome.result = CalibrateCamera(data, options.calibration);
+    outcome.message = outcome.result.message;
+    if (outcome.result.ok()) {
+      outcome.calibrated = true;
+      outcome.t_calibrated_ns = data.images.back().t_ns;
+      return outcome;
+    }
+  }
+  outcome.message = "calibration refused after " + std::to_string(outcome.attempts) +
+                    " attempt(s): " + outcome.message;
+  return outcome;
+}
+
+}  // namespace
+
+PreparedRun MappingPipeline::Prepare(const Dataset& dataset, const fs::path& dataset_dir,
+                                     const TargetModel& target,
+                                     const PipelineProgress& progress) const {
+  PreparedRun run;
+  auto start = std::chrono::steady_clock::now();
+  run.detections =
+      Detections(dataset, dataset_dir, target, options_, progress, &run.num_images_detected);
+  std::stable_sort(run.detections.begin(), run.detections.end(),
+                   [](const ImageObservation& a, const ImageObservation& b) {
+                     return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.cam < b.cam;
+                   });
+  run.detect_seconds = SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  std::vector<int> cameras;
+  for (const ImageObservation& obs : run.detections) {
+    if (std::find(cameras.begin(), cameras.end(), obs.cam) == cameras.end()) {
+      cameras.push_back(obs.cam);
+    }
+  }
+  std::sort(cameras.begin(), cameras.end());
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    run.calibrations[cameras[i]] =
+        CalibrateOne(dataset, dataset_dir, target, run.detections, cameras[i], options_);
+    if (progress) progress("calibrate", i + 1, cameras.size());
+  }
+  run.calibrate_seconds = SecondsSince(start);
+
+  MeasureDetections(target, &run);
+  return run;
+}
+
+void MappingPipeline::MeasureDetections(const TargetModel& target, PreparedRun* run) const {
+  run->measurements.clear();
+  run->measurement_detection.clear();
+  run->num_pose_failures = 0;
+  run->num_before_calibration = 0;
+  const auto start = std::chrono::steady_clock::now();
+  std::map<int, PoseEstimateOptions> pose_options;
+  for (const auto& [cam, outcome] : run->calibrations) {
+    if (!outcome.calibrated) continue;
+    PoseEstimateOptions o = options_.pose_estimate;
+    if (options_.intrinsics_in_measurement_covariance) {
+      o.intrinsics_covariance = outcome.result.intrinsics_covariance;
+    }
+    pose_options[cam] = o;
+  }
+  for (std::size_t i = 0; i < run->detections.size(); ++i) {
+    const ImageObservation& obs = run->detections[i];
+    const CameraCalibrationOutcome& outcome = run->calibrations.at(obs.cam);
+    if (!outcome.calibrated || obs.tags.empty()) continue;
+    if (obs.t_ns <= outcome.t_calibrated_ns) {
+      ++run->num_before_calibration;
+      continue;
+    }
+    std::optional<RelativePoseMeasurement> z =
+        EstimateTargetPose(outcome.result.camera, target, obs, pose_options.at(obs.cam));
+    if (!z) {
+      ++run->num_pose_failures;
+      continue;
+    }
+    run->measurements.push_back(*z);
+    run->measurement_detection.push_back(i);
+  }
+  run->measure_seconds = SecondsSince(start);
+}
+
+}  // namespace camnet
