@@ -1,0 +1,130 @@
+#pragma once
+// The camera-network smoother (DESIGN §4): robot SE(2) poses, camera SE(3) poses and (optionally)
+// camera intrinsics as one sparse Ceres problem with every corner's reprojection (or the 6-DOF
+// T_cam_robot factors), the odometry between consecutive poses, and a prior on the first pose
+// that fixes the world frame. Behind the same Estimator seam as the EKF.
+//
+// Use: the Estimator calls record the run (Propagate per odometry step, AddCamera when a camera
+// is calibrated, Observe per later detection); Solve() optimizes the whole history and recovers
+// the marginal covariances with ceres::Covariance. Between solves, the estimate of new poses is
+// their initialization and the covariances are the last solve's, carried forward EKF-style by
+// odometry (they grow with travel, observations do not shrink them until the next solve). With
+// SmootherOptions::incremental, AddCamera re-solves (warm-started from the last answer).
+//
+// Math, solver choice and measured numbers: docs/smoother_network.md.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "camnet/camera/camera_model.h"
+#include "camnet/estimation/estimator.h"
+#include "camnet/estimation/smoother/smoother_options.h"
+#include "camnet/geometry/pose2.h"
+#include "camnet/geometry/types.h"
+#include "camnet/io/dataset.h"
+#include "camnet/target/target_model.h"
+
+namespace camnet {
+
+using IntrinsicsCovariance = Eigen::Matrix<double, kNumIntrinsics, kNumIntrinsics>;
+
+// What one Solve() did.
+struct SmootherSummary {
+  bool usable = false;  // Ceres ended with a usable solution (converged or hit an iteration cap)
+  std::string message;  // Ceres' termination message, or why covariances are missing
+  int iterations = 0;   // Levenberg-Marquardt iterations, warm-start stage included
+  double initial_cost = 0.0;  // ½Σ‖r‖² of the final stage at its start
+  double final_cost = 0.0;    // ... and at its end
+  double solve_seconds = 0.0;
+  double covariance_seconds = 0.0;
+  bool covariance_ok = false;  // false: covariances kept from the previous prediction
+  int num_robot_poses = 0;
+  int num_cameras = 0;
+  int num_corner_residuals = 0;  // 2-vector reprojection residuals
+  int num_pose_residuals = 0;    // 6-DOF camera-robot residuals
+  int num_odometry_residuals = 0;
+};
+
+class NetworkSmoother final : public Estimator {
+ public:
+  // Starts with the robot at T_world_robot at time t_ns. robot_covariance (x, y, theta) is the
+  // gauge prior on that first pose: zero holds it constant (the world frame is the first
+  // pose), otherwise it must be positive definite. `target` gives every tag corner's position
+  // in the robot frame; it is required in corner mode and may be nullptr in pose-graph mode.
+  // Throws std::invalid_argument for invalid options, covariance or a missing target.
+  NetworkSmoother(const Pose2& T_world_robot, const Mat3& robot_covariance, std::int64_t t_ns,
+                  const TargetModel* target, const SmootherOptions& options = SmootherOptions());
+  ~NetworkSmoother() override;
+  NetworkSmoother(const NetworkSmoother&) = delete;
+  NetworkSmoother& operator=(const NetworkSmoother&) = delete;
+
+  // Records one odometry step. Throws std::invalid_argument when time goes backwards or the
+  // increment or covariance is not finite.
+  void Propagate(std::int64_t t_ns, const Pose2& increment,
+                 const Mat3& increment_covariance) override;
+
+  // Maps a camera from its first detection (which becomes a residual, too). In corner mode
+  // `intrinsics` is required (std::invalid_argument otherwise) and is the start of the
+  // refinement. The detection belongs to the pose of the latest Propagate (its time may not be
+  // earlier than that). In incremental mode this re-solves.
+  void AddCamera(const Observation& observation, const CameraModel* intrinsics) override;
+
+  // Records a detection of a mapped camera, at the pose of the latest Propagate
+  // (std::invalid_argument for an unmapped camera or a time before that Propagate). Nothing is
+  // estimated until the next solve: the result is always `accepted` with NaN innovations.
+  ObservationResult Observe(const Observation& observation) override;
+
+  // The calibrator's 9x9 covariance of a camera's intrinsics (IntrinsicsVector order; zero rows
+  // and columns for parameters it held fixed), for SmootherIntrinsics::kFreeWithPrior: the
+  // prior's mean is the model given to AddCamera. May be called before or after AddCamera.
+  // Throws std::invalid_argument unless it is symmetric positive semi-definite.
+  void SetIntrinsicsPrior(int cam, const IntrinsicsCovariance& covariance);
+
+  // Optimizes the whole recorded history, then (options.compute_covariance) recovers the
+  // marginal covariances. Throws std::invalid_argument for kFreeWithPrior with a camera that
+  // has no prior, std::runtime_error if Ceres rejects the problem.
+  SmootherSummary Solve();
+  // The summary of the latest Solve (default-constructed before the first).
+  const SmootherSummary& LastSummary() const;
+
+  std::int64_t TimeNs() const override;
+  Pose2 RobotPose() const override;
+  Mat3 RobotCovariance() const override;
+  std::vector<int> Cameras() const override;
+  bool HasCamera(int cam) const override;
+  Pose3 CameraPose(int cam) const override;
+  Mat6 CameraCovariance(int cam) const override;
+  Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
+
+  // The camera model as currently estimated (the given one when intrinsics are fixed).
+  CameraModel Intrinsics(int cam) const;
+  // Its 9x9 marginal covariance from the last solve (zero rows / columns for fixed entries;
+  // all zero when intrinsics are fixed or before the first solve).
+  IntrinsicsCovariance IntrinsicsCovarianceOf(int cam) const;
+
+  // The robot pose at every Propagate time (and the start), time-ordered: the variables
+  // themselves, and in keyframe mode the odometry between keyframes with the keyframes'
+  // correction spread along it by distance travelled.
+  std::vector<StampedPose2> Trajectory() const;
+
+  // Marginal 3x3 covariances of the robot poses at these times (each must be a pose variable:
+  // any Propagate time in kEveryStep mode, a keyframe time in kKeyframes mode), from a
+  // ceres::Covariance at the current estimate. Throws std::invalid_argument for a time without
+  // a variable, std::runtime_error if the covariance is rank deficient.
+  std::vector<Mat3> RobotCovariances(const std::vector<std::int64_t>& times_ns);
+
+  // Number of robot pose variables (and odometry factors + 1) so far.
+  int NumRobotPoses() const;
+  const SmootherOptions& Options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace camnet

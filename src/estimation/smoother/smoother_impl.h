@@ -1,0 +1,62 @@
+#pragma once
+// NetworkSmoother's private state, shared by its three translation units:
+// network_smoother.cpp (recording the run), network_smoother_solve.cpp (solve + covariances)
+// and network_smoother_readout.cpp (the estimate as the Estimator seam reports it).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "camnet/estimation/ekf/ekf.h"
+#include "camnet/estimation/smoother/network_smoother.h"
+#include "estimation/smoother/smoother_graph.h"
+
+namespace camnet {
+
+struct NetworkSmoother::Impl {
+  SmootherOptions options;
+  std::optional<TargetModel> target;
+  smoother_internal::SmootherGraph graph;
+  std::int64_t t_ns = 0;
+  SmootherSummary summary;
+
+  // The covariances the seam reports: exact after a solve, then carried forward by odometry
+  // (and by camera placement) until the next one. Indexed like graph.cameras.
+  Mat3 robot_covariance = Mat3::Zero();
+  std::vector<Mat6> camera_covariance;
+  std::vector<Eigen::Matrix<double, 3, 6>> robot_camera_covariance;
+  std::vector<IntrinsicsCovariance> intrinsics_covariance;
+
+  // kFilter: the paper's EKF on the same inputs, for initial values. Dropped (nullptr) if it
+  // ever refuses an input, after which new variables start from odometry.
+  std::unique_ptr<Ekf> filter;
+
+  // The robot pose now: the latest node with the pending odometry composed on.
+  Pose2 CurrentPose() const;
+  // The index of a node at the current time, creating one from the pending odometry if the
+  // robot moved since the latest node.
+  int NodeAtCurrentTime();
+  void CreateNode();
+  // Throws std::invalid_argument unless the detection is usable (camera id, time, finite pose,
+  // positive definite covariance); returns U of its covariance.
+  Mat6 CheckObservation(const Observation& observation, const char* where) const;
+  // The target corners of the image (unknown tags and tags seen twice are skipped).
+  std::vector<smoother_internal::CornerMeasurement> Corners(const Observation& observation,
+                                                            const char* where) const;
+  void RecordObservation(int camera, int node, const Observation& observation,
+                         const Mat6& sqrt_information, const char* where);
+  // Runs f on the filter, dropping the filter if it throws.
+  template <typename F>
+  void WithFilter(F&& f) {
+    if (!filter) return;
+    try {
+      f(*filter);
+    } catch (const std::exception&) {
+      filter.reset();
+    }
+  }
+  int CameraIndex(int cam, const char* where) const;
+};
+
+}  // namespace camnet
