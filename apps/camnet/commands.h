@@ -16,5 +16,10 @@ void AddTargetCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);
 void AddPosegraphCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
+void AddMapCommand(CLI::App& app);
+void AddEvalCommand(CLI::App& app);
+void AddCompareCommand(CLI::App& app);
+void AddExperimentCommand(CLI::App& app);
 
 }  // namespace camnet::cli

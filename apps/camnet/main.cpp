@@ -38,7 +38,12 @@ int main(int argc, char** argv) {
   camnet::cli::AddTargetCommand(app);
   camnet::cli::AddSimulateCommand(app);
   camnet::cli::AddDetectCommand(app);
+  camnet::cli::AddCalibrateCommand(app);
+  camnet::cli::AddMapCommand(app);
+  camnet::cli::AddEvalCommand(app);
+  camnet::cli::AddCompareCommand(app);
   camnet::cli::AddPosegraphCommand(app);
+  camnet::cli::AddExperimentCommand(app);
 
   try {
     app.parse(argc, argv);

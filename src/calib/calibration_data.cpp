@@ -117,6 +117,27 @@ CalibrationData MakeTagCalibrationData(const TargetModel& target,
   return data;
 }
 
+std::vector<ImageObservation> CalibrationObservations(const Dataset& dataset, int cam) {
+  std::vector<ImageObservation> out;
+  if (!dataset.detections) return out;
+  const CalibrationSegment* segment = nullptr;
+  for (const CalibrationSegment& s : dataset.calibration) {
+    if (s.cam == cam) {
+      segment = &s;
+      break;  // the first manoeuvre in front of this camera is the one it was calibrated from
+    }
+  }
+  for (const ImageObservation& observation : *dataset.detections) {
+    if (observation.cam != cam) continue;
+    if (segment != nullptr &&
+        (observation.t_ns < segment->t_begin_ns || observation.t_ns > segment->t_end_ns)) {
+      continue;
+    }
+    out.push_back(observation);
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector3d> ChessboardPoints(int cols, int rows, double square_size) {
   if (cols < 2 || rows < 2 || !(square_size > 0.0)) {
     throw std::invalid_argument(

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "camnet/io/dataset.h"
 #include "camnet/io/observations.h"
 #include "camnet/target/target_model.h"
 
@@ -62,6 +63,11 @@ CalibrationImage MakeTagCalibrationImage(const TargetModel& target,
 CalibrationData MakeTagCalibrationData(const TargetModel& target,
                                        const std::vector<ImageObservation>& observations, int cam,
                                        int width, int height, int max_images, int min_points);
+
+// The detections to calibrate camera `cam` from: its images inside the dataset's calibration
+// segment for it (the manoeuvre the robot performed in front of it) when the dataset records
+// one, otherwise all of its images; time-ordered. Needs dataset.detections (empty otherwise).
+std::vector<ImageObservation> CalibrationObservations(const Dataset& dataset, int cam);
 
 // The inner corners of a chessboard with `cols` x `rows` inner corners and square side
 // `square_size`, in OpenCV's findChessboardCorners order (row by row, x fastest): point
