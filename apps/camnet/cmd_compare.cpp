@@ -25,6 +25,7 @@
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_pipeline.h"
 #include "camnet/pipeline/pipeline_config.h"
+#include "camnet/pipeline/smoothing.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -37,12 +38,14 @@ struct CompareArgs {
   std::string dataset;
   std::string out;
   std::string config;
-  std::string measurements = "corners";
-  std::string intrinsics = "prior";
-  std::string robot_poses = "every_step";
-  std::string init = "relocalized";
-  std::string solver = "sparse_normal_cholesky";
-  int threads = 1;
+  // Empty: the config's `smoother:` section (or its defaults) decides.
+  std::string measurements;
+  std::string intrinsics;
+  std::string robot_poses;
+  std::string init;
+  std::string solver;
+  int threads = 0;
+  bool no_calibration_images = false;
   bool quiet = false;
 };
 
@@ -50,50 +53,22 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-SmootherOptions ToSmootherOptions(const CompareArgs& args, double pixel_sigma_px) {
-  SmootherOptions options;
-  options.measurements = args.measurements == "poses" ? SmootherMeasurements::kRelativePoses
-                                                      : SmootherMeasurements::kCorners;
-  const std::map<std::string, SmootherIntrinsics> intrinsics = {
-      {"fixed", SmootherIntrinsics::kFixed},
-      {"free", SmootherIntrinsics::kFree},
-      {"prior", SmootherIntrinsics::kFreeWithPrior}};
-  options.intrinsics = intrinsics.at(args.intrinsics);
-  options.robot_poses = args.robot_poses == "keyframes" ? SmootherRobotPoses::kKeyframes
-                                                        : SmootherRobotPoses::kEveryStep;
-  const std::map<std::string, SmootherInitialization> init = {
-      {"odometry", SmootherInitialization::kOdometry},
-      {"relocalized", SmootherInitialization::kOdometryRelocalized},
-      {"ekf", SmootherInitialization::kFilter}};
-  options.initialization = init.at(args.init);
-  const std::map<std::string, SmootherLinearSolver> solver = {
-      {"sparse_normal_cholesky", SmootherLinearSolver::kSparseNormalCholesky},
-      {"sparse_schur", SmootherLinearSolver::kSparseSchur},
-      {"eigen_sparse", SmootherLinearSolver::kEigenSparseNormalCholesky}};
-  options.linear_solver = solver.at(args.solver);
-  options.num_threads = args.threads;
-  options.pixel_sigma_px = pixel_sigma_px;
-  options.Validate();
-  return options;
+template <typename Enum>
+void Override(const std::string& value, const std::map<std::string, Enum>& names, Enum* field) {
+  if (!value.empty()) *field = names.at(value);  // CLI11 checked membership
 }
 
-// The smoother's answer in the pipeline's result layout: the filter pass recorded the times,
-// the cameras and the innovations; the poses and covariances come from the solve.
-void ReplaceWithSmoothed(const NetworkSmoother& smoother, MapEstimate* estimate) {
-  std::map<std::int64_t, Pose2> smoothed;
-  for (const StampedPose2& pose : smoother.Trajectory()) smoothed[pose.t_ns] = pose.pose;
-  for (StampedPose2& pose : estimate->trajectory) pose.pose = smoothed.at(pose.t_ns);
-  estimate->final_robot.pose = estimate->trajectory.back().pose;
-  estimate->final_robot.covariance = smoother.RobotCovariance();
-  for (CameraPoseEstimate& camera : estimate->cameras) {
-    camera.T_world_cam = smoother.CameraPose(camera.cam);
-    camera.covariance = smoother.CameraCovariance(camera.cam);
-    if (camera.intrinsics) {
-      camera.intrinsics->camera = smoother.Intrinsics(camera.cam);
-      const IntrinsicsCovariance K = smoother.IntrinsicsCovarianceOf(camera.cam);
-      if (!K.isZero(0.0)) camera.intrinsics->param_std = K.diagonal().cwiseSqrt();
-    }
-  }
+SmoothingOptions ToSmoothingOptions(const CompareArgs& args, SmoothingOptions options) {
+  SmootherOptions& s = options.smoother;
+  Override(args.measurements, SmootherMeasurementNames(), &s.measurements);
+  Override(args.intrinsics, SmootherIntrinsicsNames(), &s.intrinsics);
+  Override(args.robot_poses, SmootherRobotPoseNames(), &s.robot_poses);
+  Override(args.init, SmootherInitializationNames(), &s.initialization);
+  Override(args.solver, SmootherSolverNames(), &s.linear_solver);
+  if (args.threads > 0) s.num_threads = args.threads;
+  if (args.no_calibration_images) options.use_calibration_images = false;
+  options.Validate();
+  return options;
 }
 
 // Per-camera intrinsics errors against the ground truth (px for fx, fy, cx, cy).
@@ -147,7 +122,7 @@ int RunCompare(const CompareArgs& args) {
   const TargetModel target = LoadTarget(dataset.target_config);
   const MappingConfig config =
       args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
-  const SmootherOptions smoother_options = ToSmootherOptions(args, dataset.pixel_sigma);
+  const SmoothingOptions smoothing = ToSmoothingOptions(args, config.smoothing);
   const MappingPipeline pipeline(config.pipeline);
   const PipelineProgress progress = [&](std::string_view stage, std::size_t done,
                                         std::size_t total) {
@@ -168,19 +143,12 @@ int RunCompare(const CompareArgs& args) {
   MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf", progress);
   const double ekf_seconds = SecondsSince(ekf_start);
 
-  const auto smoother_start = std::chrono::steady_clock::now();
-  NetworkSmoother smoother(dataset.initial_pose, Mat3::Zero(), InitialTimeNs(dataset), &target,
-                           smoother_options);
-  for (const auto& [cam, outcome] : prepared.calibrations) {
-    if (outcome.calibrated) smoother.SetIntrinsicsPrior(cam, outcome.result.intrinsics_covariance);
-  }
-  MappingRun smoother_run = pipeline.Filter(dataset, prepared, smoother, "smoother", progress);
-  spdlog::info("smoothing {} robot poses, {} cameras", smoother.NumRobotPoses(),
-               smoother.Cameras().size());
-  const SmootherSummary summary = smoother.Solve();
-  const double smoother_seconds = SecondsSince(smoother_start);
+  const SmoothingRun smoothed =
+      RunSmoothing(pipeline, dataset, prepared, target, smoothing, progress);
+  const SmootherSummary& summary = smoothed.summary;
+  const double smoother_seconds = smoothed.seconds;
   if (!summary.usable) spdlog::warn("smoother: {}", summary.message);
-  ReplaceWithSmoothed(smoother, &smoother_run.results.estimate);
+  const MappingRun& smoother_run = smoothed.run;
 
   fs::create_directories(out);
   WriteMappingResults(out / "ekf", ekf_run.results);
@@ -205,6 +173,8 @@ int RunCompare(const CompareArgs& args) {
   smoother_json["num_robot_poses"] = summary.num_robot_poses;
   smoother_json["num_corner_residuals"] = summary.num_corner_residuals;
   smoother_json["num_pose_residuals"] = summary.num_pose_residuals;
+  smoother_json["num_measurements"] = smoothed.num_measurements;
+  smoother_json["uses_calibration_images"] = smoothing.use_calibration_images;
   smoother_json["intrinsics"] = IntrinsicsErrors(smoother_run.results.estimate, truth);
   const auto ratio = [](double a, double b) { return a != 0.0 ? b / a : NAN; };
   Json document{
@@ -234,9 +204,11 @@ int RunCompare(const CompareArgs& args) {
     fs::rename(tmp, metrics_path);
   }
 
-  std::printf("compare: %s, %zu odometry records, %zu measurements, %d cameras mapped\n",
-              dataset.name.c_str(), dataset.odometry.size(), prepared.measurements.size(),
-              summary.num_cameras);
+  std::printf(
+      "compare: %s, %zu odometry records, %zu measurements after calibration (ekf), %d for "
+      "the smoother, %d cameras mapped\n",
+      dataset.name.c_str(), dataset.odometry.size(), prepared.measurements.size(),
+      smoothed.num_measurements, summary.num_cameras);
   std::printf(
       "smoother: %d robot poses, %d corner + %d pose residuals, %d iterations, "
       "solve %.2f s, covariance %.2f s%s\n",
@@ -260,30 +232,30 @@ void AddCompareCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--out", args->out, "Output folder: ekf/, smoother/, metrics.json")->required();
-  cmd->add_option("--config", args->config, "Mapping config YAML (pipeline and EKF sections)")
+  cmd->add_option("--config", args->config,
+                  "Mapping config YAML (pipeline, ekf and smoother sections); the options below "
+                  "override its smoother section (defaults: corners, free intrinsics, every "
+                  "step, relocalized, sparse_normal_cholesky)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--measurements", args->measurements,
                   "Smoother residuals: corners (reprojection) or poses (6-DOF pose graph)")
-      ->check(CLI::IsMember({"corners", "poses"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"corners", "poses"}));
   cmd->add_option("--intrinsics", args->intrinsics,
                   "Smoother intrinsics: fixed, free, or prior (free with the calibration's prior)")
-      ->check(CLI::IsMember({"fixed", "free", "prior"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"fixed", "free", "prior"}));
   cmd->add_option("--robot-poses", args->robot_poses, "every_step or keyframes")
-      ->check(CLI::IsMember({"every_step", "keyframes"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"every_step", "keyframes"}));
   cmd->add_option("--init", args->init,
                   "Smoother initialization: odometry, relocalized (odometry reset at each "
                   "detection) or ekf")
-      ->check(CLI::IsMember({"odometry", "relocalized", "ekf"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"odometry", "relocalized", "ekf"}));
   cmd->add_option("--solver", args->solver, "sparse_normal_cholesky, sparse_schur, eigen_sparse")
-      ->check(CLI::IsMember({"sparse_normal_cholesky", "sparse_schur", "eigen_sparse"}))
-      ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Threads for the smoother")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::IsMember({"sparse_normal_cholesky", "sparse_schur", "eigen_sparse"}));
+  cmd->add_option("--threads", args->threads, "Threads for the smoother (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-calibration-images", args->no_calibration_images,
+                "Feed the smoother only the detections after each camera's calibration, as the "
+                "EKF gets them (default: also the calibration images)");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args] { SetExitCode(RunCompare(*args)); });
 }

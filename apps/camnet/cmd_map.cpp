@@ -19,6 +19,7 @@
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_pipeline.h"
 #include "camnet/pipeline/pipeline_config.h"
+#include "camnet/pipeline/smoothing.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -33,15 +34,6 @@ struct MapArgs {
   std::string config;
   bool quiet = false;
 };
-
-std::vector<Backend> ParseBackends(const std::string& list) {
-  std::vector<Backend> backends;
-  std::stringstream in(list);
-  std::string name;
-  while (std::getline(in, name, ',')) backends.push_back(ParseBackend(name));
-  if (backends.empty()) throw std::invalid_argument("--backend: no back-end named");
-  return backends;
-}
 
 void PrintSummary(const PreparedRun& prepared, const std::string& backend, const MappingRun& run) {
   const FilterStatistics& s = run.statistics;
@@ -61,8 +53,21 @@ void PrintSummary(const PreparedRun& prepared, const std::string& backend, const
   (void)prepared;
 }
 
+void PrintSmootherSummary(const SmoothingRun& smoothed) {
+  const SmootherSummary& s = smoothed.summary;
+  std::cout << "backend smoother: " << s.num_cameras << " camera(s), " << s.num_robot_poses
+            << " robot poses, " << smoothed.num_measurements << " detection(s) ("
+            << s.num_corner_residuals << " corner + " << s.num_pose_residuals
+            << " pose residuals), " << s.iterations << " iterations, solve " << s.solve_seconds
+            << " s, covariance " << s.covariance_seconds << " s"
+            << (s.covariance_ok ? "" : " (covariance FAILED)") << "\n";
+  if (!s.usable) std::cout << "  the solve did not finish: " << s.message << "\n";
+  const Pose2& p = smoothed.run.results.estimate.final_robot.pose;
+  std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
+}
+
 int RunMap(const MapArgs& args) {
-  const std::vector<Backend> backends = ParseBackends(args.backend);
+  const std::vector<Backend> backends = ParseBackendList(args.backend);
   const fs::path dataset_dir(args.dataset);
   const Dataset dataset = ReadDataset(dataset_dir);
   const MappingConfig config =
@@ -97,16 +102,26 @@ int RunMap(const MapArgs& args) {
             << " s)\n";
 
   const BackendOptions backend_options{config.ekf};
+  int exit_code = 0;
   for (Backend backend : backends) {
     const std::string name = BackendName(backend);
+    const fs::path out = backends.size() == 1 ? fs::path(args.out) : fs::path(args.out) / name;
+    if (backend == Backend::kSmoother) {
+      const SmoothingRun smoothed =
+          RunSmoothing(pipeline, dataset, prepared, target, config.smoothing, progress);
+      WriteMappingResults(out, smoothed.run.results);
+      PrintSmootherSummary(smoothed);
+      std::cout << "  results in " << out.string() << "\n";
+      if (!smoothed.summary.usable) exit_code = 2;
+      continue;
+    }
     std::unique_ptr<Estimator> estimator = MakeEstimator(backend, dataset, backend_options);
     const MappingRun run = pipeline.Filter(dataset, prepared, *estimator, name, progress);
-    const fs::path out = backends.size() == 1 ? fs::path(args.out) : fs::path(args.out) / name;
     WriteMappingResults(out, run.results);
     PrintSummary(prepared, name, run);
     std::cout << "  results in " << out.string() << "\n";
   }
-  return 0;
+  return exit_code;
 }
 
 }  // namespace
@@ -114,7 +129,9 @@ int RunMap(const MapArgs& args) {
 void AddMapCommand(CLI::App& app) {
   auto args = std::make_shared<MapArgs>();
   auto* cmd = app.add_subcommand(
-      "map", "Map the cameras of a dataset: detect, calibrate each camera, then filter");
+      "map",
+      "Map the cameras of a dataset: detect, calibrate each camera, then filter (ekf) and/or "
+      "refine the whole run (smoother)");
   cmd->add_option("--dataset", args->dataset, "Dataset folder (camnet/io/dataset.h)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -122,9 +139,11 @@ void AddMapCommand(CLI::App& app) {
   std::string names;
   for (const std::string& n : BackendNames()) names += (names.empty() ? "" : ", ") + n;
   cmd->add_option("--backend", args->backend,
-                  "Back-end(s), comma separated; one of: " + names + " (default ekf)");
+                  "Back-end(s), comma separated, of: " + names +
+                      "; `both` = ekf,smoother (each then in its own subfolder of --out)")
+      ->capture_default_str();
   cmd->add_option("--config", args->config,
-                  "YAML with pipeline/detector/calibration/pose_estimate/ekf sections")
+                  "YAML with pipeline/detector/calibration/pose_estimate/ekf/smoother sections")
       ->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress output");
   cmd->callback([args] { SetExitCode(RunMap(*args)); });

@@ -21,5 +21,7 @@ void AddMapCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
+// `camnet experiment compare`, added to the `experiment` subcommand.
+void AddExperimentCompareCommand(CLI::App& experiment);
 
 }  // namespace camnet::cli

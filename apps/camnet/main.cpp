@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   camnet::cli::AddCompareCommand(app);
   camnet::cli::AddPosegraphCommand(app);
   camnet::cli::AddExperimentCommand(app);
+  camnet::cli::AddExperimentCompareCommand(*app.get_subcommand("experiment"));
 
   try {
     app.parse(argc, argv);

@@ -7,7 +7,7 @@ PACKAGES=(
   cmake ninja-build g++ pkg-config
   libceres-dev libeigen3-dev libopencv-dev libsuitesparse-dev libapriltag-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libgtest-dev libgmock-dev
-  libbenchmark-dev python3-matplotlib
+  libbenchmark-dev python3-matplotlib python3-yaml
 )
 
 missing=()

@@ -2,6 +2,8 @@
 
 #include "camnet/pipeline/backend.h"
 
+#include <algorithm>
+#include <sstream>
 #include <stdexcept>
 
 #include "camnet/estimation/ekf/ekf.h"
@@ -10,7 +12,7 @@
 namespace camnet {
 
 const std::vector<std::string>& BackendNames() {
-  static const std::vector<std::string> kNames = {"ekf"};
+  static const std::vector<std::string> kNames = {"ekf", "smoother"};
   return kNames;
 }
 
@@ -18,15 +20,38 @@ std::string BackendName(Backend backend) {
   switch (backend) {
     case Backend::kEkf:
       return "ekf";
+    case Backend::kSmoother:
+      return "smoother";
   }
   throw std::invalid_argument("BackendName: unknown backend");
 }
 
 Backend ParseBackend(const std::string& name) {
   if (name == "ekf") return Backend::kEkf;
+  if (name == "smoother") return Backend::kSmoother;
   std::string known;
   for (const std::string& n : BackendNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown backend '" + name + "' (known: " + known + ")");
+}
+
+std::vector<Backend> ParseBackendList(const std::string& list) {
+  std::vector<Backend> backends;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    const std::vector<Backend> next = name == "both"
+                                          ? std::vector<Backend>{Backend::kEkf, Backend::kSmoother}
+                                          : std::vector<Backend>{ParseBackend(name)};
+    for (Backend b : next) {
+      if (std::find(backends.begin(), backends.end(), b) != backends.end()) {
+        throw std::invalid_argument("back-end '" + BackendName(b) + "' named twice in '" + list +
+                                    "'");
+      }
+      backends.push_back(b);
+    }
+  }
+  if (backends.empty()) throw std::invalid_argument("no back-end named in '" + list + "'");
+  return backends;
 }
 
 std::unique_ptr<Estimator> MakeEstimator(Backend backend, const Dataset& dataset,
@@ -35,6 +60,10 @@ std::unique_ptr<Estimator> MakeEstimator(Backend backend, const Dataset& dataset
   switch (backend) {
     case Backend::kEkf:
       return std::make_unique<Ekf>(dataset.initial_pose, Mat3::Zero(), t0, options.ekf);
+    case Backend::kSmoother:
+      throw std::invalid_argument(
+          "the smoother is an offline pass over the whole run: use RunSmoothing "
+          "(camnet/pipeline/smoothing.h)");
   }
   throw std::invalid_argument("MakeEstimator: unknown backend");
 }

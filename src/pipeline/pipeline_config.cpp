@@ -65,7 +65,7 @@ EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions o) {
 
 MappingConfig ParseMappingConfig(const ConfigNode& root) {
   root.ExpectMap();
-  root.ExpectKeys({"pipeline", "detector", "calibration", "pose_estimate", "ekf"});
+  root.ExpectKeys({"pipeline", "detector", "calibration", "pose_estimate", "ekf", "smoother"});
   MappingConfig config;
   if (const auto n = root.Optional("pipeline")) {
     config.pipeline = ParsePipelineSection(*n, config.pipeline);
@@ -80,6 +80,9 @@ MappingConfig ParseMappingConfig(const ConfigNode& root) {
     config.pipeline.pose_estimate = LoadPoseEstimateOptions(*n);
   }
   if (const auto n = root.Optional("ekf")) config.ekf = ParseEkfSection(*n, config.ekf);
+  if (const auto n = root.Optional("smoother")) {
+    config.smoothing = ParseSmootherSection(*n, config.smoothing);
+  }
   return config;
 }
 

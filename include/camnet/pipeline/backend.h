@@ -1,7 +1,8 @@
 #pragma once
 // The back-ends `camnet map --backend NAME` can run, built behind the Estimator seam so the
-// pipeline never knows which one it drives. Adding one (the smoother) means a new enumerator,
-// its name in BackendNames, and a case in MakeEstimator.
+// pipeline never knows which one it drives. The filter runs through MakeEstimator and
+// MappingPipeline::Filter; the smoother is an offline pass over the whole run and runs through
+// RunSmoothing (camnet/pipeline/smoothing.h), which drives the same Filter loop.
 
 #include <memory>
 #include <string>
@@ -14,21 +15,26 @@
 namespace camnet {
 
 enum class Backend {
-  kEkf,  // the paper's 6-DOF EKF (camnet/estimation/ekf/ekf.h)
+  kEkf,       // the paper's 6-DOF EKF (camnet/estimation/ekf/ekf.h)
+  kSmoother,  // the camera-network smoother (camnet/estimation/smoother/network_smoother.h)
 };
 
-// The names accepted by ParseBackend, in enumerator order: {"ekf"}.
+// The names accepted by ParseBackend, in enumerator order: {"ekf", "smoother"}.
 const std::vector<std::string>& BackendNames();
 std::string BackendName(Backend backend);
 // Throws std::invalid_argument listing the known names.
 Backend ParseBackend(const std::string& name);
+// A comma-separated list of names, where "both" stands for ekf,smoother. Throws
+// std::invalid_argument for an unknown or repeated name, or an empty list.
+std::vector<Backend> ParseBackendList(const std::string& list);
 
 struct BackendOptions {
   EkfOptions ekf;
 };
 
-// A back-end at the dataset's initial pose and time (InitialTimeNs) with zero robot
+// A filter back-end (kEkf) at the dataset's initial pose and time (InitialTimeNs) with zero robot
 // covariance: the first pose fixes the world frame, for the estimate and the ground truth alike.
+// kSmoother throws std::invalid_argument: it needs the whole run (RunSmoothing).
 std::unique_ptr<Estimator> MakeEstimator(Backend backend, const Dataset& dataset,
                                          const BackendOptions& options);
 

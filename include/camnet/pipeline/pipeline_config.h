@@ -21,17 +21,20 @@
 //     symmetry_tolerance: 1.0e-9
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "camnet/config/config_node.h"
 #include "camnet/estimation/ekf/ekf_options.h"
 #include "camnet/pipeline/pipeline_options.h"
+#include "camnet/pipeline/smoothing.h"
 
 namespace camnet {
 
 struct MappingConfig {
   MappingPipelineOptions pipeline;
   EkfOptions ekf;
+  SmoothingOptions smoothing;  // the `smoother:` section
 };
 
 // The whole document (a mapping with the optional sections above).
@@ -45,5 +48,13 @@ MappingConfig LoadMappingConfigFromString(const std::string& yaml_text,
 MappingPipelineOptions ParsePipelineSection(const ConfigNode& node,
                                             MappingPipelineOptions base = {});
 EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions base = {});
+SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions base = {});
+
+// The names the YAML and the command line use for the smoother's choices.
+const std::map<std::string, SmootherMeasurements>& SmootherMeasurementNames();
+const std::map<std::string, SmootherRobotPoses>& SmootherRobotPoseNames();
+const std::map<std::string, SmootherIntrinsics>& SmootherIntrinsicsNames();
+const std::map<std::string, SmootherInitialization>& SmootherInitializationNames();
+const std::map<std::string, SmootherLinearSolver>& SmootherSolverNames();
 
 }  // namespace camnet

@@ -1,0 +1,285 @@
+// `camnet experiment compare --scenario config/office.yaml --seeds 20 [--odometry-noise-scale S]`:
+// the filter-vs-smoother study of docs/filter_vs_smoother.md. Each seed simulates the scenario
+// with the fast observation path, prepares it once (calibration, measurements), runs the EKF and
+// the smoother on that preparation, and evaluates both against the simulator's truth. Prints the
+// per-seed table and the means, and writes them as JSON with --out.
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "camnet/commands.h"
+#include "camnet/eval/chi2.h"
+#include "camnet/eval/metrics.h"
+#include "camnet/pipeline/backend.h"
+#include "camnet/pipeline/mapping_pipeline.h"
+#include "camnet/pipeline/pipeline_config.h"
+#include "camnet/pipeline/smoothing.h"
+#include "camnet/sim/scenario.h"
+#include "camnet/sim/scenario_runner.h"
+#include "camnet/target/target_config.h"
+
+namespace camnet::cli {
+namespace {
+
+struct CompareStudyArgs {
+  std::string scenario = "config/office.yaml";
+  std::string config;
+  int seeds = 20;
+  int first_seed = 1;
+  int threads = 2;
+  double odometry_noise_scale = 1.0;
+  std::string out;
+};
+
+// What one back-end did on one seed.
+struct BackendResult {
+  double ate_m = kNaN;
+  double max_jump_m = kNaN;
+  double camera_rmse_m = kNaN;
+  double camera_orientation_rmse_deg = kNaN;
+  double robot_nees = kNaN;
+  std::vector<double> camera_nees;
+  double focal_rmse_px = kNaN;  // fx, fy against truth over the mapped cameras
+  double principal_rmse_px = kNaN;
+  double seconds = kNaN;
+  bool ok = true;
+};
+
+struct SeedResult {
+  int seed = 0;
+  BackendResult ekf, smoother, odometry;
+};
+
+void IntrinsicsErrors(const MapEstimate& map, const GroundTruth& truth, BackendResult* r) {
+  double focal = 0.0, principal = 0.0;
+  int n = 0;
+  for (const CameraPoseEstimate& c : map.cameras) {
+    if (!c.intrinsics) continue;
+    for (const CameraTruth& t : truth.cameras) {
+      if (t.cam != c.cam) continue;
+      const IntrinsicsVector e = c.intrinsics->camera.params - t.camera.params;
+      focal += e[kIndexFx] * e[kIndexFx] + e[kIndexFy] * e[kIndexFy];
+      principal += e[kIndexCx] * e[kIndexCx] + e[kIndexCy] * e[kIndexCy];
+      ++n;
+    }
+  }
+  if (n == 0) return;
+  r->focal_rmse_px = std::sqrt(focal / (2 * n));
+  r->principal_rmse_px = std::sqrt(principal / (2 * n));
+}
+
+BackendResult Summarize(const MapMetrics& m) {
+  BackendResult r;
+  r.ate_m = m.robot.ate_rmse_m;
+  r.max_jump_m = m.robot.max_jump_m;
+  r.camera_rmse_m = m.camera_position_rmse_m;
+  r.camera_orientation_rmse_deg = m.camera_orientation_rmse_deg;
+  r.robot_nees = m.robot.final_nees;
+  for (const CameraMetrics& c : m.cameras) r.camera_nees.push_back(c.nees);
+  return r;
+}
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int seed) {
+  const Dataset dataset = RunScenario(scenario, seed).dataset;
+  const GroundTruth& truth = *dataset.groundtruth;
+  const MappingPipeline pipeline(config.pipeline);
+  const TargetModel target = LoadTarget(dataset.target_config);
+  const PreparedRun prepared = pipeline.Prepare(dataset, {}, target);
+
+  SeedResult out;
+  out.seed = seed;
+  const auto ekf_start = std::chrono::steady_clock::now();
+  std::unique_ptr<Estimator> ekf =
+      MakeEstimator(Backend::kEkf, dataset, BackendOptions{config.ekf});
+  const MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf");
+  const double ekf_seconds = Seconds(ekf_start);
+  const SmoothingRun smoothed = RunSmoothing(pipeline, dataset, prepared, target, config.smoothing);
+
+  out.ekf = Summarize(ComputeMapMetrics(truth, ekf_run.results.estimate, &dataset.odometry));
+  out.ekf.seconds = ekf_seconds;
+  IntrinsicsErrors(ekf_run.results.estimate, truth, &out.ekf);
+  out.smoother =
+      Summarize(ComputeMapMetrics(truth, smoothed.run.results.estimate, &dataset.odometry));
+  out.smoother.seconds = smoothed.seconds;
+  out.smoother.ok = smoothed.summary.usable && smoothed.summary.covariance_ok;
+  IntrinsicsErrors(smoothed.run.results.estimate, truth, &out.smoother);
+  out.odometry = Summarize(ComputeMapMetrics(truth, *ekf_run.results.dead_reckoning, nullptr));
+  return out;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  int n = 0;
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      s += x;
+      ++n;
+    }
+  }
+  return n == 0 ? kNaN : s / n;
+}
+
+template <typename Field>
+std::vector<double> Column(const std::vector<SeedResult>& results, Field field) {
+  std::vector<double> v;
+  for (const SeedResult& r : results) v.push_back(field(r));
+  return v;
+}
+
+int RunStudy(const CompareStudyArgs& args) {
+  Scenario scenario = LoadScenario(args.scenario);
+  scenario.options.odometry_noise.k_d *= args.odometry_noise_scale;
+  scenario.options.odometry_noise.k_r *= args.odometry_noise_scale;
+  scenario.options.odometry_noise.k_drift *= args.odometry_noise_scale;
+  const MappingConfig config =
+      args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
+
+  std::vector<SeedResult> results(args.seeds);
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex error_mutex;
+  std::string error;
+  auto worker = [&] {
+    for (int i = next++; i < args.seeds; i = next++) {
+      try {
+        results[i] = RunSeed(scenario, config, args.first_seed + i);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        error = "seed " + std::to_string(args.first_seed + i) + ": " + e.what();
+      }
+      std::fprintf(stderr, "\rseeds %d/%d", ++done, args.seeds);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < args.threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  std::fprintf(stderr, "\n");
+  if (!error.empty()) throw std::runtime_error(error);
+
+  std::printf("%d seeds of %s, odometry noise x%g\n", args.seeds, args.scenario.c_str(),
+              args.odometry_noise_scale);
+  std::printf("%5s | %8s %8s %8s | %8s %8s | %8s %8s | %7s %7s\n", "seed", "ATE ekf", "smooth",
+              "odom", "jump ekf", "smooth", "cam ekf", "smooth", "NEES e", "NEES s");
+  for (const SeedResult& r : results) {
+    std::printf("%5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %7.1f %7.1f%s\n", r.seed,
+                r.ekf.ate_m, r.smoother.ate_m, r.odometry.ate_m, r.ekf.max_jump_m,
+                r.smoother.max_jump_m, r.ekf.camera_rmse_m, r.smoother.camera_rmse_m,
+                Mean(r.ekf.camera_nees), Mean(r.smoother.camera_nees),
+                r.smoother.ok ? "" : "  (smoother solve or covariance failed)");
+  }
+
+  nlohmann::ordered_json j;
+  j["scenario"] = args.scenario;
+  j["seeds"] = args.seeds;
+  j["first_seed"] = args.first_seed;
+  j["odometry_noise_scale"] = args.odometry_noise_scale;
+  j["smoother_uses_calibration_images"] = config.smoothing.use_calibration_images;
+  struct Row {
+    const char* key;
+    const char* label;
+    const char* unit;
+    double (*get)(const BackendResult&);
+  };
+  const Row rows[] = {
+      {"robot_ate_m", "robot ATE", "m", [](const BackendResult& b) { return b.ate_m; }},
+      {"robot_max_jump_m", "robot max jump", "m",
+       [](const BackendResult& b) { return b.max_jump_m; }},
+      {"camera_position_rmse_m", "camera position RMSE", "m",
+       [](const BackendResult& b) { return b.camera_rmse_m; }},
+      {"camera_orientation_rmse_deg", "camera orientation RMSE", "deg",
+       [](const BackendResult& b) { return b.camera_orientation_rmse_deg; }},
+      {"final_robot_nees", "final robot NEES (3 dof)", "",
+       [](const BackendResult& b) { return b.robot_nees; }},
+      {"focal_rmse_px", "fx, fy error RMSE", "px",
+       [](const BackendResult& b) { return b.focal_rmse_px; }},
+      {"principal_point_rmse_px", "cx, cy error RMSE", "px",
+       [](const BackendResult& b) { return b.principal_rmse_px; }},
+      {"run_time_s", "run time", "s", [](const BackendResult& b) { return b.seconds; }},
+  };
+  std::printf("\nmeans over seeds              %10s %10s %10s %9s\n", "ekf", "smoother", "odometry",
+              "s/e");
+  for (const Row& row : rows) {
+    const double e = Mean(Column(results, [&](const SeedResult& r) { return row.get(r.ekf); }));
+    const double s =
+        Mean(Column(results, [&](const SeedResult& r) { return row.get(r.smoother); }));
+    const double o =
+        Mean(Column(results, [&](const SeedResult& r) { return row.get(r.odometry); }));
+    const double per_seed_ratio = Mean(
+        Column(results, [&](const SeedResult& r) { return row.get(r.smoother) / row.get(r.ekf); }));
+    std::printf("%-28s %10.4f %10.4f %10.4f %9.3f  %s\n", row.label, e, s, o, s / e, row.unit);
+    j["ekf"][row.key] = e;
+    j["smoother"][row.key] = s;
+    j["odometry_only"][row.key] = o;
+    j["ratio_of_means_smoother_over_ekf"][row.key] = s / e;
+    j["mean_of_ratios_smoother_over_ekf"][row.key] = per_seed_ratio;
+  }
+  // Pooled camera NEES against the band for that many 6-dof samples.
+  for (const char* name : {"ekf", "smoother"}) {
+    std::vector<double> pooled;
+    for (const SeedResult& r : results) {
+      const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+      for (double x : b.camera_nees) {
+        if (std::isfinite(x)) pooled.push_back(x);
+      }
+    }
+    const NeesBand band = AverageNeesBand(static_cast<int>(pooled.size()), 6);
+    const double avg = Mean(pooled);
+    std::printf("camera NEES %-8s %8.3f over %zu camera poses, 95%% band [%.3f, %.3f]: %s\n", name,
+                avg, pooled.size(), band.lower, band.upper, band.Contains(avg) ? "inside" : "OUT");
+    j[name]["camera_nees_average"] = avg;
+    j[name]["camera_nees_samples"] = pooled.size();
+    j[name]["camera_nees_band"] = {band.lower, band.upper};
+    j[name]["camera_nees_inside_band"] = band.Contains(avg);
+  }
+  int failed = 0;
+  for (const SeedResult& r : results) failed += r.smoother.ok ? 0 : 1;
+  j["smoother_failed_seeds"] = failed;
+  if (!args.out.empty()) {
+    std::ofstream file(args.out);
+    file << j.dump(2) << "\n";
+    if (!file) throw std::runtime_error("cannot write " + args.out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddExperimentCompareCommand(CLI::App& experiment) {
+  auto args = std::make_shared<CompareStudyArgs>();
+  auto* cmd = experiment.add_subcommand(
+      "compare", "Filter vs smoother over seeds: ATE, jumps, camera errors, NEES, intrinsics");
+  cmd->add_option("--scenario", args->scenario, "Scenario YAML")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  cmd->add_option("--config", args->config, "Mapping config YAML (pipeline, ekf, smoother)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", args->seeds, "Number of seeds")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--first-seed", args->first_seed, "First seed")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Seeds run in parallel")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--odometry-noise-scale", args->odometry_noise_scale,
+                  "Multiply k_d, k_r, k_drift of the scenario")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Write the summary as JSON");
+  cmd->callback([args] { SetExitCode(RunStudy(*args)); });
+}
+
+}  // namespace camnet::cli
