@@ -21,9 +21,11 @@
 #include "camnet/eval/metrics.h"
 #include "camnet/eval/metrics_json.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/g2o.h"
 #include "camnet/io/results.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_pipeline.h"
+#include "camnet/pipeline/network_graph.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/smoothing.h"
 #include "camnet/target/target_config.h"
@@ -153,6 +155,13 @@ int RunCompare(const CompareArgs& args) {
   fs::create_directories(out);
   WriteMappingResults(out / "ekf", ekf_run.results);
   WriteMappingResults(out / "smoother", smoother_run.results);
+  const OdometryModel odometry_model(dataset.odometry_noise);
+  WriteG2o(CameraNetworkGraph(ekf_run.results.estimate, dataset.odometry, odometry_model,
+                              prepared.measurements),
+           out / "ekf" / "graph.g2o");
+  WriteG2o(CameraNetworkGraph(smoother_run.results.estimate, dataset.odometry, odometry_model,
+                              smoothed.measurements),
+           out / "smoother" / "graph.g2o");
 
   const GroundTruth& truth = *dataset.groundtruth;
   const MapMetrics ekf_metrics =

@@ -15,9 +15,11 @@
 
 #include "camnet/commands.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/g2o.h"
 #include "camnet/io/results.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_pipeline.h"
+#include "camnet/pipeline/network_graph.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/smoothing.h"
 #include "camnet/target/target_config.h"
@@ -110,6 +112,9 @@ int RunMap(const MapArgs& args) {
       const SmoothingRun smoothed =
           RunSmoothing(pipeline, dataset, prepared, target, config.smoothing, progress);
       WriteMappingResults(out, smoothed.run.results);
+      WriteG2o(CameraNetworkGraph(smoothed.run.results.estimate, dataset.odometry,
+                                  OdometryModel(dataset.odometry_noise), smoothed.measurements),
+               out / "graph.g2o");
       PrintSmootherSummary(smoothed);
       std::cout << "  results in " << out.string() << "\n";
       if (!smoothed.summary.usable) exit_code = 2;
@@ -118,6 +123,9 @@ int RunMap(const MapArgs& args) {
     std::unique_ptr<Estimator> estimator = MakeEstimator(backend, dataset, backend_options);
     const MappingRun run = pipeline.Filter(dataset, prepared, *estimator, name, progress);
     WriteMappingResults(out, run.results);
+    WriteG2o(CameraNetworkGraph(run.results.estimate, dataset.odometry,
+                                OdometryModel(dataset.odometry_noise), prepared.measurements),
+             out / "graph.g2o");
     PrintSummary(prepared, name, run);
     std::cout << "  results in " << out.string() << "\n";
   }

@@ -67,12 +67,13 @@ SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& datase
   SmoothingRun out;
   if (options.use_calibration_images) {
     const PreparedRun all = WithCalibrationImagesMeasured(pipeline, target, prepared);
-    out.num_measurements = static_cast<int>(all.measurements.size());
+    out.measurements = all.measurements;
     out.run = pipeline.Filter(dataset, all, smoother, "smoother", progress);
   } else {
-    out.num_measurements = static_cast<int>(prepared.measurements.size());
+    out.measurements = prepared.measurements;
     out.run = pipeline.Filter(dataset, prepared, smoother, "smoother", progress);
   }
+  out.num_measurements = static_cast<int>(out.measurements.size());
   out.summary = smoother.Solve();
   ReplaceWithSmoothed(smoother, &out.run.results.estimate);
   out.run.results.innovations.clear();  // the smoother gates nothing: no innovations to log

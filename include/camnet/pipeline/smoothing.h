@@ -10,6 +10,7 @@
 // because the camera is not calibrated yet when those images arrive.
 
 #include <cstdint>
+#include <vector>
 
 #include "camnet/estimation/smoother/network_smoother.h"
 #include "camnet/io/dataset.h"
@@ -34,8 +35,11 @@ struct SmoothingOptions {
 struct SmoothingRun {
   MappingRun run;  // the smoothed estimate, with the filter pass's dead reckoning
   SmootherSummary summary;
-  int num_measurements = 0;  // relative-pose measurements fed to the smoother
-  double seconds = 0.0;      // recording + solve + covariances
+  // The relative-pose measurements fed to the smoother (their detections' corners, in corner
+  // mode), time-ordered.
+  std::vector<RelativePoseMeasurement> measurements;
+  int num_measurements = 0;
+  double seconds = 0.0;  // recording + solve + covariances
 };
 
 // `prepared` must come from pipeline.Prepare on this dataset. Sets each calibrated camera's
