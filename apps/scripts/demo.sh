@@ -19,4 +19,18 @@ echo "== simulate the office scenario with rendered images (config/office.yaml)"
 echo "== detect the target's tags in every rendered image (config/detector.yaml)"
 "$CAMNET" detect --dataset "$OUT/office" --config config/detector.yaml
 
-echo "== done: results in $OUT (the calibration, EKF and smoother stages are not in the demo yet)"
+echo "== calibrate every camera from its images of the target"
+"$CAMNET" calibrate --dataset "$OUT/office" --out "$OUT/calibration"
+
+echo "== map: the EKF online and the smoother offline (results/ekf, results/smoother)"
+"$CAMNET" map --dataset "$OUT/office" --backend both --out "$OUT/results"
+"$CAMNET" eval --dataset "$OUT/office" --results "$OUT/results/ekf"
+"$CAMNET" eval --dataset "$OUT/office" --results "$OUT/results/smoother"
+
+echo "== compare the two back-ends on the same data (compare/metrics.json)"
+"$CAMNET" compare --dataset "$OUT/office" --out "$OUT/compare"
+
+echo "== figures and report (matplotlib)"
+/usr/bin/python3 apps/scripts/demo_report.py "$OUT/office" "$OUT/compare" "$OUT"
+
+echo "== done: $OUT/report.md, $OUT/map.png, $OUT/errors.png, $OUT/compare/metrics.json"
