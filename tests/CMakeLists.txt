@@ -7,6 +7,7 @@ set(CAMNET_TEST_EXTRA_estimation sim calib)
 set(CAMNET_TEST_EXTRA_explore sim calib estimation)
 set(CAMNET_TEST_EXTRA_eval sim calib estimation pipeline)
 set(CAMNET_TEST_EXTRA_pipeline sim eval)
+set(CAMNET_TEST_EXTRA_apps io)
 
 # One test executable per module folder: tests/<module>/*.cpp -> test_<module>.
 file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}

@@ -1,0 +1,125 @@
+// `camnet map`, `eval` and `compare` end to end on a small simulated dataset, as a user runs
+// them: the files they promise exist and parse, the metrics agree with the printed table's
+// story (the smoother beats the filter's trajectory without jumps), and mistakes fail with a
+// message naming what is wrong.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "camnet/io/g2o.h"
+#include "cli_support.h"
+
+namespace camnet {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCamnet;
+
+const fs::path& Workspace() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::path(::testing::TempDir()) / "camnet_cli_mapping";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    const auto r = RunCamnet("simulate --scenario tests/pipeline/small_loop.yaml --seed 3 --out '" +
+                             (d / "data").string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+TEST(CamnetMap, BothBackendsWriteResultsAndTheirGraph) {
+  const fs::path out = Workspace() / "map";
+  const auto r = RunCamnet("map -q --backend both --dataset '" + (Workspace() / "data").string() +
+                           "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("backend ekf: 3 camera(s) mapped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("backend smoother: 3 camera(s)"), std::string::npos) << r.output;
+  for (const char* backend : {"ekf", "smoother"}) {
+    for (const char* file :
+         {"trajectory.tum", "cameras.yaml", "graph.g2o", "intrinsics/cam0.yaml"}) {
+      EXPECT_TRUE(fs::exists(out / backend / file)) << backend << "/" << file;
+    }
+    const PoseGraph graph = ReadG2o(out / backend / "graph.g2o");
+    ASSERT_TRUE(std::holds_alternative<PoseGraph3d>(graph));
+    // Robot poses plus the three cameras.
+    EXPECT_GT(std::get<PoseGraph3d>(graph).poses.size(), 3u);
+
+    const auto e = RunCamnet("eval --dataset '" + (Workspace() / "data").string() +
+                             "' --results '" + (out / backend).string() + "'");
+    ASSERT_EQ(e.exit_code, 0) << e.output;
+    const nlohmann::json m = ReadJson(out / backend / "metrics.json");
+    EXPECT_TRUE(m.dump().find("robot_ate_m") != std::string::npos) << m.dump();
+  }
+}
+
+TEST(CamnetCompare, MetricsHoldEveryFieldForBothBackends) {
+  const fs::path out = Workspace() / "compare";
+  const auto r = RunCamnet("compare --quiet --dataset '" + (Workspace() / "data").string() +
+                           "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("robot max jump"), std::string::npos) << r.output;
+  const nlohmann::json m = ReadJson(out / "metrics.json");
+  for (const char* backend : {"ekf", "smoother"}) {
+    for (const char* key :
+         {"camera_position_rmse_m", "camera_orientation_rmse_deg", "robot_ate_m",
+          "robot_max_jump_m", "camera_nees_mean", "robot_final_nees", "run_time_s"}) {
+      ASSERT_TRUE(m[backend].contains(key)) << backend << "." << key;
+      EXPECT_TRUE(m[backend][key].is_number()) << backend << "." << key;
+    }
+  }
+  EXPECT_TRUE(m["smoother"]["uses_calibration_images"].get<bool>());
+  EXPECT_LT(m["smoother"]["robot_ate_m"].get<double>(), m["ekf"]["robot_ate_m"].get<double>());
+  EXPECT_LT(m["smoother"]["robot_max_jump_m"].get<double>(),
+            0.2 * m["ekf"]["robot_max_jump_m"].get<double>());
+  EXPECT_TRUE(fs::exists(out / "ekf" / "trajectory.tum"));
+  EXPECT_TRUE(fs::exists(out / "smoother" / "graph.g2o"));
+}
+
+TEST(CamnetMap, MistakesFailWithAMessage) {
+  const std::string data = (Workspace() / "data").string();
+  auto r = RunCamnet("map -q --backend kalman --dataset '" + data + "' --out '" +
+                     (Workspace() / "bad").string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("unknown backend 'kalman'"), std::string::npos) << r.output;
+
+  const fs::path config = Workspace() / "bad_smoother.yaml";
+  std::ofstream(config) << "smoother:\n  linear_solver: qr\n";
+  r = RunCamnet("map -q --backend smoother --dataset '" + data + "' --out '" +
+                (Workspace() / "bad").string() + "' --config '" + config.string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("bad_smoother.yaml:2:18"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Workspace() / "bad" / "trajectory.tum"));
+}
+
+TEST(CamnetCompare, ADatasetWithoutGroundTruthIsRefused) {
+  const fs::path copy = Workspace() / "no_truth";
+  fs::remove_all(copy);
+  fs::copy(Workspace() / "data", copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "groundtruth");
+  // dataset.yaml lists its contents; drop the ground-truth entry so the folder stays valid.
+  std::ifstream in(copy / "dataset.yaml");
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (line.find("groundtruth:") == std::string::npos) text += line + "\n";
+  }
+  in.close();
+  std::ofstream(copy / "dataset.yaml") << text;
+  const auto r = RunCamnet("compare --quiet --dataset '" + copy.string() + "' --out '" +
+                           (Workspace() / "no_truth_out").string() + "'");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("has no ground truth"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace camnet
