@@ -150,6 +150,7 @@ int RunCompare(const CompareArgs& args) {
   const SmootherSummary& summary = smoothed.summary;
   const double smoother_seconds = smoothed.seconds;
   if (!summary.usable) spdlog::warn("smoother: {}", summary.message);
+  spdlog::debug("smoother, Ceres' report of the main solve:\n{}", summary.ceres_report);
   const MappingRun& smoother_run = smoothed.run;
 
   fs::create_directories(out);

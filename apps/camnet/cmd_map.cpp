@@ -64,6 +64,7 @@ void PrintSmootherSummary(const SmoothingRun& smoothed) {
             << " s, covariance " << s.covariance_seconds << " s"
             << (s.covariance_ok ? "" : " (covariance FAILED)") << "\n";
   if (!s.usable) std::cout << "  the solve did not finish: " << s.message << "\n";
+  spdlog::debug("smoother, Ceres' report of the main solve:\n{}", s.ceres_report);
   const Pose2& p = smoothed.run.results.estimate.final_robot.pose;
   std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
 }

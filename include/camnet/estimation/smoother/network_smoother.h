@@ -48,6 +48,9 @@ struct SmootherSummary {
   int num_corner_residuals = 0;  // 2-vector reprojection residuals
   int num_pose_residuals = 0;    // 6-DOF camera-robot residuals
   int num_odometry_residuals = 0;
+  // Ceres' Summary::FullReport() of the main stage: where the time went (Jacobian evaluation,
+  // linear solver), the ordering, the termination. `camnet map|compare -v` prints it.
+  std::string ceres_report;
 };
 
 class NetworkSmoother final : public Estimator {
