@@ -3,6 +3,14 @@
 // same detections, one view per (image, panel) with the panel's own plane coordinates, i.e.
 // without the knowledge that the panels of an image are rigidly connected. Same distortion
 // model as ours, as far as OpenCV's flags allow (p1 and p2 are free or fixed together).
+//
+// Termination matters here. The per-view problem (6 pose unknowns per panel view, 60 views for
+// a Rotation-only run) is nearly singular: OpenCV's Levenberg-Marquardt creeps along a flat
+// valley, lowering the RMS in the 6th digit while cy drifts by tens of pixels, and its EPS test
+// (relative parameter change) never fires, so it always runs max_iterations at 0.1-0.15 s each.
+// The default is OpenCV's own default criteria (30 iterations, DBL_EPSILON), what a user gets;
+// tests/bench/bench_calibration.cpp also reports 100 iterations (the earlier setting: 10-15 s per
+// run, which made the 20-seed test take 155 s).
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -35,7 +43,7 @@ inline int OpenCvFlags(const std::array<bool, 5>& free) {
 
 inline OpenCvCalibration CalibrateWithOpenCv(const CalibrationData& data,
                                              const std::array<bool, 5>& free_distortion,
-                                             int min_points_per_view = 8) {
+                                             int min_points_per_view = 8, int max_iterations = 30) {
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image;
   for (const CalibrationImage& calibration_image : data.images) {
@@ -62,10 +70,11 @@ inline OpenCvCalibration CalibrateWithOpenCv(const CalibrationData& data,
   cv::Mat K, dist, rvecs, tvecs;
   const auto start = std::chrono::steady_clock::now();
   try {
-    out.rms_px = cv::calibrateCamera(
-        object, image, cv::Size(data.width, data.height), K, dist, rvecs, tvecs,
-        OpenCvFlags(free_distortion),
-        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, DBL_EPSILON));
+    out.rms_px =
+        cv::calibrateCamera(object, image, cv::Size(data.width, data.height), K, dist, rvecs, tvecs,
+                            OpenCvFlags(free_distortion),
+                            cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
+                                             max_iterations, DBL_EPSILON));
   } catch (const cv::Exception&) {
     return out;
   }
