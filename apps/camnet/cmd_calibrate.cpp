@@ -159,8 +159,9 @@ int RunDataset(const CalibrateOptions& cli) {
   }
   const TargetModel target = LoadTarget(dataset.target_config);
   const CalibrationOptions options = LoadOptions(cli);
+  // The output folder is created with the first camera file: a run that calibrates nothing
+  // leaves nothing behind.
   const std::filesystem::path out = cli.out;
-  std::filesystem::create_directories(out);
   std::printf("dataset     %s (%zu cameras, %zu images with detections)\n", dir.string().c_str(),
               dataset.cameras.size(), dataset.detections->size());
   std::printf(
@@ -189,6 +190,7 @@ int RunDataset(const CalibrateOptions& cli) {
     row.result = CalibrateCamera(data, options);
     if (row.result->ok()) {
       const std::string name = "cam" + std::to_string(cam);
+      std::filesystem::create_directories(out);
       WriteResult(out / (name + ".yaml"), *row.result, name);
     } else {
       row.reason = row.result->message;
@@ -213,7 +215,7 @@ int RunDataset(const CalibrateOptions& cli) {
                 PlusMinus(r.camera.cy(), r.param_std[kIndexCy], 1).c_str(),
                 PlusMinus(r.camera.params[kIndexK1], r.param_std[kIndexK1], 4).c_str());
   }
-  if (dataset.groundtruth) {
+  if (dataset.groundtruth && calibrated > 0) {
     std::printf("\nagainst the dataset's ground truth (estimate - truth):\n");
     std::printf("%-5s %9s %9s %9s %9s %9s\n", "cam", "fx", "fy", "cx", "cy", "k1");
     for (const Row& row : rows) {
@@ -226,8 +228,12 @@ int RunDataset(const CalibrateOptions& cli) {
       }
     }
   }
-  std::printf("\n%d of %zu cameras calibrated; intrinsics written to %s/cam<i>.yaml\n", calibrated,
-              rows.size(), out.string().c_str());
+  if (calibrated > 0) {
+    std::printf("\n%d of %zu cameras calibrated; intrinsics written to %s/cam<i>.yaml\n",
+                calibrated, rows.size(), out.string().c_str());
+  } else {
+    std::printf("\n0 of %zu cameras calibrated; nothing written\n", rows.size());
+  }
   if (calibrated == 0) return 1;
   if (cli.strict && calibrated < static_cast<int>(rows.size())) return 2;
   return 0;
