@@ -113,10 +113,11 @@ void PrintIntrinsics(const CalibrationResult& r) {
   std::printf("  RMS %.3f px over %d points in %zu images (covariance scaled by sigma %.3f px)\n",
               r.rms_px, r.num_points, r.images.size(), r.sigma_px);
   std::printf(
-      "  conditioning: Zhang sigma4/sigma1 %.3g, focal std %.2f %%, principal point std "
-      "%.2f %% of f, image-corner std %.1f px\n",
-      r.conditioning.zhang_relative_sigma4, 100.0 * r.conditioning.relative_focal_std,
-      100.0 * r.conditioning.principal_point_std, r.conditioning.corner_std_px);
+      "  conditioning: Zhang sigma4/sigma1 %.3g, plane orientations span %.1f deg, focal std "
+      "%.2f %%, principal point std %.2f %% of f, image-corner std %.1f px\n",
+      r.conditioning.zhang_relative_sigma4, r.conditioning.plane_orientation_spread_deg,
+      100.0 * r.conditioning.relative_focal_std, 100.0 * r.conditioning.principal_point_std,
+      r.conditioning.corner_std_px);
 }
 
 void WriteResult(const std::filesystem::path& path, const CalibrationResult& r,

@@ -51,7 +51,8 @@ CalibrationOptions LoadCalibrationOptions(const ConfigNode& node) {
   node.ExpectMap();
   node.ExpectKeys({"free_distortion", "huber_scale_px", "min_points_per_view", "max_iterations",
                    "covariance_scaling", "pixel_sigma_px", "min_zhang_relative_sigma4",
-                   "max_relative_focal_std", "max_principal_point_std", "max_corner_std_px"});
+                   "min_plane_orientation_spread_deg", "max_relative_focal_std",
+                   "max_principal_point_std", "max_corner_std_px"});
   CalibrationOptions o;
   if (const auto n = node.Optional("free_distortion")) o.free_distortion = ParseFreeDistortion(*n);
   o.huber_scale_px = node.Get<double>("huber_scale_px", o.huber_scale_px);
@@ -62,6 +63,8 @@ CalibrationOptions LoadCalibrationOptions(const ConfigNode& node) {
   o.min_zhang_relative_sigma4 =
       node.Get<double>("min_zhang_relative_sigma4", o.min_zhang_relative_sigma4);
   o.max_relative_focal_std = node.Get<double>("max_relative_focal_std", o.max_relative_focal_std);
+  o.min_plane_orientation_spread_deg =
+      node.Get<double>("min_plane_orientation_spread_deg", o.min_plane_orientation_spread_deg);
   o.max_principal_point_std =
       node.Get<double>("max_principal_point_std", o.max_principal_point_std);
   o.max_corner_std_px = node.Get<double>("max_corner_std_px", o.max_corner_std_px);

@@ -26,6 +26,9 @@ void CalibrationOptions::Validate() const {
   Require(std::isfinite(min_zhang_relative_sigma4) && min_zhang_relative_sigma4 >= 0.0 &&
               min_zhang_relative_sigma4 < 1.0,
           "CalibrationOptions: min_zhang_relative_sigma4 must be in [0, 1)");
+  Require(std::isfinite(min_plane_orientation_spread_deg) &&
+              min_plane_orientation_spread_deg >= 0.0 && min_plane_orientation_spread_deg < 90.0,
+          "CalibrationOptions: min_plane_orientation_spread_deg must be in [0, 90)");
   Require(Positive(max_relative_focal_std),
           "CalibrationOptions: max_relative_focal_std must be positive");
   Require(Positive(max_principal_point_std),

@@ -60,6 +60,26 @@ double CornerProjectionStd(const CameraModel& camera, const IntrinsicsCovariance
   return worst;
 }
 
+// CalibrationConditioning::plane_orientation_spread_deg of the refined views.
+double PlaneOrientationSpreadDeg(const CalibrationData& data, const CalibrationRefinement& refined,
+                                 int min_points_per_view) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  int views = 0;
+  for (std::size_t i : refined.used_images()) {
+    const Eigen::Matrix3d R_cam_target = refined.T_cam_target(i).linear();
+    for (const PatchView& patch : data.images[i].patches) {
+      if (static_cast<int>(patch.size()) < min_points_per_view) continue;
+      const Eigen::Vector3d n_cam = R_cam_target * patch.T_target_patch.linear().col(2);
+      scatter += n_cam * n_cam.transpose();
+      ++views;
+    }
+  }
+  if (views == 0) return 0.0;
+  const Eigen::Vector3d lambda =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter / views).eigenvalues();  // ascending
+  return 2.0 * std::asin(std::sqrt(std::clamp(lambda[1], 0.0, 1.0))) * 180.0 / M_PI;
+}
+
 }  // namespace
 
 CalibrationResult CalibrateCamera(const CalibrationData& data, const CalibrationOptions& options) {
@@ -164,6 +184,17 @@ CalibrationResult CalibrateCamera(const CalibrationData& data, const Calibration
   }
   result.num_points = refined.num_points();
   result.rms_px = std::sqrt(sum_sq / refined.num_points());
+
+  // The geometry of the views, before any noise-dependent test.
+  conditioning.plane_orientation_spread_deg =
+      PlaneOrientationSpreadDeg(data, refined, options.min_points_per_view);
+  if (conditioning.plane_orientation_spread_deg < options.min_plane_orientation_spread_deg) {
+    return Refuse(result, "degenerate views: the " + num_views + " are (nearly) parallel planes " +
+                              Format("(orientations span %.2f deg < %.2f deg)",
+                                     conditioning.plane_orientation_spread_deg,
+                                     options.min_plane_orientation_spread_deg) +
+                              ", which cannot determine the intrinsics");
+  }
 
   // 3. Covariance of the intrinsics, and the second set of tests on it.
   IntrinsicsCovariance unit_covariance;

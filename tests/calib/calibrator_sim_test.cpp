@@ -64,16 +64,21 @@ TEST(CalibratorSimTest, RotationOnlyRecoversIntrinsicsAndRobotPoses) {
 
 TEST(CalibratorSimTest, OnePanelTranslationIsRefusedAsDegenerate) {
   const TargetModel target = testing::PaperTarget();
+  // Ten noise draws per camera: the refusal must not depend on the draw (seed 502 in front of
+  // the near camera once got a focal std of 9 %, under the covariance test's 10 %).
   for (const SimCamera& camera : {testing::TestCamera(), testing::NearTestCamera()}) {
-    const testing::ManoeuvreRun run =
-        RunManoeuvre(target, LocalPath::kOnePanelTranslation, camera, 2, kSigmaPx);
-    const CalibrationData data = ToCalibrationData(target, run);
-    ASSERT_EQ(data.images.size(), 30u);
-    for (const CalibrationImage& image : data.images) ASSERT_EQ(image.patches.size(), 1u);
+    for (std::uint64_t seed = 500; seed < 510; ++seed) {
+      const testing::ManoeuvreRun run =
+          RunManoeuvre(target, LocalPath::kOnePanelTranslation, camera, seed, kSigmaPx);
+      const CalibrationData data = ToCalibrationData(target, run);
+      ASSERT_EQ(data.images.size(), 30u);
+      for (const CalibrationImage& image : data.images) ASSERT_EQ(image.patches.size(), 1u);
 
-    const CalibrationResult result = CalibrateCamera(data, CalibrationOptions{});
-    EXPECT_EQ(result.status, CalibrationStatus::kRefused);
-    EXPECT_NE(result.message.find("degenerate views"), std::string::npos) << result.message;
+      const CalibrationResult result = CalibrateCamera(data, CalibrationOptions{});
+      EXPECT_EQ(result.status, CalibrationStatus::kRefused) << "seed " << seed;
+      EXPECT_NE(result.message.find("degenerate views"), std::string::npos) << result.message;
+      EXPECT_LT(result.conditioning.plane_orientation_spread_deg, 1.0) << "seed " << seed;
+    }
   }
 }
 
@@ -103,6 +108,8 @@ TEST(CalibratorSimTest, StationaryIsAcceptedWithMuchLargerStandardDeviations) {
 
   const CalibrationResult result = CalibrateCamera(data, CalibrationOptions{});
   ASSERT_TRUE(result.ok()) << result.message;
+  // Two panels of the "Y", 40-80 degrees apart.
+  EXPECT_GT(result.conditioning.plane_orientation_spread_deg, 30.0);
   const CameraModel& truth = camera.camera;
   for (int i = kIndexFx; i <= kIndexCy; ++i) {
     EXPECT_LT(std::abs(result.camera.params[i] - truth.params[i]), 4.0 * result.param_std[i]);

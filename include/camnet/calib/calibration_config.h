@@ -10,6 +10,7 @@
 //     covariance_scaling: residual_variance   # or known_pixel_sigma
 //     pixel_sigma_px: 0.3
 //     min_zhang_relative_sigma4: 1.0e-6
+//     min_plane_orientation_spread_deg: 5.0
 //     max_relative_focal_std: 0.10
 //     max_principal_point_std: 0.10
 //     max_corner_std_px: 0.0              # 0: reported, not tested

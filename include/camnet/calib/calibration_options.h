@@ -51,6 +51,14 @@ struct CalibrationOptions {
   // shows a camera 2.2 m away, have a noise-free sigma4 / sigma1 of only 0.003 and still give the
   // focal length to 1.5 %. Noisy degenerate sets are caught by the covariance tests below.
   double min_zhang_relative_sigma4 = 1e-6;
+  // Refuse when the planes seen span less than this angle (degrees, CalibrationConditioning::
+  // plane_orientation_spread_deg). Zhang's constraints come from the plane orientations only
+  // (h1 = K r1, h2 = K r2: translations do not enter), so parallel planes leave the intrinsics
+  // undetermined however many are seen; this tests that geometry directly, where the noisy
+  // sigma4 above cannot, and the covariance tests below let a lucky noise draw through (One-panel
+  // translation in front of the near test camera: focal std 9-150 % over 10 draws, one under
+  // the 10 % limit). The paper's minimal case, two panels 40-80 degrees apart, spans far more.
+  double min_plane_orientation_spread_deg = 5.0;
   // After refinement, from the intrinsics' covariance: refuse when the standard deviation of fx
   // or fy exceeds this fraction of the focal length, ... (Simulated with 0.3 px noise at 2.2 m
   // range: Rotation-only 1-1.5 %, Stationary 1.5-4.5 %, One-panel translation 30-200 %.)

@@ -34,9 +34,14 @@ struct CalibrationConditioning {
   Eigen::Matrix<double, 5, 1> zhang_singular_values = Eigen::Matrix<double, 5, 1>::Zero();
   double zhang_null_space_ratio = 1.0;  // sigma5 / sigma4
   double zhang_relative_sigma4 = 0.0;   // sigma4 / sigma1
-  double relative_focal_std = 0.0;      // max(std fx / fx, std fy / fy)
-  double principal_point_std = 0.0;     // max(std cx, std cy) / mean focal length
-  double corner_std_px = 0.0;           // max over image corners of the projection std (px)
+  // How far apart the orientations of the planar views are (degrees): 2 asin(sqrt(lambda2)) with
+  // lambda2 the middle eigenvalue of the mean n n^T over the views' plane normals in the camera
+  // (from the refined poses). Two equally often seen orientations give the angle between them;
+  // parallel planes give 0.
+  double plane_orientation_spread_deg = 0.0;
+  double relative_focal_std = 0.0;   // max(std fx / fx, std fy / fy)
+  double principal_point_std = 0.0;  // max(std cx, std cy) / mean focal length
+  double corner_std_px = 0.0;        // max over image corners of the projection std (px)
 };
 
 struct CalibratedImage {
