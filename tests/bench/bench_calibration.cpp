@@ -5,6 +5,10 @@
 //
 //   BM_CalibrateOurs            CalibrateCamera on one 30-image run (covariance included)
 //   BM_CalibrateOpenCv/<iters>  cv::calibrateCamera on the same run's 60 planar views
+//   BM_LocalPaths/<camera>      the paper's Table 1 experiment: 10 trials x 30 images of each
+//                               local path in front of the mid-range (0) or near (1) test
+//                               camera; prints the spread of the estimates over the trials and
+//                               the mean reported standard deviation, in % of the true value
 //   BM_SideBySide/<iters>       the 20-seed comparison, run once: prints a table (per seed and
 //                               mean |error| of fx, fy, cx, cy, their norm, time) to stdout and
 //                               reports the means as counters
@@ -66,6 +70,54 @@ void BM_CalibrateOpenCv(benchmark::State& state) {
   state.counters["views"] = views;
 }
 BENCHMARK(BM_CalibrateOpenCv)->Arg(30)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_LocalPaths(benchmark::State& state) {
+  const SimCamera camera = state.range(0) == 0 ? testing::TestCamera() : testing::NearTestCamera();
+  constexpr int kTrials = 10;
+  const LocalPath paths[] = {LocalPath::kStationary, LocalPath::kOnePanelTranslation,
+                             LocalPath::kMultiPanelTranslation, LocalPath::kRotationOnly,
+                             LocalPath::kSquare};
+  for (auto _ : state) {
+    std::printf(
+        "\n%s camera, %d trials x 30 images, 0.3 px: %% of the true fx, fy, cx, cy\n"
+        "  %-24s %6s | %-31s | %-31s\n",
+        state.range(0) == 0 ? "mid-range (2.2 m)" : "near (1.55 m)", kTrials, "path", "refused",
+        "spread over trials (1 sigma)", "mean reported std");
+    for (const LocalPath path : paths) {
+      Eigen::Vector4d sum = Eigen::Vector4d::Zero(), sum_sq = Eigen::Vector4d::Zero();
+      Eigen::Vector4d reported = Eigen::Vector4d::Zero();
+      int ok = 0, refused = 0;
+      for (int trial = 0; trial < kTrials; ++trial) {
+        const testing::ManoeuvreRun run =
+            testing::RunManoeuvre(Target(), path, camera, 500 + trial);
+        const CalibrationResult r =
+            CalibrateCamera(testing::ToCalibrationData(Target(), run), CalibrationOptions{});
+        if (!r.ok()) {
+          ++refused;
+          continue;
+        }
+        ++ok;
+        const Eigen::Vector4d relative =
+            r.camera.params.head<4>().cwiseQuotient(camera.camera.params.head<4>());
+        sum += relative;
+        sum_sq += relative.cwiseAbs2();
+        reported += r.param_std.head<4>().cwiseQuotient(camera.camera.params.head<4>());
+      }
+      std::printf("  %-24s %3d/%-2d |", LocalPathName(path), refused, kTrials);
+      if (ok >= 2) {
+        const Eigen::Vector4d mean = sum / ok;
+        const Eigen::Vector4d spread =
+            ((sum_sq - ok * mean.cwiseAbs2()) / (ok - 1)).cwiseMax(0.0).cwiseSqrt();
+        for (int i = 0; i < 4; ++i) std::printf(" %6.2f ", 100.0 * spread[i]);
+        std::printf(" |");
+        for (int i = 0; i < 4; ++i) std::printf(" %6.2f ", 100.0 * reported[i] / ok);
+      }
+      std::printf("\n");
+    }
+    std::fflush(stdout);
+  }
+}
+BENCHMARK(BM_LocalPaths)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 void PrintRow(const char* label, const Eigen::Vector4d& e, double norm, double seconds) {
   std::printf("  %-8s %8.2f %8.2f %8.2f %8.2f %8.2f %9.3f\n", label, e[0], e[1], e[2], e[3], norm,
