@@ -19,9 +19,14 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunCamnet;
 
+// A fresh folder with a simulated dataset per test: ctest runs the tests of this file as
+// parallel processes, so they must not share one.
 const fs::path& Workspace() {
   static const fs::path dir = [] {
-    const fs::path d = fs::path(::testing::TempDir()) / "camnet_cli_mapping";
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const fs::path d =
+        fs::path(::testing::TempDir()) /
+        (std::string("camnet_cli_mapping_") + test->test_suite_name() + "_" + test->name());
     fs::remove_all(d);
     fs::create_directories(d);
     const auto r = RunCamnet("simulate --scenario tests/pipeline/small_loop.yaml --seed 3 --out '" +
