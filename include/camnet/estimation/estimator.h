@@ -31,6 +31,11 @@ struct ImageObservation;
 struct Observation {
   RelativePoseMeasurement measurement;
   const ImageObservation* image = nullptr;  // optional; nullptr when only the pose is known
+  // The part of measurement.covariance that every measurement of this camera shares (the
+  // calibration's intrinsics error: one error per camera, not per image), in the same tangent.
+  // Zero when unknown. Back-ends that treat C_w as independent noise ignore it; the EKF can
+  // model it as a constant error of the camera instead (EkfOptions::shared_error).
+  Mat6 shared_covariance = Mat6::Zero();
 };
 
 // What a back-end did with one observation, so the pipeline can log innovations and gating.
@@ -60,10 +65,24 @@ class Estimator {
                          const Mat3& increment_covariance) = 0;
 
   // Puts camera observation.measurement.cam into the map, initialized from its first
-  // measurement (which is consumed: do not Observe it again). `intrinsics` is optional
+  // measurement (which is consumed: do not Observe it again), taken at the current time or,
+  // after HoldRobotPose(cam) returned true, at the held pose's time. `intrinsics` is optional
   // (nullptr): back-ends that refine intrinsics start from it, the EKF ignores it. Throws
   // std::invalid_argument if the camera is already mapped.
   virtual void AddCamera(const Observation& observation, const CameraModel* intrinsics) = 0;
+
+  // Delayed placement. The pipeline calls HoldRobotPose(cam) at the time of camera cam's first
+  // detection, before the camera can be measured (its calibration has just started). A
+  // back-end that can place a camera from a past robot pose keeps the current one and returns
+  // true; AddCamera for cam must then carry the measurement from that time, places the camera
+  // from the held pose and releases it, and the detections since can update the current robot.
+  // The EKF clones the robot pose into its state (stochastic cloning); the default declines.
+  virtual bool HoldRobotPose(int cam) {
+    static_cast<void>(cam);
+    return false;
+  }
+  // Drops a held pose that will not be used (no-op when none is held for cam).
+  virtual void ReleaseRobotPose(int cam) { static_cast<void>(cam); }
 
   // Uses one detection of an already mapped camera (std::invalid_argument otherwise).
   virtual ObservationResult Observe(const Observation& observation) = 0;

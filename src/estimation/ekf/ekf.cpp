@@ -45,7 +45,7 @@ void Ekf::Propagate(std::int64_t t_ns, const Pose2& increment, const Mat3& incre
   const Pose2 predicted = Compose(robot, increment);
   Mat3 F = ComposeJacobianLeft(robot, increment);
   const Mat3 G = ComposeJacobianRight(robot, increment);
-  if (options_.first_estimate_jacobians) {
+  if (options_.first_estimate_jacobians && options_.first_estimate_propagation) {
     // dF/dtheta of the position is [-dy, dx] of the step; taken between the two propagated
     // (first) estimates, it maps the global-frame null space at one first estimate onto the
     // next, as the true system does. Without updates in between this is the plain F.
@@ -83,40 +83,93 @@ void Ekf::CheckMeasurementCovariance(const RelativePoseMeasurement& z, const cha
   }
 }
 
-void Ekf::AddCamera(const Observation& observation, const CameraModel* /*intrinsics*/) {
-  AugmentCamera(observation.measurement);
+Mat6 Ekf::IndependentCovariance(const RelativePoseMeasurement& z, const Mat6& shared_covariance,
+                                const char* where) const {
+  if (options_.shared_error == SharedErrorModel::kPerMeasurement) return z.covariance;
+  const std::string what =
+      std::string(where) + ": camera " + std::to_string(z.cam) + "'s measurement covariance";
+  CheckCovariance(shared_covariance, what + " (shared part)", options_.symmetry_tolerance);
+  const Mat6 independent = z.covariance - shared_covariance;
+  CheckCovariance(independent, what + " less its shared part", options_.symmetry_tolerance);
+  return 0.5 * (independent + independent.transpose());
 }
 
-void Ekf::AugmentCamera(const RelativePoseMeasurement& z) {
+void Ekf::AddCamera(const Observation& observation, const CameraModel* /*intrinsics*/) {
+  AugmentCamera(observation.measurement, observation.shared_covariance);
+}
+
+bool Ekf::HoldRobotPose(int cam) {
+  if (state_.FindCamera(cam) != nullptr) {
+    throw std::invalid_argument("Ekf::HoldRobotPose: camera " + std::to_string(cam) +
+                                " is already in the map");
+  }
+  const int n_old = state_.Dim();
+  const int o = state_.AppendClone(cam);
+  // The clone equals the robot: its rows of P are the robot's, its own block is P_rr.
+  auto P = state_.MutableCovariance();
+  P.block(o, 0, kR, n_old) = P.topLeftCorner(kR, n_old);
+  P.block(0, o, n_old, kR) = P.block(0, 0, n_old, kR);
+  P.block<kR, kR>(o, o) = P.topLeftCorner<kR, kR>();
+  return true;
+}
+
+void Ekf::ReleaseRobotPose(int cam) { state_.RemoveClone(cam); }
+
+void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_covariance) {
   if (state_.FindCamera(z.cam) != nullptr) {
     throw std::invalid_argument("Ekf::AugmentCamera: camera " + std::to_string(z.cam) +
                                 " is already in the map");
   }
   CheckMeasurementCovariance(z, "Ekf::AugmentCamera");
+  const Mat6 C_independent = IndependentCovariance(z, shared_covariance, "Ekf::AugmentCamera");
 
-  const Vec6 xyz_rpy = CameraFromRelativePose(state_.robot_, z.T_cam_robot);
+  // Placed from the robot, or from the clone taken for this camera at z's time.
+  const EkfRobotClone* clone = state_.FindClone(z.cam);
+  if (clone != nullptr && clone->t_ns != z.t_ns) {
+    throw std::invalid_argument("Ekf::AugmentCamera: camera " + std::to_string(z.cam) +
+                                "'s robot pose was held at " + std::to_string(clone->t_ns) +
+                                " ns, the measurement is from " + std::to_string(z.t_ns) + " ns");
+  }
+  const Pose2 robot = clone != nullptr ? clone->pose : state_.robot_;
+  const int source = clone != nullptr ? clone->offset : EkfState::kRobotOffset;
+
+  const Vec6 xyz_rpy = CameraFromRelativePose(robot, z.T_cam_robot);
   if (std::abs(std::cos(xyz_rpy[4])) < options_.min_cos_pitch) {
     throw std::runtime_error(
         "Ekf::AugmentCamera: camera " + std::to_string(z.cam) + " has pitch " +
         std::to_string(xyz_rpy[4]) +
         " rad, too close to +-90 deg for the roll-pitch-yaw state (EkfOptions::min_cos_pitch)");
   }
-  const CameraFromRelativePoseJacobians J =
-      CameraFromRelativePoseJacobian(state_.robot_, z.T_cam_robot);
+  const CameraFromRelativePoseJacobians J = CameraFromRelativePoseJacobian(robot, z.T_cam_robot);
 
-  // Cross-covariances with everything through the robot (the measurement noise is independent
-  // of the state): P_new,others = G_r P_r,others, computed before the state grows.
+  // What enters P as measurement noise, and what stays outside as the camera's bias.
+  Mat6 C_placement = C_independent;
+  Mat6 bias = Mat6::Zero();
+  if (options_.shared_error == SharedErrorModel::kCameraBiasInState) {
+    C_placement = z.covariance;
+  } else if (options_.shared_error == SharedErrorModel::kCameraBias) {
+    const Mat6 N = MeasurementTangentToCameraFrameError(z.T_cam_robot);
+    bias = N * shared_covariance * N.transpose();
+    bias = 0.5 * (bias + bias.transpose()).eval();
+  }
+
+  // Cross-covariances with everything through the robot (or clone) pose the camera is placed
+  // from (the measurement noise is independent of the state): P_new,others = G_r P_r,others,
+  // computed before the state grows.
   const int n_old = state_.Dim();
-  const Eigen::MatrixXd P_new_others = J.robot * state_.Covariance().topRows(kR);
-  const Mat3 P_rr = state_.RobotCovariance();
+  const Eigen::MatrixXd P_new_others = J.robot * state_.Covariance().middleRows(source, kR);
+  const Mat3 P_rr = state_.Covariance().block<kR, kR>(source, source);
   const Mat6 P_new_new = J.robot * P_rr * J.robot.transpose() +
-                         J.measurement * z.covariance * J.measurement.transpose();
+                         J.measurement * C_placement * J.measurement.transpose();
 
   const int o = state_.AppendCamera(z.cam, xyz_rpy);
+  state_.cameras_.back().bias_covariance = bias;
   auto P = state_.MutableCovariance();
   P.block(o, 0, kC, n_old) = P_new_others;
   P.block(0, o, n_old, kC) = P_new_others.transpose();
   P.block<kC, kC>(o, o) = 0.5 * (P_new_new + P_new_new.transpose());
+  // The camera now carries everything the clone knew: marginalize it.
+  if (clone != nullptr) state_.RemoveClone(z.cam);
 }
 
 std::vector<int> Ekf::Cameras() const {
@@ -128,10 +181,17 @@ std::vector<int> Ekf::Cameras() const {
 
 Pose3 Ekf::CameraPose(int cam) const { return FromXyzRpy(state_.Camera(cam).xyz_rpy); }
 
+Mat6 Ekf::BiasTangentCovariance(const EkfCamera& camera) const {
+  const Mat6 J = CameraFrameErrorToWorldTangent(FromXyzRpy(camera.xyz_rpy));
+  return J * camera.bias_covariance * J.transpose();
+}
+
 Mat6 Ekf::CameraCovariance(int cam) const {
   const EkfCamera& camera = state_.Camera(cam);
   const Mat6 T = XyzRpyToTangent(camera.xyz_rpy);
-  return T * state_.CameraCovarianceXyzRpy(cam) * T.transpose();
+  const Mat6 C =
+      T * state_.CameraCovarianceXyzRpy(cam) * T.transpose() + BiasTangentCovariance(camera);
+  return 0.5 * (C + C.transpose());
 }
 
 Eigen::Matrix<double, 9, 9> Ekf::RobotCameraCovariance(int cam) const {
@@ -145,7 +205,10 @@ Eigen::Matrix<double, 9, 9> Ekf::RobotCameraCovariance(int cam) const {
   joint.bottomRightCorner<kC, kC>() = P.block<kC, kC>(o, o);
   Eigen::Matrix<double, 9, 9> J = Eigen::Matrix<double, 9, 9>::Identity();
   J.bottomRightCorner<kC, kC>() = XyzRpyToTangent(camera.xyz_rpy);
-  return J * joint * J.transpose();
+  Eigen::Matrix<double, 9, 9> C = J * joint * J.transpose();
+  // The bias is independent of the robot: it adds to the camera's block only.
+  C.bottomRightCorner<kC, kC>() += BiasTangentCovariance(camera);
+  return 0.5 * (C + C.transpose());
 }
 
 }  // namespace camnet

@@ -51,21 +51,73 @@ void EkfState::ReserveCameras(int num_cameras) {
   storage_.swap(grown);
 }
 
+int EkfState::AppendBlock(int size) {
+  if (dim_ + size > storage_.rows()) {
+    // Geometric growth: adding n blocks copies O(n^2) entries in total, not O(n^3).
+    const int num_blocks = static_cast<int>(cameras_.size() + clones_.size());
+    const int wanted = std::max(num_blocks + 1, 2 * num_blocks);
+    const int rows = std::max(dim_ + size, kRobotSize + kCameraSize * wanted);
+    Eigen::MatrixXd grown = Eigen::MatrixXd::Zero(rows, rows);
+    grown.topLeftCorner(dim_, dim_) = storage_.topLeftCorner(dim_, dim_);
+    storage_.swap(grown);
+  }
+  const int offset = dim_;
+  dim_ += size;
+  // A removed clone may have left old values behind the end of P.
+  storage_.block(offset, 0, size, dim_).setZero();
+  storage_.block(0, offset, dim_, size).setZero();
+  return offset;
+}
+
 int EkfState::AppendCamera(int cam, const Vec6& xyz_rpy) {
   if (FindCamera(cam) != nullptr) {
     throw std::invalid_argument("EKF: camera " + std::to_string(cam) + " is already in the map");
   }
-  const int num_cameras = static_cast<int>(cameras_.size());
-  if (dim_ + kCameraSize > storage_.rows()) {
-    ReserveCameras(std::max(num_cameras + 1, 2 * num_cameras));
-  }
-  const int offset = dim_;
-  dim_ += kCameraSize;
-  // Storage is zero-filled when it grows and cameras never leave, so the new rows and columns
-  // start as zero: the caller fills in the cross-covariances.
-  index_of_cam_.emplace(cam, num_cameras);
-  cameras_.push_back(EkfCamera{cam, offset, xyz_rpy, xyz_rpy});
+  const int offset = AppendBlock(kCameraSize);
+  index_of_cam_.emplace(cam, static_cast<int>(cameras_.size()));
+  cameras_.push_back(EkfCamera{cam, offset, xyz_rpy, xyz_rpy, Mat6::Zero()});
   return offset;
+}
+
+const EkfRobotClone* EkfState::FindClone(int cam) const {
+  for (const EkfRobotClone& clone : clones_) {
+    if (clone.cam == cam) return &clone;
+  }
+  return nullptr;
+}
+
+int EkfState::AppendClone(int cam) {
+  if (FindClone(cam) != nullptr) {
+    throw std::invalid_argument("EKF: a robot pose is already held for camera " +
+                                std::to_string(cam));
+  }
+  const int offset = AppendBlock(kCloneSize);
+  clones_.push_back(EkfRobotClone{cam, offset, t_ns_, robot_});
+  return offset;
+}
+
+void EkfState::RemoveClone(int cam) {
+  const auto it = std::find_if(clones_.begin(), clones_.end(),
+                               [cam](const EkfRobotClone& c) { return c.cam == cam; });
+  if (it == clones_.end()) return;
+  const int o = it->offset;
+  const int tail = dim_ - o - kCloneSize;
+  // Marginalizing a Gaussian drops its rows and columns. The moves go up and left, so the
+  // blocks are copied out first (Eigen does not promise overlapping copies in place).
+  if (tail > 0) {
+    const Eigen::MatrixXd below = storage_.block(o + kCloneSize, 0, tail, dim_);
+    storage_.block(o, 0, tail, dim_) = below;
+    const Eigen::MatrixXd right = storage_.block(0, o + kCloneSize, dim_ - kCloneSize, tail);
+    storage_.block(0, o, dim_ - kCloneSize, tail) = right;
+  }
+  dim_ -= kCloneSize;
+  clones_.erase(it);
+  for (EkfCamera& c : cameras_) {
+    if (c.offset > o) c.offset -= kCloneSize;
+  }
+  for (EkfRobotClone& c : clones_) {
+    if (c.offset > o) c.offset -= kCloneSize;
+  }
 }
 
 }  // namespace camnet

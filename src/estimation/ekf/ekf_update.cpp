@@ -46,12 +46,13 @@ void MirrorUpperToLower(Matrix& P) {
 }  // namespace
 
 ObservationResult Ekf::Observe(const Observation& observation) {
-  return Update(observation.measurement);
+  return Update(observation.measurement, observation.shared_covariance);
 }
 
-ObservationResult Ekf::Update(const RelativePoseMeasurement& z) {
+ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shared_covariance) {
   const EkfCamera& camera = state_.Camera(z.cam);
   CheckMeasurementCovariance(z, "Ekf::Update");
+  const Mat6 C = IndependentCovariance(z, shared_covariance, "Ekf::Update");
   const int o = camera.offset;
   const auto P = state_.Covariance();
 
@@ -67,7 +68,7 @@ ObservationResult Ekf::Update(const RelativePoseMeasurement& z) {
   Eigen::MatrixXd PHt(P.rows(), kC);
   PHt.noalias() = P.leftCols<kR>() * H.robot.transpose();
   PHt.noalias() += P.middleCols<kC>(o) * H.camera.transpose();
-  Mat6 S = H.robot * PHt.topRows<kR>() + H.camera * PHt.middleRows<kC>(o) + z.covariance;
+  Mat6 S = H.robot * PHt.topRows<kR>() + H.camera * PHt.middleRows<kC>(o) + C;
   S = 0.5 * (S + S.transpose());
   const Eigen::LLT<Mat6> llt(S);
   if (llt.info() != Eigen::Success) {
@@ -122,6 +123,12 @@ void Ekf::ApplyCorrection(const Eigen::VectorXd& dx) {
   robot.x += dx[0];
   robot.y += dx[1];
   robot.theta = WrapAngle(robot.theta + dx[2]);
+
+  for (EkfRobotClone& clone : state_.clones_) {
+    clone.pose.x += dx[clone.offset];
+    clone.pose.y += dx[clone.offset + 1];
+    clone.pose.theta = WrapAngle(clone.pose.theta + dx[clone.offset + 2]);
+  }
 
   auto P = state_.MutableCovariance();
   for (EkfCamera& camera : state_.cameras_) {

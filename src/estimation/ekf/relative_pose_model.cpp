@@ -62,4 +62,20 @@ CameraFromRelativePoseJacobians CameraFromRelativePoseJacobian(const Pose2& T_wo
   return J;
 }
 
+Mat6 MeasurementTangentToCameraFrameError(const Pose3& T_cam_robot) {
+  // Delta * z = (Exp(phi) R_z, Exp(phi) t_z + dt) ~= (Exp(phi) R_z, t_z + dt - [t_z]x phi), so
+  // b = (dt - [t_z]x phi, phi) and dt = b_t + [t_z]x b_phi.
+  Mat6 N = Mat6::Identity();
+  N.block<3, 3>(0, 3) = Hat(T_cam_robot.translation());
+  return N;
+}
+
+Mat6 CameraFrameErrorToWorldTangent(const Pose3& T_world_cam) {
+  // T_world_cam * Delta = (R Exp(phi), t + R dt) = (Exp(R phi) R, t + R dt).
+  Mat6 J = Mat6::Zero();
+  J.block<3, 3>(0, 0) = T_world_cam.linear();
+  J.block<3, 3>(3, 3) = T_world_cam.linear();
+  return J;
+}
+
 }  // namespace camnet

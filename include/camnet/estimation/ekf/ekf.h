@@ -28,18 +28,32 @@ class Ekf final : public Estimator {
 
   // Estimator::AddCamera; the intrinsics are not part of the paper's state and are ignored.
   void AddCamera(const Observation& observation, const CameraModel* intrinsics) override;
-  // Adds camera z.cam from T_world_cam = Lift(T_world_robot) * (T_cam_robot)^-1 with
-  // P_new,new = G_r P_rr G_r^T + G_z Cw G_z^T and P_new,others = G_r P_r,others.
-  // Throws std::invalid_argument for a mapped camera or a bad covariance, std::runtime_error
-  // when the camera looks (almost) straight up or down (see EkfOptions::min_cos_pitch).
-  void AugmentCamera(const RelativePoseMeasurement& z);
+  // Adds camera z.cam from T_world_cam = Lift(r) * (T_cam_robot)^-1 with
+  // P_new,new = G_r P_rr G_r^T + G_z Cw G_z^T and P_new,others = G_r P_r,others, where r is the
+  // robot, or the clone held for z.cam (HoldRobotPose; z must be from the clone's time, and
+  // the clone is then marginalized). `shared_covariance` is the part of z.covariance common to
+  // all the camera's measurements (EkfOptions::shared_error says what is done with it).
+  // Throws std::invalid_argument for a mapped camera, a bad covariance or a measurement from
+  // another time than the clone's, std::runtime_error when the camera looks (almost) straight
+  // up or down (see EkfOptions::min_cos_pitch); the state is then unchanged.
+  void AugmentCamera(const RelativePoseMeasurement& z,
+                     const Mat6& shared_covariance = Mat6::Zero());
+
+  // Estimator::HoldRobotPose: clones the robot (x, y, theta) into the state with its full
+  // cross-covariances (the clone's rows of P are the robot's) and returns true. Throws
+  // std::invalid_argument if cam is mapped or already has a clone.
+  bool HoldRobotPose(int cam) override;
+  // Marginalizes camera cam's clone, if any.
+  void ReleaseRobotPose(int cam) override;
 
   // Estimator::Observe: the relative-pose update below (the raw corners are not used).
   ObservationResult Observe(const Observation& observation) override;
-  // One update with z = T_cam_robot and Cw = z.covariance. Gated out (state untouched,
-  // counted) when r^T S^-1 r > options.gate_chi2. Throws std::invalid_argument for an unmapped
-  // camera or a covariance that is not symmetric positive definite.
-  ObservationResult Update(const RelativePoseMeasurement& z);
+  // One update with z = T_cam_robot and Cw = z.covariance, less `shared_covariance` unless
+  // options.shared_error is kPerMeasurement. Gated out (state untouched, counted) when
+  // r^T S^-1 r > options.gate_chi2. Throws std::invalid_argument for an unmapped camera or a
+  // covariance that is not symmetric positive definite.
+  ObservationResult Update(const RelativePoseMeasurement& z,
+                           const Mat6& shared_covariance = Mat6::Zero());
 
   std::int64_t TimeNs() const override { return state_.TimeNs(); }
   Pose2 RobotPose() const override { return state_.Robot(); }
@@ -47,7 +61,8 @@ class Ekf final : public Estimator {
   std::vector<int> Cameras() const override;
   bool HasCamera(int cam) const override { return state_.FindCamera(cam) != nullptr; }
   Pose3 CameraPose(int cam) const override;
-  // The xyz-rpy block mapped to the box-plus tangent with XyzRpyToTangent.
+  // The xyz-rpy block mapped to the box-plus tangent with XyzRpyToTangent, plus the camera's
+  // calibration-bias covariance (SharedErrorModel::kCameraBias), which is not in P.
   Mat6 CameraCovariance(int cam) const override;
   Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
 
@@ -68,6 +83,11 @@ class Ekf final : public Estimator {
   // pitch in [-pi/2, pi/2] (flipping the sign of the pitch row / column of P when needed).
   void ApplyCorrection(const Eigen::VectorXd& dx);
   void CheckMeasurementCovariance(const RelativePoseMeasurement& z, const char* where) const;
+  // The measurement covariance an update or augmentation uses, per options_.shared_error.
+  Mat6 IndependentCovariance(const RelativePoseMeasurement& z, const Mat6& shared_covariance,
+                             const char* where) const;
+  // The camera's bias covariance mapped to the box-plus tangent of its current T_world_cam.
+  Mat6 BiasTangentCovariance(const EkfCamera& camera) const;
 
   EkfOptions options_;
   EkfState state_;

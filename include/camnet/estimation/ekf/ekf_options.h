@@ -10,6 +10,25 @@ namespace camnet {
 // detection is gated out about once in a thousand.
 inline constexpr double kChi2Dof6Quantile999 = 22.4577;
 
+// What the filter does with the part of a measurement's covariance that every measurement of
+// the camera shares (Observation::shared_covariance: the calibration's intrinsics error, the
+// same in every image of that camera). docs/ekf_consistency.md has the derivation and numbers.
+enum class SharedErrorModel {
+  // Treat the shared part as independent noise in every update (the paper's filter): the
+  // filter averages a constant error away and grows overconfident about the camera.
+  kPerMeasurement,
+  // The shared part is a constant rigid error of the camera frame, which no measurement can
+  // tell from an error of the camera's pose: the state holds the camera pose the measurements
+  // see, updates use C_w without the shared part, and the camera's reported covariance adds
+  // the error's covariance (placed once, from the augmenting measurement). Exact for a
+  // constant error; the bias covariance is never reduced by later detections.
+  kCameraBias,
+  // Like kCameraBias, but the shared part is added once to the camera's block of P at
+  // augmentation (through the augmentation Jacobian). Later updates then treat it as
+  // reducible and shrink it: an approximation kept for comparison.
+  kCameraBiasInState,
+};
+
 struct EkfOptions {
   // Mahalanobis gate on a detection's innovation, r^T S^-1 r (dimensionless, chi-square with 6
   // degrees of freedom when the filter is consistent). Larger lets more through; +infinity
@@ -23,6 +42,13 @@ struct EkfOptions {
   // Jacobians taken at ever-changing points and becomes overconfident; docs/ekf.md has the
   // numbers. Innovations always use the latest estimate.
   bool first_estimate_jacobians = true;
+  // With first-estimate Jacobians, also take the propagation's heading column between the
+  // propagated estimates (Huang et al.'s F), which then includes every update's position
+  // correction as a lever arm; false uses the step's own lever arm (the plain F).
+  bool first_estimate_propagation = true;
+
+  // See SharedErrorModel.
+  SharedErrorModel shared_error = SharedErrorModel::kCameraBias;
 
   // A camera whose pitch is within this |cos(pitch)| of +-90 deg (it looks straight down or up)
   // cannot be held in roll-pitch-yaw: its roll and yaw variances grow as 1/cos^2(pitch) and

@@ -25,6 +25,20 @@ struct EkfCamera {
   // The estimate when the camera was added: where its measurement Jacobian is evaluated with
   // first-estimate Jacobians (EkfOptions::first_estimate_jacobians).
   Vec6 xyz_rpy_first_estimate = Vec6::Zero();
+  // Covariance of the camera's constant calibration error as a rigid error of the camera frame,
+  // (dt, dphi) with T_world_cam_true = T_world_cam * (Exp(dphi), dt) (SharedErrorModel::
+  // kCameraBias): not part of P, added to the camera's reported covariance.
+  Mat6 bias_covariance = Mat6::Zero();
+};
+
+// A copy of the robot pose at an earlier time (stochastic cloning), held until the camera it
+// was taken for is placed from it. In P it is a 3-row block like the robot's; propagation does
+// not move it, updates correct it through its cross-covariances.
+struct EkfRobotClone {
+  int cam = -1;    // the camera that will be placed from it
+  int offset = 0;  // first row / column of its block in P
+  std::int64_t t_ns = 0;
+  Pose2 pose;
 };
 
 class EkfState {
@@ -32,11 +46,12 @@ class EkfState {
   static constexpr int kRobotOffset = 0;
   static constexpr int kRobotSize = 3;
   static constexpr int kCameraSize = 6;
+  static constexpr int kCloneSize = 3;
 
   // Throws std::invalid_argument unless the covariance is finite and symmetric.
   EkfState(const Pose2& T_world_robot, const Mat3& robot_covariance, std::int64_t t_ns);
 
-  // Size of the state vector (3 + 6 * number of cameras).
+  // Size of the state vector (3 + 6 * number of cameras + 3 * number of clones).
   int Dim() const { return dim_; }
   std::int64_t TimeNs() const { return t_ns_; }
   const Pose2& Robot() const { return robot_; }
@@ -50,6 +65,11 @@ class EkfState {
   const EkfCamera* FindCamera(int cam) const;
   // The camera with this id; throws std::invalid_argument if it is not mapped.
   const EkfCamera& Camera(int cam) const;
+
+  // Robot clones waiting for their camera, in the order they were taken.
+  const std::vector<EkfRobotClone>& Clones() const { return clones_; }
+  // The clone held for this camera, or nullptr.
+  const EkfRobotClone* FindClone(int cam) const;
 
   // The full Dim() x Dim() covariance (a view into the state's storage, valid until the next
   // change of the state).
@@ -67,6 +87,13 @@ class EkfState {
   // Appends a camera block (zero rows / columns in P) and returns its offset. Storage grows
   // geometrically, so adding n cameras copies O(n^2) entries in total, not O(n^3).
   int AppendCamera(int cam, const Vec6& xyz_rpy);
+  // Appends a clone block (zero rows / columns in P) for camera cam and returns its offset.
+  int AppendClone(int cam);
+  // Removes camera cam's clone: its rows and columns leave P (marginalization), and every
+  // block behind it moves up. O(Dim()^2), once per camera.
+  void RemoveClone(int cam);
+  // Grows P by `size` zero rows and columns; returns the first new row.
+  int AppendBlock(int size);
   // Makes room for this many cameras without reallocating.
   void ReserveCameras(int num_cameras);
 
@@ -74,6 +101,7 @@ class EkfState {
   Pose2 robot_first_estimate_;
   std::int64_t t_ns_ = 0;
   std::vector<EkfCamera> cameras_;
+  std::vector<EkfRobotClone> clones_;
   std::unordered_map<int, int> index_of_cam_;  // camera id -> index into cameras_
   int dim_ = kRobotSize;
   Eigen::MatrixXd storage_;  // capacity x capacity; P is its top-left Dim() x Dim() corner

@@ -42,4 +42,15 @@ struct CameraFromRelativePoseJacobians {
 CameraFromRelativePoseJacobians CameraFromRelativePoseJacobian(const Pose2& T_world_robot,
                                                                const Pose3& T_cam_robot);
 
+// A constant error of one camera's measurements as a rigid error of its frame: every z of the
+// camera is Delta * T_cam_robot with Delta = (Exp(phi), dt) fixed, which no measurement can
+// tell from the camera being at T_world_cam * Delta^-1. At a measurement z, Delta's (dt, phi)
+// and the box-plus tangent b of z [+] b = Delta * z are related by (dt, phi) = N b with
+// N = [[I, [t_z]x], [0, I]]; this returns N.
+Mat6 MeasurementTangentToCameraFrameError(const Pose3& T_cam_robot);
+
+// d(T_world_cam * (Exp(phi), dt) [-] T_world_cam) / d(dt, phi) = blockdiag(R_wc, R_wc): maps a
+// camera-frame rigid error's covariance to the box-plus tangent of T_world_cam.
+Mat6 CameraFrameErrorToWorldTangent(const Pose3& T_world_cam);
+
 }  // namespace camnet
