@@ -44,6 +44,10 @@ struct NeesArgs {
   bool true_intrinsics = false;
   bool no_intrinsics_covariance = false;
   double gate_chi2 = EkfOptions{}.gate_chi2;
+  std::string shared_error = "camera_bias";
+  bool no_delayed_placement = false;
+  bool plain_jacobians = false;
+  bool plain_propagation = false;
   std::string out;
 };
 
@@ -58,14 +62,22 @@ struct SeedResult {
   double measurement_nees = kNaN;  // mean over the run's measurements of z vs truth with C_w
   int accepted = 0;
   int rejected = 0;
+  int delayed_placements = 0;
   double seconds = 0.0;
 };
+
+SharedErrorModel ParseSharedError(const std::string& name) {
+  if (name == "per_measurement") return SharedErrorModel::kPerMeasurement;
+  if (name == "camera_bias_in_state") return SharedErrorModel::kCameraBiasInState;
+  return SharedErrorModel::kCameraBias;
+}
 
 SeedResult RunSeed(const Scenario& scenario, const NeesArgs& args, int seed) {
   const auto start = std::chrono::steady_clock::now();
   const Dataset dataset = RunScenario(scenario, seed).dataset;
   MappingPipelineOptions options;
   options.intrinsics_in_measurement_covariance = !args.no_intrinsics_covariance;
+  options.delayed_camera_placement = !args.no_delayed_placement;
   const MappingPipeline pipeline(options);
   const TargetModel target = LoadTarget(dataset.target_config);
   PreparedRun prepared = pipeline.Prepare(dataset, {}, target);
@@ -80,6 +92,9 @@ SeedResult RunSeed(const Scenario& scenario, const NeesArgs& args, int seed) {
   }
   BackendOptions backend;
   backend.ekf.gate_chi2 = args.gate_chi2;
+  backend.ekf.shared_error = ParseSharedError(args.shared_error);
+  backend.ekf.first_estimate_jacobians = !args.plain_jacobians;
+  backend.ekf.first_estimate_propagation = !args.plain_propagation;
   std::unique_ptr<Estimator> ekf = MakeEstimator(Backend::kEkf, dataset, backend);
   const MappingRun run = pipeline.Filter(dataset, prepared, *ekf, "ekf");
   const Evaluation e = Evaluate(dataset, run.results);
@@ -94,6 +109,7 @@ SeedResult RunSeed(const Scenario& scenario, const NeesArgs& args, int seed) {
   r.dr_camera_rmse_m = e.dead_reckoning->camera_position_rmse_m;
   r.accepted = run.statistics.num_accepted;
   r.rejected = run.statistics.num_rejected;
+  r.delayed_placements = run.statistics.num_delayed_placements;
   std::map<int, Pose3> T_world_cam;
   for (const CameraTruth& t : dataset.groundtruth->cameras) T_world_cam[t.cam] = t.T_world_cam;
   double sum = 0.0;
@@ -149,10 +165,15 @@ int RunNees(const NeesArgs& args) {
   j["true_intrinsics"] = args.true_intrinsics;
   j["intrinsics_in_measurement_covariance"] = !args.no_intrinsics_covariance;
   j["gate_chi2"] = args.gate_chi2;
-  std::printf("%d seeds of %s, odometry noise x%g%s%s, gate %g\n", args.seeds,
-              args.scenario.c_str(), args.odometry_noise_scale,
+  j["shared_error"] = args.shared_error;
+  j["delayed_camera_placement"] = !args.no_delayed_placement;
+  j["first_estimate_jacobians"] = !args.plain_jacobians;
+  j["first_estimate_propagation"] = !args.plain_propagation;
+  std::printf("%d seeds of %s, odometry noise x%g%s%s, gate %g, shared error %s, %s placement\n",
+              args.seeds, args.scenario.c_str(), args.odometry_noise_scale,
               args.true_intrinsics ? ", true intrinsics" : "",
-              args.no_intrinsics_covariance ? ", no intrinsics term in C_w" : "", args.gate_chi2);
+              args.no_intrinsics_covariance ? ", no intrinsics term in C_w" : "", args.gate_chi2,
+              args.shared_error.c_str(), args.no_delayed_placement ? "immediate" : "delayed");
   std::printf("%-12s %5s %10s %10s %10s  %s\n", "pose", "runs", "avg NEES", "band lo", "band hi",
               "inside");
   std::map<int, std::vector<double>> per_camera;
@@ -186,6 +207,14 @@ int RunNees(const NeesArgs& args) {
   j["robot_final"] = row("final robot", robot, 3);
 
   std::vector<double> cam_rmse, ate, dr_ate, dr_cam, z_nees, rejected_fraction, seconds;
+  int total_accepted = 0;
+  int total_rejected = 0;
+  int total_delayed = 0;
+  for (const SeedResult& r : results) {
+    total_accepted += r.accepted;
+    total_rejected += r.rejected;
+    total_delayed += r.delayed_placements;
+  }
   for (const SeedResult& r : results) {
     cam_rmse.push_back(r.camera_rmse_m);
     ate.push_back(r.ate_m);
@@ -203,6 +232,11 @@ int RunNees(const NeesArgs& args) {
       "seed\n",
       Mean(cam_rmse), Mean(dr_cam), Mean(ate), Mean(dr_ate), Mean(z_nees),
       100.0 * Mean(rejected_fraction), Mean(seconds));
+  std::printf("gated out %d of %d detections in all; %d cameras placed from a cloned pose\n",
+              total_rejected, total_accepted + total_rejected, total_delayed);
+  j["gated_out"] = total_rejected;
+  j["observations"] = total_accepted + total_rejected;
+  j["delayed_placements"] = total_delayed;
   j["camera_position_rmse_m"] = Mean(cam_rmse);
   j["dead_reckoning_camera_position_rmse_m"] = Mean(dr_cam);
   j["robot_ate_m"] = Mean(ate);
@@ -238,6 +272,15 @@ void AddExperimentCommand(CLI::App& app) {
                 "Leave the calibration's uncertainty out of C_w");
   cmd->add_option("--gate-chi2", args->gate_chi2, "EKF gate on r^T S^-1 r (default 22.4577)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--shared-error", args->shared_error,
+                  "EKF model of the calibration's shared error (default camera_bias)")
+      ->check(CLI::IsMember({"per_measurement", "camera_bias", "camera_bias_in_state"}));
+  cmd->add_flag("--no-delayed-placement", args->no_delayed_placement,
+                "Place each camera at the end of its calibration (no robot-pose clone)");
+  cmd->add_flag("--plain-jacobians", args->plain_jacobians,
+                "EKF Jacobians at the latest estimates instead of the first estimates");
+  cmd->add_flag("--plain-propagation", args->plain_propagation,
+                "First-estimate measurement Jacobians, but the propagation's own F");
   cmd->add_option("--out", args->out, "Write the summary as JSON");
   cmd->callback([args] { SetExitCode(RunNees(*args)); });
 }

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "camnet/estimation/ekf/ekf.h"
 #include "camnet/odometry/odometry_model.h"
@@ -93,7 +95,8 @@ MappingRun MappingPipeline::Filter(const Dataset& dataset, const PreparedRun& pr
                                 "time " +
                                 std::to_string(t0) + " ns");
   }
-  if (prepared.measurements.size() != prepared.measurement_detection.size()) {
+  if (prepared.measurements.size() != prepared.measurement_detection.size() ||
+      prepared.measurements.size() != prepared.measurement_shared_covariance.size()) {
     throw std::invalid_argument("MappingPipeline::Filter: inconsistent preparation");
   }
   const OdometryModel odometry_model(dataset.odometry_noise);
@@ -108,6 +111,16 @@ MappingRun MappingPipeline::Filter(const Dataset& dataset, const PreparedRun& pr
   std::map<int, std::int64_t> t_added;
   std::map<int, std::int64_t> dr_t_added;
   std::vector<InnovationRecord>& innovations = run.results.innovations;
+
+  // Cameras whose robot pose at their first detection the estimator holds (delayed
+  // placement); the dead reckoning holds the same ones, so both place cameras alike.
+  std::set<int> held;
+  std::vector<std::pair<std::int64_t, int>> placement_times;
+  for (const auto& [cam, placement] : prepared.delayed_placements) {
+    placement_times.emplace_back(placement.measurement.t_ns, cam);
+  }
+  std::sort(placement_times.begin(), placement_times.end());
+  std::size_t next_placement = 0;
 
   const auto& z_all = prepared.measurements;
   std::size_t next = 0;
@@ -126,6 +139,18 @@ MappingRun MappingPipeline::Filter(const Dataset& dataset, const PreparedRun& pr
 
     const std::int64_t t_next = k + 1 < num_records ? dataset.odometry[k + 1].t_ns
                                                     : std::numeric_limits<std::int64_t>::max();
+    for (;
+         next_placement < placement_times.size() && placement_times[next_placement].first < t_next;
+         ++next_placement) {
+      const auto [t_first, cam] = placement_times[next_placement];
+      if (t_first < record.t_ns || t_first - record.t_ns > options_.max_detection_odometry_gap_ns) {
+        continue;
+      }
+      if (estimator.HoldRobotPose(cam)) {
+        held.insert(cam);
+        dead_reckoning.HoldRobotPose(cam);
+      }
+    }
     for (; next < z_all.size() && z_all[next].t_ns < t_next; ++next) {
       const RelativePoseMeasurement& z = z_all[next];
       const std::int64_t gap = z.t_ns - record.t_ns;
@@ -135,25 +160,39 @@ MappingRun MappingPipeline::Filter(const Dataset& dataset, const PreparedRun& pr
       }
       stats.max_detection_gap_ns = std::max(stats.max_detection_gap_ns, gap);
       if (stats.failed_cameras.count(z.cam) != 0) continue;
-      const Observation observation{z, &prepared.detections[prepared.measurement_detection[next]]};
+      const Observation observation{z, &prepared.detections[prepared.measurement_detection[next]],
+                                    prepared.measurement_shared_covariance[next]};
       if (!estimator.HasCamera(z.cam)) {
         const CameraModel& intrinsics = prepared.calibrations.at(z.cam).result.camera;
+        // With a held pose the camera is placed from its first detection and this one updates
+        // the robot; otherwise this one places it.
+        const bool delayed = held.erase(z.cam) != 0;
+        const Observation placement =
+            delayed
+                ? Observation{prepared.delayed_placements.at(z.cam).measurement,
+                              &prepared.detections[prepared.delayed_placements.at(z.cam).detection],
+                              prepared.delayed_placements.at(z.cam).shared_covariance}
+                : observation;
         try {
-          estimator.AddCamera(observation, &intrinsics);
+          estimator.AddCamera(placement, &intrinsics);
         } catch (const std::exception& e) {
           stats.failed_cameras[z.cam] = e.what();
+          estimator.ReleaseRobotPose(z.cam);
+          dead_reckoning.ReleaseRobotPose(z.cam);
           continue;
         }
         t_added[z.cam] = z.t_ns;
         ++stats.num_cameras_added;
+        if (delayed) ++stats.num_delayed_placements;
         try {
-          dead_reckoning.AugmentCamera(z);
+          dead_reckoning.AugmentCamera(placement.measurement, placement.shared_covariance);
           dr_t_added[z.cam] = z.t_ns;
         } catch (const std::exception&) {
           // The odometry-only pose may put a nearly vertical camera past the limit the
           // estimate's did not reach; it then stays out of the dead-reckoning map only.
+          dead_reckoning.ReleaseRobotPose(z.cam);
         }
-        continue;
+        if (!delayed) continue;
       }
       const ObservationResult result = estimator.Observe(observation);
       ++stats.num_observations;

@@ -18,6 +18,16 @@ DetectionSource ParseDetectionSource(const ConfigNode& node) {
   node.Fail("detection_source must be one of auto, dataset, images; got '" + name + "'");
 }
 
+SharedErrorModel ParseSharedErrorModel(const ConfigNode& node) {
+  const std::string name = node.As<std::string>();
+  if (name == "per_measurement") return SharedErrorModel::kPerMeasurement;
+  if (name == "camera_bias") return SharedErrorModel::kCameraBias;
+  if (name == "camera_bias_in_state") return SharedErrorModel::kCameraBiasInState;
+  node.Fail(
+      "shared_error must be one of per_measurement, camera_bias, camera_bias_in_state; got '" +
+      name + "'");
+}
+
 // Runs Validate and reports a failure at `node`.
 template <typename Options>
 void ValidateAt(const Options& options, const ConfigNode& node) {
@@ -34,7 +44,8 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
   node.ExpectMap();
   node.ExpectKeys({"detection_source", "detection_workers", "calibration_images",
                    "min_calibration_points", "calibration_retry_images", "max_calibration_attempts",
-                   "intrinsics_in_measurement_covariance", "max_detection_odometry_gap_ns"});
+                   "intrinsics_in_measurement_covariance", "delayed_camera_placement",
+                   "max_detection_odometry_gap_ns"});
   if (const auto n = node.Optional("detection_source")) {
     o.detection_source = ParseDetectionSource(*n);
   }
@@ -47,6 +58,8 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
       node.Get<int>("max_calibration_attempts", o.max_calibration_attempts);
   o.intrinsics_in_measurement_covariance = node.Get<bool>("intrinsics_in_measurement_covariance",
                                                           o.intrinsics_in_measurement_covariance);
+  o.delayed_camera_placement =
+      node.Get<bool>("delayed_camera_placement", o.delayed_camera_placement);
   o.max_detection_odometry_gap_ns =
       node.Get<std::int64_t>("max_detection_odometry_gap_ns", o.max_detection_odometry_gap_ns);
   ValidateAt(o, node);
@@ -55,8 +68,12 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
 
 EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions o) {
   node.ExpectMap();
-  node.ExpectKeys({"gate_chi2", "min_cos_pitch", "symmetry_tolerance"});
+  node.ExpectKeys({"gate_chi2", "shared_error", "first_estimate_jacobians", "min_cos_pitch",
+                   "symmetry_tolerance"});
   o.gate_chi2 = node.Get<double>("gate_chi2", o.gate_chi2);
+  if (const auto n = node.Optional("shared_error")) o.shared_error = ParseSharedErrorModel(*n);
+  o.first_estimate_jacobians =
+      node.Get<bool>("first_estimate_jacobians", o.first_estimate_jacobians);
   o.min_cos_pitch = node.Get<double>("min_cos_pitch", o.min_cos_pitch);
   o.symmetry_tolerance = node.Get<double>("symmetry_tolerance", o.symmetry_tolerance);
   ValidateAt(o, node);

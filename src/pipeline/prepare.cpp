@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -182,34 +183,67 @@ PreparedRun MappingPipeline::Prepare(const Dataset& dataset, const fs::path& dat
 void MappingPipeline::MeasureDetections(const TargetModel& target, PreparedRun* run) const {
   run->measurements.clear();
   run->measurement_detection.clear();
+  run->measurement_shared_covariance.clear();
+  run->delayed_placements.clear();
   run->num_pose_failures = 0;
   run->num_before_calibration = 0;
   const auto start = std::chrono::steady_clock::now();
-  std::map<int, PoseEstimateOptions> pose_options;
+  // Per camera: the options with the calibration's intrinsics covariance (when asked for), and
+  // without it, so that the calibration's (shared) part of C_w is known separately.
+  std::map<int, PoseEstimateOptions> with_intrinsics;
   for (const auto& [cam, outcome] : run->calibrations) {
     if (!outcome.calibrated) continue;
     PoseEstimateOptions o = options_.pose_estimate;
     if (options_.intrinsics_in_measurement_covariance) {
       o.intrinsics_covariance = outcome.result.intrinsics_covariance;
     }
-    pose_options[cam] = o;
+    with_intrinsics[cam] = o;
   }
+  // Returns z (nullopt on failure) and the shared part of its covariance.
+  auto measure = [&](const ImageObservation& obs, const CameraCalibrationOutcome& outcome,
+                     Mat6* shared) {
+    const PoseEstimateOptions& o = with_intrinsics.at(obs.cam);
+    std::optional<RelativePoseMeasurement> z =
+        EstimateTargetPose(outcome.result.camera, target, obs, o);
+    shared->setZero();
+    if (z && o.intrinsics_covariance) {
+      PoseEstimateOptions pixels_only = o;
+      pixels_only.intrinsics_covariance.reset();
+      const std::optional<RelativePoseMeasurement> z_pixels =
+          EstimateTargetPose(outcome.result.camera, target, obs, pixels_only);
+      if (!z_pixels) return std::optional<RelativePoseMeasurement>();
+      *shared = z->covariance - z_pixels->covariance;
+      *shared = 0.5 * (*shared + shared->transpose()).eval();
+    }
+    return z;
+  };
   for (std::size_t i = 0; i < run->detections.size(); ++i) {
     const ImageObservation& obs = run->detections[i];
     const CameraCalibrationOutcome& outcome = run->calibrations.at(obs.cam);
     if (!outcome.calibrated || obs.tags.empty()) continue;
-    if (obs.t_ns <= outcome.t_calibrated_ns) {
+    // With delayed placement the last calibration image is a measurement too: it ties the
+    // robot after the calibration manoeuvre to the camera placed before it.
+    const bool measured = options_.delayed_camera_placement ? obs.t_ns >= outcome.t_calibrated_ns
+                                                            : obs.t_ns > outcome.t_calibrated_ns;
+    if (!measured) {
       ++run->num_before_calibration;
+      if (options_.delayed_camera_placement && run->delayed_placements.count(obs.cam) == 0) {
+        Mat6 shared;
+        if (const auto z = measure(obs, outcome, &shared)) {
+          run->delayed_placements[obs.cam] = DelayedPlacement{*z, shared, i};
+        }
+      }
       continue;
     }
-    std::optional<RelativePoseMeasurement> z =
-        EstimateTargetPose(outcome.result.camera, target, obs, pose_options.at(obs.cam));
+    Mat6 shared;
+    std::optional<RelativePoseMeasurement> z = measure(obs, outcome, &shared);
     if (!z) {
       ++run->num_pose_failures;
       continue;
     }
     run->measurements.push_back(*z);
     run->measurement_detection.push_back(i);
+    run->measurement_shared_covariance.push_back(shared);
   }
   run->measure_seconds = SecondsSince(start);
 }

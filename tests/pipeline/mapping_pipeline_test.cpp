@@ -71,7 +71,7 @@ TEST(MappingPipeline, CalibratesAndMapsEveryCamera) {
   EXPECT_TRUE(o.run.statistics.failed_cameras.empty());
   for (const CameraPoseEstimate& c : map.cameras) {
     // Added from the first detection after the calibration finished.
-    EXPECT_GT(c.t_added_ns, o.prepared.calibrations.at(c.cam).t_calibrated_ns);
+    EXPECT_GE(c.t_added_ns, o.prepared.calibrations.at(c.cam).t_calibrated_ns);
     EXPECT_GT(c.num_accepted, 5) << "camera " << c.cam;
     ASSERT_TRUE(c.intrinsics.has_value());
     EXPECT_EQ(c.intrinsics->num_images, 30);
@@ -129,7 +129,10 @@ TEST(MappingPipeline, RecordsEveryOdometryTimeEveryObservationAndDeadReckoning) 
   const FilterStatistics& s = o.run.statistics;
   EXPECT_EQ(static_cast<int>(o.run.results.innovations.size()), s.num_observations);
   EXPECT_EQ(s.num_accepted + s.num_rejected, s.num_observations);
-  EXPECT_EQ(s.num_observations + s.num_cameras_added,
+  // Every measurement is one Observe or one placement, except that a camera placed from its
+  // first detection (delayed placement, the default) is also observed at that measurement.
+  EXPECT_EQ(s.num_delayed_placements, 3);
+  EXPECT_EQ(s.num_observations + s.num_cameras_added - s.num_delayed_placements,
             static_cast<int>(o.prepared.measurements.size()));
   EXPECT_EQ(s.num_dropped_for_gap, 0);
   for (const InnovationRecord& r : o.run.results.innovations) {

@@ -10,7 +10,10 @@
 //   2. Filter: odometry and measurements in time order through an Estimator (the EKF, later the
 //      smoother): Propagate with OdometryModel::IncrementCovariance of the dataset's noise model
 //      at every odometry record; a camera's first measurement after its calibration finished
-//      puts it in the map (AddCamera), every later one is an Observe. The robot pose is
+//      puts it in the map (AddCamera), every later one is an Observe. With delayed placement
+//      a back-end that can hold the robot pose of a camera's first detection (HoldRobotPose)
+//      places the camera from that detection instead, and the first one after calibration is
+//      an Observe. The robot pose is
 //      recorded at every odometry time (after the detections of that time), every Observe's
 //      result is logged, and an odometry-only estimate runs alongside: the same propagation and
 //      the same camera placements, never updated (dead reckoning).
@@ -52,13 +55,28 @@ struct CameraCalibrationOutcome {
   std::string message;               // why not calibrated, or the calibrator's summary
 };
 
+// The measurement a camera is placed from with delayed placement
+// (MappingPipelineOptions::delayed_camera_placement): its earliest detection that gives a pose,
+// measured with the finished calibration.
+struct DelayedPlacement {
+  RelativePoseMeasurement measurement;
+  Mat6 shared_covariance = Mat6::Zero();  // as PreparedRun::measurement_shared_covariance
+  std::size_t detection = 0;              // index into PreparedRun::detections
+};
+
 struct PreparedRun {
   std::vector<ImageObservation> detections;              // time-ordered (then by camera)
   std::map<int, CameraCalibrationOutcome> calibrations;  // every camera with detections
-  // Measurements of calibrated cameras after their calibration-finish time, time-ordered;
-  // measurement_detection[i] indexes the detection measurement i came from.
+  // Measurements of calibrated cameras after their calibration-finish time (from it, with
+  // delayed placement), time-ordered; measurement_detection[i] indexes the detection
+  // measurement i came from, and measurement_shared_covariance[i] is the part of its
+  // covariance that comes from the calibration (zero without the intrinsics term).
   std::vector<RelativePoseMeasurement> measurements;
   std::vector<std::size_t> measurement_detection;
+  std::vector<Mat6> measurement_shared_covariance;
+  // Per camera, with delayed placement, when its earliest measurable detection precedes its
+  // calibration-finish time.
+  std::map<int, DelayedPlacement> delayed_placements;
   int num_images_detected = 0;     // images run through the detector (0 with detections.csv)
   int num_pose_failures = 0;       // detections of calibrated cameras that gave no pose
   int num_before_calibration = 0;  // detections of a camera before its calibration finished
@@ -70,7 +88,8 @@ struct PreparedRun {
 struct FilterStatistics {
   int num_odometry = 0;
   int num_cameras_added = 0;
-  int num_observations = 0;  // Observe calls
+  int num_delayed_placements = 0;  // cameras placed from a held (cloned) robot pose
+  int num_observations = 0;        // Observe calls
   int num_accepted = 0;
   int num_rejected = 0;
   int num_dropped_for_gap = 0;                // detections too far after their odometry record

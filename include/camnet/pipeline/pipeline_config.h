@@ -11,12 +11,15 @@
 //     calibration_retry_images: 30
 //     max_calibration_attempts: 3
 //     intrinsics_in_measurement_covariance: true
+//     delayed_camera_placement: true
 //     max_detection_odometry_gap_ns: 0
 //   detector: {...}        # camnet/detection/detector_config.h
 //   calibration: {...}     # camnet/calib/calibration_config.h
 //   pose_estimate: {...}   # camnet/calib/calibration_config.h
 //   ekf:
 //     gate_chi2: 22.4577   # chi-square (6 dof) gate on r^T S^-1 r; .inf disables gating
+//     shared_error: camera_bias   # per_measurement | camera_bias | camera_bias_in_state
+//     first_estimate_jacobians: true
 //     min_cos_pitch: 1.0e-7
 //     symmetry_tolerance: 1.0e-9
 

@@ -35,10 +35,19 @@ struct MappingPipelineOptions {
   // Each later detection of a calibrated camera becomes z = T_cam_robot with covariance C_w.
   PoseEstimateOptions pose_estimate;
   // Add the intrinsics' uncertainty from the calibration to every C_w
-  // (PoseEstimateOptions::intrinsics_covariance). It is the same error in every measurement of
-  // a camera, so adding it as independent noise is an approximation either way; see
+  // (PoseEstimateOptions::intrinsics_covariance), and hand the back-end that part separately
+  // (Observation::shared_covariance): it is the same error in every measurement of a camera,
+  // which the EKF models as a per-camera bias (EkfOptions::shared_error); see
   // docs/ekf_consistency.md for what each choice does to the NEES.
   bool intrinsics_in_measurement_covariance = true;
+
+  // Place each camera from the robot pose at its first detection instead of at the end of its
+  // calibration, when the back-end can hold that pose (Estimator::HoldRobotPose; the EKF
+  // clones it): the camera is put in the map from the first detection's measurement, made with
+  // the finished calibration, and the last calibration image then updates the robot, which
+  // removes the heading drift of the calibration manoeuvre from the camera and the robot.
+  // Other back-ends place the camera from the last calibration image.
+  bool delayed_camera_placement = true;
 
   // A detection is applied right after the last odometry record at or before its time; one
   // more than this after that record (ns, >= 0) is dropped and counted, since the robot pose
