@@ -13,6 +13,8 @@
 #include "camnet/calib/pose_estimator.h"
 #include "camnet/config/config_node.h"
 #include "camnet/detection/batch_detection.h"
+#include "camnet/estimation/ekf/relative_pose_model.h"
+#include "camnet/geometry/so3.h"
 #include "camnet/pipeline/mapping_pipeline.h"
 
 namespace camnet {
@@ -146,6 +148,33 @@ CameraCalibrationOutcome CalibrateOne(const Dataset& dataset, const fs::path& da
   return outcome;
 }
 
+// A = d(fitted T_cam_robot [-] z)/d(intrinsics) at the fit z: the pose fit moves with the
+// intrinsics as d xi = -(J^T J)^-1 J^T J_K dK, J = d(residuals)/d(dt, dphi) (the same first-order
+// model as EstimatePose's intrinsics term, so A Sigma_K A^T is that term).
+Eigen::Matrix<double, 6, kNumIntrinsics> PoseIntrinsicsSensitivity(const CameraModel& camera,
+                                                                   const TargetModel& target,
+                                                                   const ImageObservation& obs,
+                                                                   const Pose3& T_cam_robot) {
+  Mat6 information = Mat6::Zero();
+  Eigen::Matrix<double, 6, kNumIntrinsics> cross = Eigen::Matrix<double, 6, kNumIntrinsics>::Zero();
+  const Mat3 R = T_cam_robot.linear();
+  for (const PatchView& patch : MakeTagCalibrationImage(target, obs).patches) {
+    for (const Eigen::Vector3d& p : patch.points_target) {
+      const Vec3 Rp = R * p;
+      Eigen::Vector2d uv;
+      Eigen::Matrix<double, 2, 3> J_point;
+      Eigen::Matrix<double, 2, kNumIntrinsics> J_params;
+      if (!camera.Project(Rp + T_cam_robot.translation(), &uv, &J_point, &J_params)) continue;
+      Eigen::Matrix<double, 3, 6> J_pose;
+      J_pose << Mat3::Identity(), -Hat(Rp);
+      const Eigen::Matrix<double, 2, 6> J = J_point * J_pose;
+      information += J.transpose() * J;
+      cross += J.transpose() * J_params;
+    }
+  }
+  return -information.ldlt().solve(cross);
+}
+
 }  // namespace
 
 PreparedRun MappingPipeline::Prepare(const Dataset& dataset, const fs::path& dataset_dir,
@@ -217,6 +246,31 @@ void MappingPipeline::MeasureDetections(const TargetModel& target, PreparedRun* 
     }
     return z;
   };
+  // The calibration's error in measurement i is A_i dK. The camera's bias (the EKF's model of
+  // it) is the part that the placement measurement's error A_0 dK explains as one constant rigid
+  // error of the camera frame, N_i^-1 N_0 A_0 dK in measurement i's tangent; what is left,
+  // (A_i - N_i^-1 N_0 A_0) dK, differs from image to image and stays in the per-detection noise:
+  // shared_i = C_full - C_pixels - R_i Sigma_K R_i^T with R_i that difference.
+  struct Reference {
+    Eigen::Matrix<double, 6, kNumIntrinsics> NA;  // N_0 A_0
+  };
+  std::map<int, Reference> reference;
+  auto remove_varying_part = [&](const ImageObservation& obs,
+                                 const CameraCalibrationOutcome& outcome,
+                                 const RelativePoseMeasurement& z, Mat6* shared) {
+    const Eigen::Matrix<double, 6, kNumIntrinsics> A =
+        PoseIntrinsicsSensitivity(outcome.result.camera, target, obs, z.T_cam_robot);
+    const auto it = reference.find(obs.cam);
+    if (it == reference.end()) {
+      reference[obs.cam] = Reference{MeasurementTangentToCameraFrameError(z.T_cam_robot) * A};
+      return;
+    }
+    const Eigen::Matrix<double, 6, kNumIntrinsics> R_i =
+        A - MeasurementTangentToCameraFrameError(z.T_cam_robot).inverse() * it->second.NA;
+    const Mat6 varying = R_i * outcome.result.intrinsics_covariance * R_i.transpose();
+    *shared -= 0.5 * (varying + varying.transpose());
+  };
+  const bool split_shared = options_.intrinsics_in_measurement_covariance;
   for (std::size_t i = 0; i < run->detections.size(); ++i) {
     const ImageObservation& obs = run->detections[i];
     const CameraCalibrationOutcome& outcome = run->calibrations.at(obs.cam);
@@ -231,6 +285,7 @@ void MappingPipeline::MeasureDetections(const TargetModel& target, PreparedRun* 
         Mat6 shared;
         if (const auto z = measure(obs, outcome, &shared)) {
           run->delayed_placements[obs.cam] = DelayedPlacement{*z, shared, i};
+          if (split_shared) remove_varying_part(obs, outcome, *z, &shared);
         }
       }
       continue;
@@ -241,6 +296,7 @@ void MappingPipeline::MeasureDetections(const TargetModel& target, PreparedRun* 
       ++run->num_pose_failures;
       continue;
     }
+    if (split_shared) remove_varying_part(obs, outcome, *z, &shared);
     run->measurements.push_back(*z);
     run->measurement_detection.push_back(i);
     run->measurement_shared_covariance.push_back(shared);

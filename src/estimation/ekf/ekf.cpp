@@ -88,7 +88,12 @@ Mat6 Ekf::IndependentCovariance(const RelativePoseMeasurement& z, const Mat6& sh
   if (options_.shared_error == SharedErrorModel::kPerMeasurement) return z.covariance;
   const std::string what =
       std::string(where) + ": camera " + std::to_string(z.cam) + "'s measurement covariance";
-  CheckCovariance(shared_covariance, what + " (shared part)", options_.symmetry_tolerance);
+  // At a placement the shared part becomes the bias's covariance and must be one; in an update
+  // only what is left for the detection must be a covariance (the shared part may be the
+  // difference of the calibration's term and its image-to-image varying part).
+  if (std::string(where) == "Ekf::AugmentCamera") {
+    CheckCovariance(shared_covariance, what + " (shared part)", options_.symmetry_tolerance);
+  }
   const Mat6 independent = z.covariance - shared_covariance;
   CheckCovariance(independent, what + " less its shared part", options_.symmetry_tolerance);
   return 0.5 * (independent + independent.transpose());
