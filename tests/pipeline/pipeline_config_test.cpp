@@ -34,10 +34,11 @@ TEST(MappingConfig, ValuesLandInTheirFields) {
       "  detection_source: images\n"
       "  calibration_images: 20\n"
       "  intrinsics_in_measurement_covariance: false\n"
+      "  delayed_camera_placement: false\n"
       "  max_detection_odometry_gap_ns: 5000000\n"
       "detector: {quad_decimate: 1.0}\n"
       "pose_estimate: {max_rms_px: 1.5}\n"
-      "ekf: {gate_chi2: 1.0e12}\n",
+      "ekf: {gate_chi2: 1.0e12, shared_error: per_measurement, first_estimate_jacobians: false}\n",
       "map.yaml");
   EXPECT_EQ(c.pipeline.detection_source, DetectionSource::kImages);
   EXPECT_EQ(c.pipeline.calibration_images, 20);
@@ -45,7 +46,10 @@ TEST(MappingConfig, ValuesLandInTheirFields) {
   EXPECT_EQ(c.pipeline.max_detection_odometry_gap_ns, 5'000'000);
   EXPECT_EQ(c.pipeline.detector.quad_decimate, 1.0);
   EXPECT_EQ(c.pipeline.pose_estimate.max_rms_px, 1.5);
+  EXPECT_FALSE(c.pipeline.delayed_camera_placement);
   EXPECT_EQ(c.ekf.gate_chi2, 1.0e12);
+  EXPECT_EQ(c.ekf.shared_error, SharedErrorModel::kPerMeasurement);
+  EXPECT_FALSE(c.ekf.first_estimate_jacobians);
 }
 
 TEST(MappingConfig, MistakesNameTheirPlace) {
@@ -55,6 +59,8 @@ TEST(MappingConfig, MistakesNameTheirPlace) {
   EXPECT_THAT(Error("pipeline:\n  detection_source: camera\n"),
               MatchesRegex("map\\.yaml:2:21: .*detection_source must be one of.*"));
   EXPECT_THAT(Error("ekf:\n  gate_chi2: -1\n"), MatchesRegex("map\\.yaml:2:3: .*gate_chi2.*"));
+  EXPECT_THAT(Error("ekf:\n  shared_error: shared\n"),
+              MatchesRegex("map\\.yaml:2:17: .*shared_error must be one of.*"));
 }
 
 TEST(MappingPipelineOptions, ValidateNamesTheField) {
