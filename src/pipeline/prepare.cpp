@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,8 @@
 #include "camnet/calib/pose_estimator.h"
 #include "camnet/config/config_node.h"
 #include "camnet/detection/batch_detection.h"
+#include "camnet/estimation/ekf/relative_pose_model.h"
+#include "camnet/geometry/so3.h"
 #include "camnet/pipeline/mapping_pipeline.h"
 
 namespace camnet {
@@ -145,6 +148,33 @@ CameraCalibrationOutcome CalibrateOne(const Dataset& dataset, const fs::path& da
   return outcome;
 }
 
+// A = d(fitted T_cam_robot [-] z)/d(intrinsics) at the fit z: the pose fit moves with the
+// intrinsics as d xi = -(J^T J)^-1 J^T J_K dK, J = d(residuals)/d(dt, dphi) (the same first-order
+// model as EstimatePose's intrinsics term, so A Sigma_K A^T is that term).
+Eigen::Matrix<double, 6, kNumIntrinsics> PoseIntrinsicsSensitivity(const CameraModel& camera,
+                                                                   const TargetModel& target,
+                                                                   const ImageObservation& obs,
+                                                                   const Pose3& T_cam_robot) {
+  Mat6 information = Mat6::Zero();
+  Eigen::Matrix<double, 6, kNumIntrinsics> cross = Eigen::Matrix<double, 6, kNumIntrinsics>::Zero();
+  const Mat3 R = T_cam_robot.linear();
+  for (const PatchView& patch : MakeTagCalibrationImage(target, obs).patches) {
+    for (const Eigen::Vector3d& p : patch.points_target) {
+      const Vec3 Rp = R * p;
+      Eigen::Vector2d uv;
+      Eigen::Matrix<double, 2, 3> J_point;
+      Eigen::Matrix<double, 2, kNumIntrinsics> J_params;
+      if (!camera.Project(Rp + T_cam_robot.translation(), &uv, &J_point, &J_params)) continue;
+      Eigen::Matrix<double, 3, 6> J_pose;
+      J_pose << Mat3::Identity(), -Hat(Rp);
+      const Eigen::Matrix<double, 2, 6> J = J_point * J_pose;
+      information += J.transpose() * J;
+      cross += J.transpose() * J_params;
+    }
+  }
+  return -information.ldlt().solve(cross);
+}
+
 }  // namespace
 
 PreparedRun MappingPipeline::Prepare(const Dataset& dataset, const fs::path& dataset_dir,
@@ -182,34 +212,94 @@ PreparedRun MappingPipeline::Prepare(const Dataset& dataset, const fs::path& dat
 void MappingPipeline::MeasureDetections(const TargetModel& target, PreparedRun* run) const {
   run->measurements.clear();
   run->measurement_detection.clear();
+  run->measurement_shared_covariance.clear();
+  run->delayed_placements.clear();
   run->num_pose_failures = 0;
   run->num_before_calibration = 0;
   const auto start = std::chrono::steady_clock::now();
-  std::map<int, PoseEstimateOptions> pose_options;
+  // Per camera: the options with the calibration's intrinsics covariance (when asked for), and
+  // without it, so that the calibration's (shared) part of C_w is known separately.
+  std::map<int, PoseEstimateOptions> with_intrinsics;
   for (const auto& [cam, outcome] : run->calibrations) {
     if (!outcome.calibrated) continue;
     PoseEstimateOptions o = options_.pose_estimate;
     if (options_.intrinsics_in_measurement_covariance) {
       o.intrinsics_covariance = outcome.result.intrinsics_covariance;
     }
-    pose_options[cam] = o;
+    with_intrinsics[cam] = o;
   }
+  // Returns z (nullopt on failure) and the shared part of its covariance.
+  auto measure = [&](const ImageObservation& obs, const CameraCalibrationOutcome& outcome,
+                     Mat6* shared) {
+    const PoseEstimateOptions& o = with_intrinsics.at(obs.cam);
+    std::optional<RelativePoseMeasurement> z =
+        EstimateTargetPose(outcome.result.camera, target, obs, o);
+    shared->setZero();
+    if (z && o.intrinsics_covariance) {
+      PoseEstimateOptions pixels_only = o;
+      pixels_only.intrinsics_covariance.reset();
+      const std::optional<RelativePoseMeasurement> z_pixels =
+          EstimateTargetPose(outcome.result.camera, target, obs, pixels_only);
+      if (!z_pixels) return std::optional<RelativePoseMeasurement>();
+      *shared = z->covariance - z_pixels->covariance;
+      *shared = 0.5 * (*shared + shared->transpose()).eval();
+    }
+    return z;
+  };
+  // The calibration's error in measurement i is A_i dK. The camera's bias (the EKF's model of
+  // it) is the part that the placement measurement's error A_0 dK explains as one constant rigid
+  // error of the camera frame, N_i^-1 N_0 A_0 dK in measurement i's tangent; what is left,
+  // (A_i - N_i^-1 N_0 A_0) dK, differs from image to image and stays in the per-detection noise:
+  // shared_i = C_full - C_pixels - R_i Sigma_K R_i^T with R_i that difference.
+  struct Reference {
+    Eigen::Matrix<double, 6, kNumIntrinsics> NA;  // N_0 A_0
+  };
+  std::map<int, Reference> reference;
+  auto remove_varying_part = [&](const ImageObservation& obs,
+                                 const CameraCalibrationOutcome& outcome,
+                                 const RelativePoseMeasurement& z, Mat6* shared) {
+    const Eigen::Matrix<double, 6, kNumIntrinsics> A =
+        PoseIntrinsicsSensitivity(outcome.result.camera, target, obs, z.T_cam_robot);
+    const auto it = reference.find(obs.cam);
+    if (it == reference.end()) {
+      reference[obs.cam] = Reference{MeasurementTangentToCameraFrameError(z.T_cam_robot) * A};
+      return;
+    }
+    const Eigen::Matrix<double, 6, kNumIntrinsics> R_i =
+        A - MeasurementTangentToCameraFrameError(z.T_cam_robot).inverse() * it->second.NA;
+    const Mat6 varying = R_i * outcome.result.intrinsics_covariance * R_i.transpose();
+    *shared -= 0.5 * (varying + varying.transpose());
+  };
+  const bool split_shared = options_.intrinsics_in_measurement_covariance;
   for (std::size_t i = 0; i < run->detections.size(); ++i) {
     const ImageObservation& obs = run->detections[i];
     const CameraCalibrationOutcome& outcome = run->calibrations.at(obs.cam);
     if (!outcome.calibrated || obs.tags.empty()) continue;
-    if (obs.t_ns <= outcome.t_calibrated_ns) {
+    // With delayed placement the last calibration image is a measurement too: it ties the
+    // robot after the calibration manoeuvre to the camera placed before it.
+    const bool measured = options_.delayed_camera_placement ? obs.t_ns >= outcome.t_calibrated_ns
+                                                            : obs.t_ns > outcome.t_calibrated_ns;
+    if (!measured) {
       ++run->num_before_calibration;
+      if (options_.delayed_camera_placement && run->delayed_placements.count(obs.cam) == 0) {
+        Mat6 shared;
+        if (const auto z = measure(obs, outcome, &shared)) {
+          run->delayed_placements[obs.cam] = DelayedPlacement{*z, shared, i};
+          if (split_shared) remove_varying_part(obs, outcome, *z, &shared);
+        }
+      }
       continue;
     }
-    std::optional<RelativePoseMeasurement> z =
-        EstimateTargetPose(outcome.result.camera, target, obs, pose_options.at(obs.cam));
+    Mat6 shared;
+    std::optional<RelativePoseMeasurement> z = measure(obs, outcome, &shared);
     if (!z) {
       ++run->num_pose_failures;
       continue;
     }
+    if (split_shared) remove_varying_part(obs, outcome, *z, &shared);
     run->measurements.push_back(*z);
     run->measurement_detection.push_back(i);
+    run->measurement_shared_covariance.push_back(shared);
   }
   run->measure_seconds = SecondsSince(start);
 }
