@@ -27,13 +27,14 @@ void ReadField(const ConfigNode& node, const char* key, T DetectorOptions::*fiel
 
 DetectorOptions ParseDetectorOptions(const ConfigNode& node) {
   node.ExpectMap();
-  node.ExpectKeys({"family", "quad_decimate", "quad_sigma", "refine_edges", "decode_sharpening",
-                   "nthreads", "max_hamming", "min_decision_margin"});
+  node.ExpectKeys({"family", "quad_decimate", "quad_sigma", "refine_edges", "subpixel_edges",
+                   "decode_sharpening", "nthreads", "max_hamming", "min_decision_margin"});
   DetectorOptions options;
   ReadField(node, "family", &DetectorOptions::family, options);
   ReadField(node, "quad_decimate", &DetectorOptions::quad_decimate, options);
   ReadField(node, "quad_sigma", &DetectorOptions::quad_sigma, options);
   ReadField(node, "refine_edges", &DetectorOptions::refine_edges, options);
+  ReadField(node, "subpixel_edges", &DetectorOptions::subpixel_edges, options);
   ReadField(node, "decode_sharpening", &DetectorOptions::decode_sharpening, options);
   ReadField(node, "nthreads", &DetectorOptions::nthreads, options);
   ReadField(node, "max_hamming", &DetectorOptions::max_hamming, options);

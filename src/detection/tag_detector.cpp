@@ -12,6 +12,7 @@
 #include <tuple>
 #include <utility>
 
+#include "detection/edge_refinement.h"
 #include "detection/tag_family_table.h"
 
 namespace camnet {
@@ -44,6 +45,14 @@ TagDetection ToTagDetection(const apriltag_detection_t& det) {
 int MinImageSide(const apriltag_family_t& family, double quad_decimate) {
   return std::max(static_cast<int>(family.total_width),
                   static_cast<int>(std::ceil(4.0 * quad_decimate)));
+}
+
+// Where the diagonals of the quad cross: the homography centre of the square.
+Eigen::Vector2d DiagonalsCrossing(const std::array<Eigen::Vector2d, 4>& c) {
+  Eigen::Matrix2d A;
+  A << c[2] - c[0], c[1] - c[3];
+  const Eigen::Vector2d st = A.partialPivLu().solve(c[1] - c[0]);
+  return c[0] + st(0) * (c[2] - c[0]);
 }
 
 }  // namespace
@@ -90,6 +99,9 @@ struct TagDetector::Impl {
   // Images smaller than this either way are not handed to libapriltag (see
   // MinImageSide).
   int min_image_side = 0;
+  // Modules across the black square, when subpixel_edges applies to the family (a
+  // one-module black border inside a one-module white quiet zone); 0 otherwise.
+  int refine_border_modules = 0;
   // A private copy of the input for the case where libapriltag writes to it.
   std::vector<std::uint8_t> scratch;
 
@@ -116,6 +128,11 @@ TagDetector::TagDetector(const DetectorOptions& options) : impl_(std::make_uniqu
   td.decode_sharpening = options.decode_sharpening;
   apriltag_detector_add_family_bits(impl_->detector, impl_->family, options.max_hamming);
   impl_->min_image_side = MinImageSide(*impl_->family, options.quad_decimate);
+  const apriltag_family_t& family = *impl_->family;
+  if (options.subpixel_edges && !family.reversed_border &&
+      family.total_width == family.width_at_border + 2) {
+    impl_->refine_border_modules = family.width_at_border;
+  }
 }
 
 TagDetector::~TagDetector() = default;
@@ -151,7 +168,15 @@ std::vector<TagDetection> TagDetector::DetectAll(const GrayImageView& image) {
   for (int i = 0; i < zarray_size(detections); ++i) {
     apriltag_detection_t* det = nullptr;
     zarray_get(detections, i, &det);
-    tags.push_back(ToTagDetection(*det));
+    TagDetection tag = ToTagDetection(*det);
+    if (impl_->refine_border_modules > 0) {
+      if (const auto corners = detection_internal::RefineTagEdges(image, tag.corners,
+                                                                  impl_->refine_border_modules)) {
+        tag.corners = *corners;
+        tag.center = DiagonalsCrossing(tag.corners);
+      }
+    }
+    tags.push_back(tag);
   }
   apriltag_detections_destroy(detections);
 

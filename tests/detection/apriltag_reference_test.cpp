@@ -100,7 +100,10 @@ struct PjpegImage {
 TEST(AprilTagReference, DefaultParametersMatchUpstreamReference) {
   CAMNET_REQUIRE_SHARED_DATA("apriltag_test");
   const auto dir = shared_data_dir / "apriltag_test";
-  TagDetector detector;  // all defaults
+  // libapriltag's defaults, its corners as they are (camnet's subpixel_edges re-measures them).
+  DetectorOptions options;
+  options.subpixel_edges = false;
+  TagDetector detector(options);
   for (const char* name : kImages) {
     const PjpegImage jpeg(dir / (std::string(name) + ".jpg"));
     ASSERT_NE(jpeg.image, nullptr) << name;
@@ -121,7 +124,9 @@ TEST(AprilTagReference, DefaultParametersMatchUpstreamReference) {
 TEST(AprilTagReference, OpenCvDecodeStaysClose) {
   CAMNET_REQUIRE_SHARED_DATA("apriltag_test");
   const auto dir = shared_data_dir / "apriltag_test";
-  TagDetector detector;
+  DetectorOptions options;
+  options.subpixel_edges = false;
+  TagDetector detector(options);
   for (const char* name : kImages) {
     const GrayImage image = LoadGrayImage(dir / (std::string(name) + ".jpg"));
     const auto reference =
@@ -198,6 +203,7 @@ TEST(DuckietownImage, FullResolutionCornersMatchIndependentRun) {
   }
   DetectorOptions options;
   options.quad_decimate = 1.0;
+  options.subpixel_edges = false;  // the reference is libapriltag's own output
   TagDetector detector(options);
   const auto detected = detector.DetectAll(testing::ViewOfMat(grey));
   ASSERT_EQ(detected.size(), reference.size());

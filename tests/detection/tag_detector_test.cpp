@@ -79,6 +79,7 @@ TEST(TagDetector, UnrefinedCornersAreUnbiasedInOpenCvPixels) {
   DetectorOptions options;
   options.quad_decimate = 1.0;
   options.refine_edges = false;
+  options.subpixel_edges = false;
   for (const double blur : {0.0, 0.8}) {
     for (const int module_px : {4, 6, 10}) {
       const CornerErrors errors = MeasureCornerErrors(options, module_px, blur);
@@ -99,6 +100,7 @@ TEST(TagDetector, RefinedCornersCarryOnlyLibapriltagsSmallBias) {
   for (const double decimate : {1.0, 2.0}) {
     DetectorOptions options;
     options.quad_decimate = decimate;
+    options.subpixel_edges = false;
     for (const int module_px : {4, 6, 10}) {
       const CornerErrors errors = MeasureCornerErrors(options, module_px, 0.8);
       std::printf(
@@ -110,6 +112,29 @@ TEST(TagDetector, RefinedCornersCarryOnlyLibapriltagsSmallBias) {
       EXPECT_LE(errors.mean.x(), 0.0);
       EXPECT_LE(errors.mean.y(), 0.0);
       EXPECT_LT(errors.worst, kRefinedCornerTolerance);
+    }
+  }
+}
+
+// camnet's re-measured edges (the default): unbiased to a few hundredths of a pixel at every
+// quarter-pixel placement down to 2 px modules (a 16 px black square), where libapriltag's
+// refinement reaches past the black border. On these axis-aligned tags each edge keeps the
+// linear-interpolation error of its sub-pixel phase (up to ~0.08 px, zero on average; tilted
+// edges average it along the line); a blur of 0.8 px over a 3 px border leaves ~0.03 px.
+TEST(TagDetector, SubpixelEdgesAreUnbiasedAndSharp) {
+  DetectorOptions options;
+  options.quad_decimate = 1.0;
+  for (const double blur : {0.0, 0.8}) {
+    for (const int module_px : {2, 3, 4, 6, 10}) {
+      const CornerErrors errors = MeasureCornerErrors(options, module_px, blur);
+      std::printf(
+          "[ synthetic ] subpixel edges, blur %.1f, %2d px modules: mean (%+.4f, %+.4f) px, "
+          "worst %.3f px\n",
+          blur, module_px, errors.mean.x(), errors.mean.y(), errors.worst);
+      ASSERT_EQ(errors.num_found, 16);
+      EXPECT_LT(errors.mean.norm(), 0.035) << "blur " << blur << " module " << module_px;
+      EXPECT_LT(errors.worst, module_px == 2 ? 0.25 : 0.125)
+          << "blur " << blur << " module " << module_px;
     }
   }
 }

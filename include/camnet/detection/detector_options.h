@@ -1,8 +1,10 @@
 #pragma once
-// Settings of the AprilTag 3 detector behind camnet::TagDetector. The defaults
-// are libapriltag's own (apriltag_detector_create, add_family), so a default
-// TagDetector finds exactly what the upstream library does; a `detector:`
-// mapping in YAML (detector_config.h) overrides any subset.
+// Settings of the AprilTag 3 detector behind camnet::TagDetector. The
+// libapriltag fields default to the library's own (apriltag_detector_create,
+// add_family), so a default TagDetector finds exactly the tags the upstream
+// library does; their corners are then re-measured (subpixel_edges) unless
+// that is turned off. A `detector:` mapping in YAML (detector_config.h)
+// overrides any subset.
 
 #include <string>
 
@@ -28,6 +30,18 @@ struct DetectorOptions {
   // it pulls corners about 0.05-0.12 px toward the image origin (upstream
   // issue #334, fixed in 3.4.3); camnet does not correct that bias.
   bool refine_edges = true;
+  // camnet's own last step (not libapriltag's): re-measure each edge of the
+  // black square where the image crosses halfway between the tag's black and
+  // white, on transversals placed with the quad's homography, fit a line to
+  // each edge and intersect them (detection/edge_refinement.h). It removes
+  // two libapriltag 3.3 biases: refine_edges' outward pull on black borders
+  // under ~2.5 px wide (small or foreshortened tags come out too large,
+  // +0.05 px per corner on exact renders from the near test camera, more on
+  // 50-degree tilts) and its pull toward the image origin. Families with the
+  // classic layout only (one-module black border in a one-module white quiet
+  // zone: tag36h11, tag36h10, tag25h9, tag16h5); a tag whose edges cannot be
+  // measured keeps libapriltag's corners. false = libapriltag's corners as is.
+  bool subpixel_edges = true;
   // Sharpening (>= 0) of the sampled payload before decoding; helps small tags.
   double decode_sharpening = 0.25;
   // Threads libapriltag uses inside one detection (>= 1). Batch detection

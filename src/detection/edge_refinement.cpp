@@ -1,0 +1,190 @@
+#include "detection/edge_refinement.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace camnet::detection_internal {
+namespace {
+
+// Borders at least this wide (px) measure their own black and white levels; narrower ones,
+// whose middle is greyed by the blur of both its edges, take the widest edge's levels.
+constexpr double kOwnLevelsMinBorderPx = 2.5;
+// Samples along each edge (per pixel of its length) and along each transversal (per pixel).
+constexpr double kEdgeSamplesPerPx = 2.0;
+constexpr double kProfileSamplesPerPx = 10.0;
+// Fewer crossings than this on an edge: the edge is not measured.
+constexpr int kMinCrossings = 4;
+
+// The homography taking the square's corners q[k] to p[k] (8 x 8 direct solve, h33 = 1).
+Eigen::Matrix3d HomographyFromCorners(const std::array<Eigen::Vector2d, 4>& q,
+                                      const std::array<Eigen::Vector2d, 4>& p) {
+  Eigen::Matrix<double, 8, 8> A;
+  Eigen::Matrix<double, 8, 1> b;
+  for (int k = 0; k < 4; ++k) {
+    const double x = q[k].x(), y = q[k].y(), u = p[k].x(), v = p[k].y();
+    A.row(2 * k) << x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y;
+    A.row(2 * k + 1) << 0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y;
+    b(2 * k) = u;
+    b(2 * k + 1) = v;
+  }
+  const Eigen::Matrix<double, 8, 1> h = A.partialPivLu().solve(b);
+  Eigen::Matrix3d H;
+  H << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
+  return H;
+}
+
+// Bilinear grey level at (x, y) in OpenCV pixels; NaN outside the image.
+double Sample(const GrayImageView& image, double x, double y) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  if (!(x0 >= 0 && y0 >= 0 && x0 + 1 < image.width && y0 + 1 < image.height)) return NAN;
+  const double ax = x - fx, ay = y - fy;
+  const std::uint8_t* row0 = image.data + static_cast<std::ptrdiff_t>(y0) * image.stride + x0;
+  const std::uint8_t* row1 = row0 + image.stride;
+  return (1.0 - ay) * ((1.0 - ax) * row0[0] + ax * row0[1]) +
+         ay * ((1.0 - ax) * row1[0] + ax * row1[1]);
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return NAN;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// One transversal of an edge: from the quiet zone's outer edge to the border's inner edge.
+struct Transversal {
+  Eigen::Vector2d outer, edge, inner;  // OpenCV pixels
+};
+
+struct EdgeData {
+  std::vector<Transversal> transversals;
+  double black = NAN, white = NAN;  // median grey at the border's and the quiet zone's middle
+  double border_px = 0.0;           // mean width of the black border, px
+};
+
+// Where the profile along `t` first falls through `mid` (white outside to black inside),
+// closest to the transversal's edge point; nothing if it never does.
+std::optional<Eigen::Vector2d> Crossing(const GrayImageView& image, const Transversal& t,
+                                        double mid) {
+  const double length = (t.inner - t.outer).norm();
+  const int n = std::max(4, static_cast<int>(std::ceil(length * kProfileSamplesPerPx)));
+  std::optional<Eigen::Vector2d> best;
+  double best_distance = HUGE_VAL;
+  double previous = NAN;
+  Eigen::Vector2d previous_point = t.outer;
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2d point = t.outer + (t.inner - t.outer) * (static_cast<double>(i) / n);
+    const double value = Sample(image, point.x(), point.y());
+    if (std::isnan(value)) return std::nullopt;
+    if (i > 0 && previous > mid && value <= mid) {
+      const double a = (previous - mid) / (previous - value);
+      const Eigen::Vector2d crossing = previous_point + a * (point - previous_point);
+      const double distance = (crossing - t.edge).norm();
+      if (distance < best_distance) {
+        best_distance = distance;
+        best = crossing;
+      }
+    }
+    previous = value;
+    previous_point = point;
+  }
+  return best;
+}
+
+// Total least squares line through `points`: a point on it and its unit direction.
+std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> FitLine(
+    const std::vector<Eigen::Vector2d>& points) {
+  if (static_cast<int>(points.size()) < kMinCrossings) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+  return std::make_pair(mean, Eigen::Vector2d(eig.eigenvectors().col(1)));
+}
+
+}  // namespace
+
+std::optional<std::array<Eigen::Vector2d, 4>> RefineTagEdges(
+    const GrayImageView& image, const std::array<Eigen::Vector2d, 4>& corners, int border_modules) {
+  // The black square as [-1, 1]^2, its corners in the detection's cyclic order; one module is
+  // 2 / border_modules of it.
+  const std::array<Eigen::Vector2d, 4> square = {
+      Eigen::Vector2d(-1.0, -1.0), Eigen::Vector2d(1.0, -1.0), Eigen::Vector2d(1.0, 1.0),
+      Eigen::Vector2d(-1.0, 1.0)};
+  const Eigen::Matrix3d H = HomographyFromCorners(square, corners);
+  if (!H.allFinite()) return std::nullopt;
+  const auto to_image = [&H](const Eigen::Vector2d& q) {
+    return (H * q.homogeneous()).hnormalized().eval();
+  };
+  const double module = 2.0 / border_modules;
+
+  std::array<EdgeData, 4> edges;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d outward = 0.5 * (square[k] + square[(k + 1) % 4]);  // unit axis
+    const Eigen::Vector2d along = 0.5 * (square[(k + 1) % 4] - square[k]);    // unit axis
+    const double length_px = (corners[(k + 1) % 4] - corners[k]).norm();
+    // Along the edge, one module short of each corner: there the other edge's blur begins.
+    const int n =
+        std::max(kMinCrossings, static_cast<int>(std::ceil(length_px * kEdgeSamplesPerPx)));
+    std::vector<double> blacks, whites;
+    EdgeData& edge = edges[k];
+    for (int i = 0; i < n; ++i) {
+      const double a = (1.0 - module) * (2.0 * (i + 0.5) / n - 1.0);
+      const auto at = [&](double d) { return to_image(d * outward + a * along); };
+      Transversal t{at(1.0 + module), at(1.0), at(1.0 - module)};
+      const Eigen::Vector2d black_middle = at(1.0 - 0.5 * module);
+      const Eigen::Vector2d white_middle = at(1.0 + 0.5 * module);
+      const double black = Sample(image, black_middle.x(), black_middle.y());
+      const double white = Sample(image, white_middle.x(), white_middle.y());
+      if (std::isnan(black) || std::isnan(white)) continue;
+      blacks.push_back(black);
+      whites.push_back(white);
+      edge.border_px += (t.edge - t.inner).norm();
+      edge.transversals.push_back(t);
+    }
+    if (static_cast<int>(edge.transversals.size()) < kMinCrossings) return std::nullopt;
+    edge.border_px /= static_cast<double>(edge.transversals.size());
+    edge.black = Median(blacks);
+    edge.white = Median(whites);
+  }
+  const EdgeData& widest = *std::max_element(
+      edges.begin(), edges.end(),
+      [](const EdgeData& a, const EdgeData& b) { return a.border_px < b.border_px; });
+
+  std::array<std::pair<Eigen::Vector2d, Eigen::Vector2d>, 4> lines;
+  for (int k = 0; k < 4; ++k) {
+    const EdgeData& edge = edges[k];
+    const EdgeData& levels = edge.border_px >= kOwnLevelsMinBorderPx ? edge : widest;
+    if (!(levels.white > levels.black)) return std::nullopt;
+    const double mid = 0.5 * (levels.white + levels.black);
+    std::vector<Eigen::Vector2d> crossings;
+    for (const Transversal& t : edge.transversals) {
+      if (const auto c = Crossing(image, t, mid)) crossings.push_back(*c);
+    }
+    const auto line = FitLine(crossings);
+    if (!line) return std::nullopt;
+    lines[k] = *line;
+  }
+
+  // Corner k joins edge k - 1 (corner k-1 to k) and edge k (corner k to k+1).
+  std::array<Eigen::Vector2d, 4> refined;
+  for (int k = 0; k < 4; ++k) {
+    const auto& [p, u] = lines[(k + 3) % 4];
+    const auto& [q, w] = lines[k];
+    Eigen::Matrix2d A;
+    A << u, -w;
+    if (std::abs(A.determinant()) < 1e-3) return std::nullopt;
+    const Eigen::Vector2d st = A.partialPivLu().solve(q - p);
+    refined[k] = p + st(0) * u;
+    const double module_px = edges[k].border_px;
+    if (!((refined[k] - corners[k]).norm() <= std::max(1.0, module_px))) return std::nullopt;
+  }
+  return refined;
+}
+
+}  // namespace camnet::detection_internal
