@@ -8,9 +8,9 @@
 namespace camnet::detection_internal {
 namespace {
 
-// Borders at least this wide (px) measure their own black and white levels; narrower ones,
-// whose middle is greyed by the blur of both its edges, take the widest edge's levels.
-constexpr double kOwnLevelsMinBorderPx = 2.5;
+// The tag's black level: this quantile of the grey at the centres of the black square's
+// modules (most of them black, the darkest inside black clusters where no blur reaches).
+constexpr double kBlackQuantile = 0.1;
 // Samples along each edge (per pixel of its length) and along each transversal (per pixel).
 constexpr double kEdgeSamplesPerPx = 2.0;
 constexpr double kProfileSamplesPerPx = 10.0;
@@ -47,11 +47,11 @@ double Sample(const GrayImageView& image, double x, double y) {
          ay * ((1.0 - ax) * row1[0] + ax * row1[1]);
 }
 
-double Median(std::vector<double> values) {
+double Quantile(std::vector<double> values, double q) {
   if (values.empty()) return NAN;
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
+  const auto at = values.begin() + static_cast<std::ptrdiff_t>(q * (values.size() - 1) + 0.5);
+  std::nth_element(values.begin(), at, values.end());
+  return *at;
 }
 
 // One transversal of an edge: from the quiet zone's outer edge to the border's inner edge.
@@ -61,8 +61,8 @@ struct Transversal {
 
 struct EdgeData {
   std::vector<Transversal> transversals;
-  double black = NAN, white = NAN;  // median grey at the border's and the quiet zone's middle
-  double border_px = 0.0;           // mean width of the black border, px
+  double white = NAN;      // median grey at the quiet zone's middle
+  double border_px = 0.0;  // mean width of the black border, px
 };
 
 // Where the profile along `t` first falls through `mid` (white outside to black inside),
@@ -131,37 +131,43 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagEdges(
     // Along the edge, one module short of each corner: there the other edge's blur begins.
     const int n =
         std::max(kMinCrossings, static_cast<int>(std::ceil(length_px * kEdgeSamplesPerPx)));
-    std::vector<double> blacks, whites;
+    std::vector<double> whites;
     EdgeData& edge = edges[k];
     for (int i = 0; i < n; ++i) {
       const double a = (1.0 - module) * (2.0 * (i + 0.5) / n - 1.0);
       const auto at = [&](double d) { return to_image(d * outward + a * along); };
       Transversal t{at(1.0 + module), at(1.0), at(1.0 - module)};
-      const Eigen::Vector2d black_middle = at(1.0 - 0.5 * module);
+      // The quiet zone's middle: the surroundings beyond it may be any grey.
       const Eigen::Vector2d white_middle = at(1.0 + 0.5 * module);
-      const double black = Sample(image, black_middle.x(), black_middle.y());
       const double white = Sample(image, white_middle.x(), white_middle.y());
-      if (std::isnan(black) || std::isnan(white)) continue;
-      blacks.push_back(black);
+      if (std::isnan(white)) continue;
       whites.push_back(white);
       edge.border_px += (t.edge - t.inner).norm();
       edge.transversals.push_back(t);
     }
     if (static_cast<int>(edge.transversals.size()) < kMinCrossings) return std::nullopt;
     edge.border_px /= static_cast<double>(edge.transversals.size());
-    edge.black = Median(blacks);
-    edge.white = Median(whites);
+    edge.white = Quantile(whites, 0.5);
   }
-  const EdgeData& widest = *std::max_element(
-      edges.begin(), edges.end(),
-      [](const EdgeData& a, const EdgeData& b) { return a.border_px < b.border_px; });
+  // One black level for the tag: the middle of a one-module border is greyed by the blur of
+  // both its edges (by 10 % of the contrast on 2 px modules under a 0.5 px blur), which would
+  // move the halfway level and with it every edge outward.
+  std::vector<double> module_greys;
+  for (int i = 0; i < border_modules; ++i) {
+    for (int j = 0; j < border_modules; ++j) {
+      const Eigen::Vector2d p =
+          to_image(Eigen::Vector2d(-1.0 + (i + 0.5) * module, -1.0 + (j + 0.5) * module));
+      const double grey = Sample(image, p.x(), p.y());
+      if (!std::isnan(grey)) module_greys.push_back(grey);
+    }
+  }
+  const double black = Quantile(module_greys, kBlackQuantile);
 
   std::array<std::pair<Eigen::Vector2d, Eigen::Vector2d>, 4> lines;
   for (int k = 0; k < 4; ++k) {
     const EdgeData& edge = edges[k];
-    const EdgeData& levels = edge.border_px >= kOwnLevelsMinBorderPx ? edge : widest;
-    if (!(levels.white > levels.black)) return std::nullopt;
-    const double mid = 0.5 * (levels.white + levels.black);
+    if (!(edge.white > black)) return std::nullopt;
+    const double mid = 0.5 * (edge.white + black);
     std::vector<Eigen::Vector2d> crossings;
     for (const Transversal& t : edge.transversals) {
       if (const auto c = Crossing(image, t, mid)) crossings.push_back(*c);
