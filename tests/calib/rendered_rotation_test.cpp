@@ -4,14 +4,15 @@
 // measured in held-out images. Nothing here knows the corner noise: it is whatever rendering
 // and detection give.
 //
-// NOT MET YET (docs/calibration.md, "Rendered images"): the rendered-and-detected corners carry
-// a systematic, geometry-dependent error (tags come out 0.5-1 % larger than they are, more on
-// the foreshortened tags a pitched-down camera sees; 0.16 px RMS even on a noise-free, blur-free
-// pinhole render), which 30 images do not average away. It biases cy by 6-9 px (2.7-3.7 %) and
-// T_cam_robot by 1.5-3 cm. The acceptance tests are therefore DISABLED_ (run them with
-// --gtest_also_run_disabled_tests: they fail, with the numbers); the enabled tests below hold
-// today's accuracy so that it cannot get worse unnoticed. Re-enable the acceptance once the
-// render/detect bias is fixed.
+// Until TagDetector re-measured the edges (DetectorOptions::subpixel_edges), libapriltag 3.3's
+// refine_edges made every small or foreshortened tag 0.5-1 % too large (+0.10-0.15 px per
+// corner; the renderer is exact, docs/calibration.md "Rendered images"), which biased cy by
+// 6-9 px and T_cam_robot by 1.5-3 cm. Now the corners carry 0.09-0.10 px RMS and no outward
+// bias (-0.01 to +0.003 px), and the near camera meets the acceptance. The mid-range camera
+// does not, for a reason no detector fixes at this accuracy: from 2.2 m with ~17 px tags the
+// calibration's own 1-sigma of cy is 2.9 px (1.26 %), above the 1 % tolerance (2.34 px); it
+// gives cy -3.2 px (1.1 sigma) and 1.15 cm. Its acceptance stays DISABLED_ (run it with
+// --gtest_also_run_disabled_tests), and the regression guard holds today's accuracy.
 
 #include <gtest/gtest.h>
 
@@ -77,8 +78,8 @@ struct Tolerances {
   double angle_deg = 0.0;
 };
 constexpr Tolerances kAcceptance = {0.01, 0.3, 0.01, 0.5};  // issue 4
-// Today's accuracy, with a margin over the worst of the two cameras (cy 3.7 %, 2.9 cm, 0.49 deg).
-constexpr Tolerances kRegressionGuard = {0.05, 0.3, 0.035, 0.6};
+// Today's accuracy with a margin: the mid-range camera's cy is 1.4 % off, its poses 1.15 cm.
+constexpr Tolerances kRegressionGuard = {0.02, 0.3, 0.015, 0.5};
 
 void ExpectRotationOnlyCalibration(const SimCamera& camera, std::uint64_t seed,
                                    const Tolerances& tolerance) {
@@ -150,13 +151,14 @@ void ExpectRotationOnlyCalibration(const SimCamera& camera, std::uint64_t seed,
       std::to_string(held_out_t) + " " + std::to_string(held_out_angle * 180.0 / testing::kPi));
 }
 
-// The simulator's mid-range placement: 2.15 m up, 2.2 m from the target, ~17 px tags.
+// The simulator's mid-range placement: 2.15 m up, 2.2 m from the target, ~17 px tags. Not met:
+// the 1 % on cy is below the estimate's own 1-sigma here (see the header).
 TEST(RenderedRotationOnlyTest, DISABLED_MidRangeCameraMeetsTheAcceptance) {
   ExpectRotationOnlyCalibration(testing::TestCamera(), 11, kAcceptance);
 }
 
 // Hung lower and nearer: 1.55 m from the target, ~22 px tags.
-TEST(RenderedRotationOnlyTest, DISABLED_NearCameraMeetsTheAcceptance) {
+TEST(RenderedRotationOnlyTest, NearCameraMeetsTheAcceptance) {
   ExpectRotationOnlyCalibration(testing::NearTestCamera(), 12, kAcceptance);
 }
 
