@@ -5,7 +5,10 @@
 //    the paper and the background is a convex polygon in the image (the homography of a
 //    square), and each pixel is the area-weighted mean of what covers it (polygon clipping,
 //    no sampling at all). That is the ideal camera the renderer approximates.
-// Both go through the same TagDetector; the corners are compared with the projected truth.
+// Both go through the same detector; the corners are compared with the projected truth. The
+// renderer turns out exact, and the outward bias (tags too large, more so the smaller and more
+// foreshortened they are) libapriltag's: it is there on the exact images too
+// (docs/calibration.md, "Rendered images").
 
 #include <apriltag/apriltag.h>
 #include <apriltag/common/image_u8.h>
@@ -210,57 +213,6 @@ double ExtraBlackArea(const GrayImage& rendered, const GrayImage& reference,
   return sum / (options.white_level - options.black_level);
 }
 
-TEST(RenderCornerBias, RendererMatchesTheExactBoxFilterAndBothDetectAlike) {
-  DetectorOptions detector_options;
-  detector_options.quad_decimate = 1.0;
-  TagDetector detector(detector_options);
-  DetectorOptions unrefined_options = detector_options;
-  unrefined_options.refine_edges = false;
-  TagDetector unrefined(unrefined_options);
-  for (const int supersample : {3, 8}) {
-    const RenderOptions options = CleanOptions(supersample);
-    const Renderer renderer(OneTagTarget(), options);
-    for (const double distance : {1.0, 1.5, 2.2}) {
-      for (const double tilt_deg : {0.0, 30.0, 50.0}) {
-        CornerStats ref, ren, ref_raw, ren_raw;
-        double max_diff = 0.0, extra_black = 0.0, perimeter = 0.0;
-        for (int i = 0; i < 12; ++i) {
-          const Scene scene = MakeScene(distance, tilt_deg * kPi / 180.0, 0.13 * i,
-                                        0.0137 * (i % 4) - 0.02, 0.011 * (i / 4) - 0.01);
-          const GrayImage reference = ReferenceRender(scene, options);
-          const GrayImage rendered = renderer.Render(scene.camera, scene.T_cam_robot, 1);
-          AddDetection(scene, reference, detector, ref);
-          AddDetection(scene, rendered, detector, ren);
-          AddDetection(scene, reference, unrefined, ref_raw);
-          AddDetection(scene, rendered, unrefined, ren_raw);
-          for (std::size_t p = 0; p < rendered.pixels.size(); ++p) {
-            max_diff = std::max(
-                max_diff, std::abs(static_cast<double>(rendered.pixels[p]) - reference.pixels[p]));
-          }
-          extra_black += ExtraBlackArea(rendered, reference, options);
-          const double half = kTagSize / 2;
-          perimeter +=
-              (ProjectPanelPoint(scene, -half, -half) - ProjectPanelPoint(scene, half, -half))
-                  .norm() +
-              (ProjectPanelPoint(scene, half, -half) - ProjectPanelPoint(scene, half, half))
-                  .norm() +
-              (ProjectPanelPoint(scene, half, half) - ProjectPanelPoint(scene, -half, half))
-                  .norm() +
-              (ProjectPanelPoint(scene, -half, half) - ProjectPanelPoint(scene, -half, -half))
-                  .norm();
-        }
-        std::printf(
-            "[ bias ] s=%d %.1f m %2.0f deg: exact RMS %.3f out %+.3f (raw %.3f %+.3f) | "
-            "renderer RMS %.3f out %+.3f (raw %.3f %+.3f) | max px diff %.0f, extra black "
-            "%.2f px^2/tag (outer perimeter %.1f px)\n",
-            supersample, distance, tilt_deg, ref.Rms(), ref.Outward(), ref_raw.Rms(),
-            ref_raw.Outward(), ren.Rms(), ren.Outward(), ren_raw.Rms(), ren_raw.Outward(), max_diff,
-            extra_black / 12, perimeter / 12);
-      }
-    }
-  }
-}
-
 // The paper target's panel k (3 x 3 tags), alone.
 TargetModel PaperPanel(int k) {
   const TargetModel paper = LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
@@ -274,14 +226,76 @@ TargetModel PaperPanel(int k) {
   }
   return TargetModel(paper.family(), {panel}, tags);
 }
-TargetModel PaperPanel0() { return PaperPanel(0); }
 
-// The near test camera's view of the robot turning in place: every tag's error in the whole
-// target's render and in the render of its panel alone.
-TEST(RenderCornerBias, NearCameraTurning) {
-  DetectorOptions detector_options;
-  detector_options.quad_decimate = 1.0;
-  TagDetector detector(detector_options);
+double Perimeter(const Scene& scene) {
+  double total = 0.0;
+  for (const TargetTag& tag : scene.target.tags()) {
+    std::array<Eigen::Vector2d, 4> uv;
+    const auto corners_robot = scene.target.CornersInRobot(tag.id);
+    for (int k = 0; k < 4; ++k) {
+      uv[k] = (scene.camera.K() * (scene.T_cam_robot * corners_robot[k])).hnormalized();
+    }
+    for (int k = 0; k < 4; ++k) total += (uv[(k + 1) % 4] - uv[k]).norm();
+  }
+  return total;
+}
+
+DetectorOptions FullResolution(bool subpixel_edges) {
+  DetectorOptions options;
+  options.quad_decimate = 1.0;  // config/detector.yaml
+  options.subpixel_edges = subpixel_edges;
+  return options;
+}
+
+// The renderer draws what an ideal area-sampling camera sees: the difference of its grey levels
+// from the exact image, as black area per pixel of tag outline (every module edge and the
+// paper's edge count in it), stays within 0.015 px either way and averages to nothing, and
+// the detector's corners on its images match those on the exact images, tilt by tilt.
+TEST(RenderCornerBias, RendererMatchesTheExactBoxFilter) {
+  TagDetector libapriltag(FullResolution(false));
+  double sum_shift = 0.0;
+  int num_configs = 0;
+  for (const TargetModel& target : {OneTagTarget(), PaperPanel(0)}) {
+    const RenderOptions options = CleanOptions(3);
+    const Renderer renderer(target, options);
+    for (const double distance : {1.0, 1.5, 2.2}) {
+      for (const double tilt_deg : {0.0, 30.0, 50.0}) {
+        CornerStats exact, rendered;
+        double extra_black = 0.0, perimeter = 0.0;
+        for (int i = 0; i < 6; ++i) {
+          const Scene scene = MakeScene(distance, tilt_deg * kPi / 180.0, 0.13 * i,
+                                        0.0137 * (i % 3) - 0.02, 0.011 * (i / 3) - 0.01, target);
+          const GrayImage reference = ReferenceRender(scene, options);
+          const GrayImage image = renderer.Render(scene.camera, scene.T_cam_robot, 1);
+          AddDetection(scene, reference, libapriltag, exact);
+          AddDetection(scene, image, libapriltag, rendered);
+          extra_black += ExtraBlackArea(image, reference, options);
+          perimeter += Perimeter(scene);
+        }
+        std::printf(
+            "[ render ] %zu tags, %.1f m, %2.0f deg: extra black %+.4f px per px of outline; "
+            "libapriltag corners: exact RMS %.3f outward %+.3f, rendered RMS %.3f outward "
+            "%+.3f px\n",
+            target.NumTags(), distance, tilt_deg, extra_black / perimeter, exact.Rms(),
+            exact.Outward(), rendered.Rms(), rendered.Outward());
+        EXPECT_LT(std::abs(extra_black / perimeter), 0.015);
+        sum_shift += extra_black / perimeter;
+        ++num_configs;
+        EXPECT_EQ(rendered.tags, exact.tags);
+        EXPECT_NEAR(rendered.Rms(), exact.Rms(), 0.01);
+        EXPECT_NEAR(rendered.Outward(), exact.Outward(), 0.01);
+      }
+    }
+  }
+  EXPECT_LT(std::abs(sum_shift / num_configs), 0.002);
+}
+
+// The near test camera's view of the robot turning in place, each panel drawn alone by the
+// exact box filter: libapriltag's corners carry the outward bias on these exact images (its
+// refine_edges on borders under ~2.5 px), TagDetector's re-measured edges do not.
+TEST(RenderCornerBias, OutwardBiasIsLibapriltagsAndSubpixelEdgesRemoveIt) {
+  TagDetector libapriltag(FullResolution(false));
+  TagDetector camnet(FullResolution(true));
   const TargetModel paper = LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
   CameraModel camera;
   camera.width = 640;
@@ -289,101 +303,29 @@ TEST(RenderCornerBias, NearCameraTurning) {
   camera.params << 790.0, 786.0, 326.0, 234.0, 0.0, 0.0, 0.0, 0.0, 0.0;
   const Eigen::Isometry3d T_world_cam = LookAtPose({-1.0, 0.0, 1.7}, {0.0, 0.0, 0.49});
   const RenderOptions options = CleanOptions(3);
-  const Renderer whole(paper, options);
-  std::vector<TargetModel> singles;
-  for (int k = 0; k < 6; ++k) singles.push_back(PaperPanel(k));
-  CornerStats all, alone, alone_ref, alone_raw;
-  DetectorOptions raw_options = detector_options;
-  raw_options.refine_edges = false;
-  TagDetector unrefined(raw_options);
+  std::vector<TargetModel> panels;
+  for (int k = 0; k < 6; ++k) panels.push_back(PaperPanel(k));
+  CornerStats before, after;
   for (int i = 0; i < 30; ++i) {
     Eigen::Isometry3d T_world_robot = Eigen::Isometry3d::Identity();
     T_world_robot.linear() = Eigen::AngleAxisd(0.21 * i, Eigen::Vector3d::UnitZ()).matrix();
     const Eigen::Isometry3d T_cam_robot = T_world_cam.inverse() * T_world_robot;
-    Scene scene{paper, camera, T_cam_robot};
-    AddDetection(scene, whole.Render(camera, T_cam_robot, 1), detector, all);
     for (int k = 0; k < 6; ++k) {
-      Scene one{singles[k], camera, T_cam_robot * paper.panels()[k].T_robot_panel};
-      const Renderer r(singles[k], options);
-      AddDetection(one, r.Render(camera, one.T_cam_robot, 1), detector, alone);
+      const Scene one{panels[k], camera, T_cam_robot * paper.panels()[k].T_robot_panel};
       const GrayImage exact = ReferenceRender(one, options);
-      AddDetection(one, exact, detector, alone_ref);
-      AddDetection(one, exact, unrefined, alone_raw);
+      AddDetection(one, exact, libapriltag, before);
+      AddDetection(one, exact, camnet, after);
     }
   }
   std::printf(
-      "[ near ] whole target: %d tags RMS %.3f out %+.3f | panels alone: %d tags RMS %.3f "
-      "out %+.3f | exact %d tags RMS %.3f out %+.3f | exact unrefined RMS %.3f out %+.3f\n",
-      all.tags, all.Rms(), all.Outward(), alone.tags, alone.Rms(), alone.Outward(), alone_ref.tags,
-      alone_ref.Rms(), alone_ref.Outward(), alone_raw.Rms(), alone_raw.Outward());
-}
-
-TEST(RenderCornerBias, PaperPanelOptions) {
-  DetectorOptions detector_options;
-  detector_options.quad_decimate = 1.0;
-  TagDetector detector(detector_options);
-  const TargetModel target = PaperPanel0();
-  for (int variant = 0; variant < 6; ++variant) {
-    RenderOptions options = CleanOptions(3);
-    if (variant == 1) options.draw_plate_edges = true;
-    if (variant == 2) options.panel_shading = RenderOptions{}.panel_shading;
-    if (variant == 3) options.background_texture = 1.0;
-    if (variant == 4) options.exposure_min = 0.85, options.exposure_max = 1.15;
-    if (variant == 5) {
-      options = RenderOptions{};
-      options.blur_sigma_px = 0.0;
-      options.noise_sigma = 0.0;
-    }
-    const Renderer renderer(target, options);
-    for (const double distance : {1.0, 1.5, 2.2}) {
-      for (const double tilt_deg : {0.0, 30.0, 50.0}) {
-        CornerStats ren;
-        for (int i = 0; i < 6; ++i) {
-          const Scene scene = MakeScene(distance, tilt_deg * kPi / 180.0, 0.05 * i,
-                                        0.0137 * (i % 3) - 0.02, 0.011 * (i / 3) - 0.01, target);
-          AddDetection(scene, renderer.Render(scene.camera, scene.T_cam_robot, 1 + i), detector,
-                       ren);
-        }
-        std::printf("[ variant %d ] %.1f m %2.0f deg: renderer %d tags RMS %.3f out %+.3f\n",
-                    variant, distance, tilt_deg, ren.tags, ren.Rms(), ren.Outward());
-      }
-    }
-  }
-}
-
-TEST(RenderCornerBias, PaperPanel) {
-  DetectorOptions detector_options;
-  detector_options.quad_decimate = 1.0;
-  TagDetector detector(detector_options);
-  const TargetModel target = PaperPanel0();
-  for (const int supersample : {3}) {
-    const RenderOptions options = CleanOptions(supersample);
-    const Renderer renderer(target, options);
-    for (const double distance : {1.0, 1.5, 2.2}) {
-      for (const double tilt_deg : {0.0, 30.0, 50.0}) {
-        CornerStats ref, ren;
-        double max_diff = 0.0, extra_black = 0.0;
-        for (int i = 0; i < 6; ++i) {
-          const Scene scene = MakeScene(distance, tilt_deg * kPi / 180.0, 0.05 * i,
-                                        0.0137 * (i % 3) - 0.02, 0.011 * (i / 3) - 0.01, target);
-          const GrayImage reference = ReferenceRender(scene, options);
-          const GrayImage rendered = renderer.Render(scene.camera, scene.T_cam_robot, 1);
-          AddDetection(scene, reference, detector, ref);
-          AddDetection(scene, rendered, detector, ren);
-          for (std::size_t p = 0; p < rendered.pixels.size(); ++p) {
-            max_diff = std::max(
-                max_diff, std::abs(static_cast<double>(rendered.pixels[p]) - reference.pixels[p]));
-          }
-          extra_black += ExtraBlackArea(rendered, reference, options);
-        }
-        std::printf(
-            "[ panel ] s=%d %.1f m %2.0f deg: exact %d tags RMS %.3f out %+.3f | "
-            "renderer %d tags RMS %.3f out %+.3f | max px diff %.0f, extra black %.2f px^2/image\n",
-            supersample, distance, tilt_deg, ref.tags, ref.Rms(), ref.Outward(), ren.tags,
-            ren.Rms(), ren.Outward(), max_diff, extra_black / 6);
-      }
-    }
-  }
+      "[ exact ] near camera, panels alone: libapriltag %d tags RMS %.3f outward %+.3f px | "
+      "subpixel edges %d tags RMS %.3f outward %+.3f px\n",
+      before.tags, before.Rms(), before.Outward(), after.tags, after.Rms(), after.Outward());
+  EXPECT_GE(before.tags, 300);
+  EXPECT_EQ(after.tags, before.tags);
+  EXPECT_GT(before.Outward(), 0.03);
+  EXPECT_LT(std::abs(after.Outward()), 0.02);
+  EXPECT_LT(after.Rms(), 0.6 * before.Rms());
 }
 
 }  // namespace

@@ -1,11 +1,12 @@
-// The rendered observation path against independent truth: libapriltag's own
-// detector on the rendered pixels, compared with CameraModel::Project of the
-// target's true corners and with a ray-cast visibility check of every tag.
+// The rendered observation path against independent truth: camnet's TagDetector
+// (libapriltag plus the re-measured edges) on the rendered pixels, compared with
+// CameraModel::Project of the target's true corners and with a ray-cast
+// visibility check of every tag. The corner checks include the outward bias
+// (along each corner's direction from the tag centre): a tag drawn or detected
+// too large cancels in the mean error vector, which is how libapriltag's
+// +0.05-0.08 px outward bias here (0.12 px RMS) went unnoticed while only the
+// mean and a 0.3 px RMS were checked.
 
-#include <apriltag/apriltag.h>
-#include <apriltag/common/image_u8.h>
-#include <apriltag/common/zarray.h>
-#include <apriltag/tag36h11.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "camnet/camera/camera_model.h"
+#include "camnet/detection/tag_detector.h"
 #include "camnet/sim/renderer.h"
 #include "camnet/target/target_config.h"
 #include "test_support.h"
@@ -55,40 +57,27 @@ struct Detection {
   std::array<Eigen::Vector2d, 4> corners;  // OpenCV pixels
 };
 
-// libapriltag with its default settings (as camnet's TagDetector defaults) but one thread and
-// the given quad decimation.
+// camnet's TagDetector (libapriltag with its default settings, one thread, the given quad
+// decimation, then the re-measured edges of DetectorOptions::subpixel_edges).
 class AprilTagDetector {
  public:
-  explicit AprilTagDetector(double quad_decimate)
-      : family_(tag36h11_create()), detector_(apriltag_detector_create()) {
-    apriltag_detector_add_family(detector_, family_);
-    detector_->nthreads = 1;
-    detector_->quad_decimate = static_cast<float>(quad_decimate);
-  }
-  ~AprilTagDetector() {
-    apriltag_detector_destroy(detector_);
-    tag36h11_destroy(family_);
-  }
+  explicit AprilTagDetector(double quad_decimate) : detector_(Options(quad_decimate)) {}
 
-  std::vector<Detection> Detect(RenderedImage image) const {
-    image_u8_t wrapped{image.width, image.height, image.width, image.pixels.data()};
-    zarray_t* found = apriltag_detector_detect(detector_, &wrapped);
+  std::vector<Detection> Detect(const RenderedImage& image) const {
     std::vector<Detection> detections;
-    for (int i = 0; i < zarray_size(found); ++i) {
-      apriltag_detection_t* det = nullptr;
-      zarray_get(found, i, &det);
-      Detection d{det->id, {}};
-      // AprilTag puts pixel centres at +0.5: convert to OpenCV's integer centres.
-      for (int k = 0; k < 4; ++k) d.corners[k] = {det->p[k][0] - 0.5, det->p[k][1] - 0.5};
-      detections.push_back(d);
+    for (const TagDetection& tag : detector_.DetectAll(ViewOf(image))) {
+      detections.push_back(Detection{tag.tag_id, tag.corners});
     }
-    apriltag_detections_destroy(found);
     return detections;
   }
 
  private:
-  apriltag_family_t* family_;
-  apriltag_detector_t* detector_;
+  static DetectorOptions Options(double quad_decimate) {
+    DetectorOptions options;
+    options.quad_decimate = quad_decimate;
+    return options;
+  }
+  mutable TagDetector detector_;
 };
 
 enum class Visibility { kVisible, kInvisible, kBorderline };
@@ -212,9 +201,13 @@ struct AccuracySummary {
   int visible = 0, borderline = 0, invisible = 0, detected_visible = 0;
   double sum_sq = 0.0, max_error = 0.0;
   Eigen::Vector2d sum_error = Eigen::Vector2d::Zero();
+  // Along each corner's direction from the tag centre: a tag drawn or detected too large
+  // shows here, while it cancels in the mean error vector.
+  double sum_outward = 0.0;
   int num_corners = 0;
   double Rms() const { return std::sqrt(sum_sq / std::max(1, num_corners)); }
   Eigen::Vector2d Bias() const { return sum_error / std::max(1, num_corners); }
+  double Outward() const { return sum_outward / std::max(1, num_corners); }
 };
 
 // How the detector is run and where its decoding limit lies.
@@ -260,10 +253,12 @@ AccuracySummary CheckPoses(const Renderer& renderer, const CameraModel& camera,
           if (!detected) break;
           ++summary.detected_visible;
           const auto truth = oracle.ProjectedCorners(tag);
+          const Eigen::Vector2d centre = 0.25 * (truth[0] + truth[1] + truth[2] + truth[3]);
           for (int k = 0; k < 4; ++k) {
             const Eigen::Vector2d error = by_id[tag.id]->corners[k] - truth[k];
             summary.sum_sq += error.squaredNorm();
             summary.sum_error += error;
+            summary.sum_outward += error.dot((truth[k] - centre).normalized());
             summary.max_error = std::max(summary.max_error, error.norm());
             ++summary.num_corners;
           }
@@ -285,8 +280,8 @@ void Report(const char* what, const AccuracySummary& s) {
   std::cout << what << ": " << s.visible << " visible tags (" << s.detected_visible
             << " detected), " << s.borderline << " borderline, " << s.invisible
             << " hidden; corner RMS " << s.Rms() << " px, max " << s.max_error << " px, bias ("
-            << s.Bias().x() << ", " << s.Bias().y() << ") px over " << s.num_corners
-            << " corners\n";
+            << s.Bias().x() << ", " << s.Bias().y() << ") px, outward " << s.Outward()
+            << " px over " << s.num_corners << " corners\n";
 }
 
 TEST(RendererDetection, CleanRendersGiveExactlyTheVisibleTagsWithSubPixelCorners) {
@@ -295,10 +290,12 @@ TEST(RendererDetection, CleanRendersGiveExactlyTheVisibleTagsWithSubPixelCorners
   Report("clean, distorted camera", summary);
   // The poses must exercise the check: most of the target's two facing panels per view.
   EXPECT_GE(summary.visible, 16 * 8);
-  EXPECT_LE(summary.Rms(), 0.3);
+  EXPECT_LE(summary.Rms(), 0.2);
   EXPECT_LE(summary.max_error, 1.0);
-  // A pixel-convention slip (0.5 px) or a flipped texture would show as a bias.
+  // A pixel-convention slip (0.5 px) or a flipped texture would show as a bias; tags drawn or
+  // detected too large (libapriltag's refine_edges alone gave +0.05-0.15 px) as an outward one.
   EXPECT_LE(summary.Bias().norm(), 0.05);
+  EXPECT_LE(std::abs(summary.Outward()), 0.03);
 }
 
 TEST(RendererDetection, WithoutDistortionCornersAreAsAccurate) {
@@ -308,8 +305,9 @@ TEST(RendererDetection, WithoutDistortionCornersAreAsAccurate) {
   const AccuracySummary summary = CheckPoses(renderer, pinhole, RandomPoses(8, 11));
   Report("clean, pinhole camera", summary);
   EXPECT_GE(summary.visible, 8 * 8);
-  EXPECT_LE(summary.Rms(), 0.3);
+  EXPECT_LE(summary.Rms(), 0.2);
   EXPECT_LE(summary.Bias().norm(), 0.05);
+  EXPECT_LE(std::abs(summary.Outward()), 0.03);
 }
 
 TEST(RendererDetection, DefaultNoiseAndExposureStillGiveTheVisibleTags) {
