@@ -6,3 +6,6 @@ detector:
   family: tag36h11
   quad_decimate: 1
   refine_edges: true
+  # camnet re-measures every edge after libapriltag: its refine_edges makes small
+  # and foreshortened tags too large (docs/calibration.md, "Rendered images").
+  subpixel_edges: true

@@ -90,6 +90,7 @@ TEST(DetectorConfig, ReadsEveryKey) {
       "  quad_decimate: 1.5\n"
       "  quad_sigma: 0.8\n"
       "  refine_edges: false\n"
+      "  subpixel_edges: false\n"
       "  decode_sharpening: 0.5\n"
       "  nthreads: 3\n"
       "  max_hamming: 1\n"
@@ -99,6 +100,7 @@ TEST(DetectorConfig, ReadsEveryKey) {
   EXPECT_EQ(options.quad_decimate, 1.5);
   EXPECT_EQ(options.quad_sigma, 0.8);
   EXPECT_FALSE(options.refine_edges);
+  EXPECT_FALSE(options.subpixel_edges);
   EXPECT_EQ(options.decode_sharpening, 0.5);
   EXPECT_EQ(options.nthreads, 3);
   EXPECT_EQ(options.max_hamming, 1);
@@ -116,6 +118,7 @@ TEST(DetectorConfig, MissingKeysKeepDefaultsAndOtherSectionsAreIgnored) {
   EXPECT_EQ(options.family, defaults.family);
   EXPECT_EQ(options.quad_sigma, defaults.quad_sigma);
   EXPECT_EQ(options.refine_edges, defaults.refine_edges);
+  EXPECT_EQ(options.subpixel_edges, defaults.subpixel_edges);
   EXPECT_EQ(options.decode_sharpening, defaults.decode_sharpening);
   EXPECT_EQ(options.nthreads, defaults.nthreads);
   EXPECT_EQ(options.max_hamming, defaults.max_hamming);

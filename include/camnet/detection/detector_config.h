@@ -8,6 +8,7 @@
 //     quad_decimate: 1.0        # 1 = full resolution: safer for small tags
 //     quad_sigma: 0.0
 //     refine_edges: true
+//     subpixel_edges: true      # camnet's re-measured edges (false: libapriltag's corners)
 //     decode_sharpening: 0.25
 //     nthreads: 1
 //     max_hamming: 2
