@@ -14,6 +14,10 @@ constexpr double kBlackQuantile = 0.1;
 // Samples along each edge (per pixel of its length) and along each transversal (per pixel).
 constexpr double kEdgeSamplesPerPx = 2.0;
 constexpr double kProfileSamplesPerPx = 10.0;
+// At most this many transversals per edge, and each at most this far (px) to either side of
+// libapriltag's edge (which is within about a pixel): large tags cost no more than needed.
+constexpr int kMaxTransversals = 200;
+constexpr double kMaxSearchPx = 3.0;
 // Fewer crossings than this on an edge: the edge is not measured.
 constexpr int kMinCrossings = 4;
 
@@ -54,7 +58,8 @@ double Quantile(std::vector<double> values, double q) {
   return *at;
 }
 
-// One transversal of an edge: from the quiet zone's outer edge to the border's inner edge.
+// One transversal of an edge: from the quiet zone to the black border, at most a module (and
+// kMaxSearchPx) to either side of the edge.
 struct Transversal {
   Eigen::Vector2d outer, edge, inner;  // OpenCV pixels
 };
@@ -129,20 +134,23 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagEdges(
     const Eigen::Vector2d along = 0.5 * (square[(k + 1) % 4] - square[k]);    // unit axis
     const double length_px = (corners[(k + 1) % 4] - corners[k]).norm();
     // Along the edge, one module short of each corner: there the other edge's blur begins.
-    const int n =
-        std::max(kMinCrossings, static_cast<int>(std::ceil(length_px * kEdgeSamplesPerPx)));
+    const int n = std::clamp(static_cast<int>(std::ceil(length_px * kEdgeSamplesPerPx)),
+                             kMinCrossings, kMaxTransversals);
     std::vector<double> whites;
     EdgeData& edge = edges[k];
     for (int i = 0; i < n; ++i) {
       const double a = (1.0 - module) * (2.0 * (i + 0.5) / n - 1.0);
       const auto at = [&](double d) { return to_image(d * outward + a * along); };
-      Transversal t{at(1.0 + module), at(1.0), at(1.0 - module)};
+      const Eigen::Vector2d on_edge = at(1.0);
+      const double module_px = (on_edge - at(1.0 - module)).norm();
+      const double reach = module * std::min(1.0, kMaxSearchPx / module_px);
+      const Transversal t{at(1.0 + reach), on_edge, at(1.0 - reach)};
       // The quiet zone's middle: the surroundings beyond it may be any grey.
       const Eigen::Vector2d white_middle = at(1.0 + 0.5 * module);
       const double white = Sample(image, white_middle.x(), white_middle.y());
       if (std::isnan(white)) continue;
       whites.push_back(white);
-      edge.border_px += (t.edge - t.inner).norm();
+      edge.border_px += module_px;
       edge.transversals.push_back(t);
     }
     if (static_cast<int>(edge.transversals.size()) < kMinCrossings) return std::nullopt;
