@@ -141,6 +141,34 @@ TEST(AprilTagReference, OpenCvDecodeStaysClose) {
   }
 }
 
+// Real photos have no corner truth, but a corner measurement should not depend on how the quads
+// were found. libapriltag's corners move by up to 1.8 px between quad_decimate 2 and 1 on these
+// (15-45 px tags, JPEG); the re-measured edges (subpixel_edges, the default) by under 0.3 px.
+TEST(AprilTagReference, SubpixelEdgesDoNotDependOnTheQuadSearch) {
+  CAMNET_REQUIRE_SHARED_DATA("apriltag_test");
+  const auto dir = shared_data_dir / "apriltag_test";
+  double worst_libapriltag = 0.0, worst_subpixel = 0.0;
+  for (const char* name : kImages) {
+    const GrayImage image = LoadGrayImage(dir / (std::string(name) + ".jpg"));
+    const auto detect = [&](double quad_decimate, bool subpixel_edges) {
+      DetectorOptions options;
+      options.quad_decimate = quad_decimate;
+      options.subpixel_edges = subpixel_edges;
+      return TagDetector(options).DetectAll(ViewOf(image));
+    };
+    const auto lib_coarse = detect(2.0, false), lib_fine = detect(1.0, false);
+    const auto sub_coarse = detect(2.0, true), sub_fine = detect(1.0, true);
+    ASSERT_EQ(sub_coarse.size(), lib_coarse.size()) << name;  // same tags found
+    worst_libapriltag = std::max(worst_libapriltag, WorstMatch(lib_coarse, lib_fine));
+    worst_subpixel = std::max(worst_subpixel, WorstMatch(sub_coarse, sub_fine));
+  }
+  std::printf(
+      "[ decimate 2 vs 1 ] worst corner change: libapriltag %.3f px, subpixel edges %.3f px\n",
+      worst_libapriltag, worst_subpixel);
+  EXPECT_GT(worst_libapriltag, 1.0);
+  EXPECT_LT(worst_subpixel, 0.3);
+}
+
 // Three of the five tags are under 20 px across; like the upstream
 // dt-apriltags test, search at full resolution (quad_decimate 1).
 TEST(DuckietownImage, FindsTheListedIds) {
