@@ -39,11 +39,12 @@ Eigen::Matrix3d HomographyFromCorners(const std::array<Eigen::Vector2d, 4>& q,
   return H;
 }
 
-// Bilinear grey level at (x, y) in OpenCV pixels; NaN outside the image.
+// Bilinear grey level at (x, y) in OpenCV pixels; NaN outside the image (or for a non-finite
+// position: the comparisons below fail before any conversion to int).
 double Sample(const GrayImageView& image, double x, double y) {
+  if (!(x >= 0.0 && y >= 0.0 && x < image.width - 1 && y < image.height - 1)) return NAN;
   const double fx = std::floor(x), fy = std::floor(y);
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-  if (!(x0 >= 0 && y0 >= 0 && x0 + 1 < image.width && y0 + 1 < image.height)) return NAN;
   const double ax = x - fx, ay = y - fy;
   const std::uint8_t* row0 = image.data + static_cast<std::ptrdiff_t>(y0) * image.stride + x0;
   const std::uint8_t* row1 = row0 + image.stride;
