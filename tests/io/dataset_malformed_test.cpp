@@ -114,8 +114,9 @@ TEST_F(MalformedDataset, MissingFile) {
 
 TEST_F(MalformedDataset, UnknownVersion) {
   Edit("dataset.yaml", "version: 1", "version: 2");
-  EXPECT_THAT(Error(),
-              MatchesRegex(".*dataset\\.yaml:2:10: version: unsupported dataset format version 2.*"));
+  EXPECT_THAT(
+      Error(),
+      MatchesRegex(".*dataset\\.yaml:2:10: version: unsupported dataset format version 2.*"));
 }
 
 TEST_F(MalformedDataset, UnknownKeyInDatasetYaml) {
