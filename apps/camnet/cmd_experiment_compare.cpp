@@ -24,6 +24,7 @@
 #include "camnet/pipeline/mapping_pipeline.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/smoothing.h"
+#include "camnet/seed_runner.h"
 #include "camnet/sim/scenario.h"
 #include "camnet/sim/scenario_runner.h"
 #include "camnet/target/target_config.h"
@@ -148,27 +149,9 @@ int RunStudy(const CompareStudyArgs& args) {
   const MappingConfig config =
       args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
 
-  std::vector<SeedResult> results(args.seeds);
-  std::atomic<int> next{0};
-  std::atomic<int> done{0};
-  std::mutex error_mutex;
-  std::string error;
-  auto worker = [&] {
-    for (int i = next++; i < args.seeds; i = next++) {
-      try {
-        results[i] = RunSeed(scenario, config, args.first_seed + i);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        error = "seed " + std::to_string(args.first_seed + i) + ": " + e.what();
-      }
-      std::fprintf(stderr, "\rseeds %d/%d", ++done, args.seeds);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < args.threads; ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  std::fprintf(stderr, "\n");
-  if (!error.empty()) throw std::runtime_error(error);
+  const std::vector<SeedResult> results =
+      RunSeeds<SeedResult>(args.seeds, args.first_seed, args.threads,
+                           [&](int seed) { return RunSeed(scenario, config, seed); });
 
   std::printf("%d seeds of %s, odometry noise x%g\n", args.seeds, args.scenario.c_str(),
               args.odometry_noise_scale);

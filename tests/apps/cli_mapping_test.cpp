@@ -129,3 +129,41 @@ TEST(CamnetCompare, ADatasetWithoutGroundTruthIsRefused) {
 
 }  // namespace
 }  // namespace camnet
+
+namespace camnet {
+namespace {
+
+// The two studies on a small scenario, one seed each: they run, print their tables and write
+// JSON with the fields the docs quote.
+TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "camnet_cli_experiment";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto r = RunCamnet(
+      "experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 2 "
+      "--threads 2 --out '" +
+      (dir / "compare.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("camera NEES smoother"), std::string::npos) << r.output;
+  nlohmann::json j = ReadJson(dir / "compare.json");
+  EXPECT_EQ(j["seeds"].get<int>(), 2);
+  for (const char* key : {"robot_ate_m", "robot_max_jump_m", "camera_position_rmse_m"}) {
+    EXPECT_TRUE(j["ekf"][key].is_number()) << key;
+    EXPECT_TRUE(j["smoother"][key].is_number()) << key;
+  }
+  EXPECT_EQ(j["smoother"]["camera_nees_samples"].get<int>(), 6);  // 2 seeds x 3 cameras
+
+  r = RunCamnet("experiment nees --scenario tests/pipeline/small_loop.yaml --seeds 2 --out '" +
+                (dir / "nees.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = ReadJson(dir / "nees.json");
+  EXPECT_EQ(j["cameras_pooled"]["runs"].get<int>(), 6);
+  EXPECT_TRUE(j["robot_final"]["average_nees"].is_number());
+
+  r = RunCamnet("experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 0");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--seeds"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace camnet
