@@ -18,6 +18,7 @@
 
 #include "camnet/commands.h"
 #include "camnet/estimation/smoother/network_smoother.h"
+#include "camnet/eval/intrinsics_errors.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/eval/metrics_json.h"
 #include "camnet/io/dataset.h"
@@ -73,25 +74,17 @@ SmoothingOptions ToSmoothingOptions(const CompareArgs& args, SmoothingOptions op
   return options;
 }
 
-// Per-camera intrinsics errors against the ground truth (px for fx, fy, cx, cy).
-Json IntrinsicsErrors(const MapEstimate& estimate, const GroundTruth& truth) {
-  double focal = 0.0, principal = 0.0;
-  int n = 0;
+// The intrinsics errors against the ground truth as JSON (px for fx, fy, cx, cy).
+Json IntrinsicsErrorsJson(const MapEstimate& estimate, const GroundTruth& truth) {
+  const IntrinsicsErrors errors = ComputeIntrinsicsErrors(estimate, truth);
   Json cameras = Json::array();
-  for (const CameraPoseEstimate& camera : estimate.cameras) {
-    if (!camera.intrinsics) continue;
-    const auto it = std::find_if(truth.cameras.begin(), truth.cameras.end(),
-                                 [&](const CameraTruth& t) { return t.cam == camera.cam; });
-    if (it == truth.cameras.end()) continue;
-    const IntrinsicsVector e = camera.intrinsics->camera.params - it->camera.params;
-    focal += e[kIndexFx] * e[kIndexFx] + e[kIndexFy] * e[kIndexFy];
-    principal += e[kIndexCx] * e[kIndexCx] + e[kIndexCy] * e[kIndexCy];
-    ++n;
+  for (const CameraIntrinsicsError& c : errors.cameras) {
     cameras.push_back(
-        {{"cam", camera.cam}, {"error", std::vector<double>(e.data(), e.data() + kNumIntrinsics)}});
+        {{"cam", c.cam},
+         {"error", std::vector<double>(c.error.data(), c.error.data() + kNumIntrinsics)}});
   }
-  return Json{{"focal_rmse_px", n > 0 ? std::sqrt(focal / (2 * n)) : NAN},
-              {"principal_point_rmse_px", n > 0 ? std::sqrt(principal / (2 * n)) : NAN},
+  return Json{{"focal_rmse_px", errors.focal_rmse_px},
+              {"principal_point_rmse_px", errors.principal_point_rmse_px},
               {"cameras", cameras}};
 }
 
@@ -156,13 +149,10 @@ int RunCompare(const CompareArgs& args) {
   fs::create_directories(out);
   WriteMappingResults(out / "ekf", ekf_run.results);
   WriteMappingResults(out / "smoother", smoother_run.results);
-  const OdometryModel odometry_model(dataset.odometry_noise);
-  WriteG2o(CameraNetworkGraph(ekf_run.results.estimate, dataset.odometry, odometry_model,
-                              prepared.measurements),
-           out / "ekf" / "graph.g2o");
-  WriteG2o(CameraNetworkGraph(smoother_run.results.estimate, dataset.odometry, odometry_model,
-                              smoothed.measurements),
-           out / "smoother" / "graph.g2o");
+  WriteNetworkGraph(out / "ekf" / "graph.g2o", ekf_run.results.estimate, dataset,
+                    prepared.measurements);
+  WriteNetworkGraph(out / "smoother" / "graph.g2o", smoother_run.results.estimate, dataset,
+                    smoothed.measurements);
 
   const GroundTruth& truth = *dataset.groundtruth;
   const MapMetrics ekf_metrics =
@@ -172,7 +162,7 @@ int RunCompare(const CompareArgs& args) {
 
   Json ekf_json = Json::parse(MapMetricsJson(ekf_metrics));
   ekf_json["run_time_s"] = ekf_seconds;
-  ekf_json["intrinsics"] = IntrinsicsErrors(ekf_run.results.estimate, truth);
+  ekf_json["intrinsics"] = IntrinsicsErrorsJson(ekf_run.results.estimate, truth);
   Json smoother_json = Json::parse(MapMetricsJson(smoother_metrics));
   smoother_json["run_time_s"] = smoother_seconds;
   smoother_json["solve_time_s"] = summary.solve_seconds;
@@ -185,7 +175,7 @@ int RunCompare(const CompareArgs& args) {
   smoother_json["num_pose_residuals"] = summary.num_pose_residuals;
   smoother_json["num_measurements"] = smoothed.num_measurements;
   smoother_json["uses_calibration_images"] = smoothing.use_calibration_images;
-  smoother_json["intrinsics"] = IntrinsicsErrors(smoother_run.results.estimate, truth);
+  smoother_json["intrinsics"] = IntrinsicsErrorsJson(smoother_run.results.estimate, truth);
   const auto ratio = [](double a, double b) { return a != 0.0 ? b / a : NAN; };
   Json document{
       {"format", "camnet-compare"},

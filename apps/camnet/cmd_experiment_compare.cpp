@@ -19,6 +19,7 @@
 
 #include "camnet/commands.h"
 #include "camnet/eval/chi2.h"
+#include "camnet/eval/intrinsics_errors.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_pipeline.h"
@@ -61,22 +62,10 @@ struct SeedResult {
   BackendResult ekf, smoother, odometry;
 };
 
-void IntrinsicsErrors(const MapEstimate& map, const GroundTruth& truth, BackendResult* r) {
-  double focal = 0.0, principal = 0.0;
-  int n = 0;
-  for (const CameraPoseEstimate& c : map.cameras) {
-    if (!c.intrinsics) continue;
-    for (const CameraTruth& t : truth.cameras) {
-      if (t.cam != c.cam) continue;
-      const IntrinsicsVector e = c.intrinsics->camera.params - t.camera.params;
-      focal += e[kIndexFx] * e[kIndexFx] + e[kIndexFy] * e[kIndexFy];
-      principal += e[kIndexCx] * e[kIndexCx] + e[kIndexCy] * e[kIndexCy];
-      ++n;
-    }
-  }
-  if (n == 0) return;
-  r->focal_rmse_px = std::sqrt(focal / (2 * n));
-  r->principal_rmse_px = std::sqrt(principal / (2 * n));
+void SetIntrinsicsErrors(const MapEstimate& map, const GroundTruth& truth, BackendResult* r) {
+  const IntrinsicsErrors errors = ComputeIntrinsicsErrors(map, truth);
+  r->focal_rmse_px = errors.focal_rmse_px;
+  r->principal_rmse_px = errors.principal_point_rmse_px;
 }
 
 BackendResult Summarize(const MapMetrics& m) {
@@ -112,12 +101,12 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
 
   out.ekf = Summarize(ComputeMapMetrics(truth, ekf_run.results.estimate, &dataset.odometry));
   out.ekf.seconds = ekf_seconds;
-  IntrinsicsErrors(ekf_run.results.estimate, truth, &out.ekf);
+  SetIntrinsicsErrors(ekf_run.results.estimate, truth, &out.ekf);
   out.smoother =
       Summarize(ComputeMapMetrics(truth, smoothed.run.results.estimate, &dataset.odometry));
   out.smoother.seconds = smoothed.seconds;
   out.smoother.ok = smoothed.summary.usable && smoothed.summary.covariance_ok;
-  IntrinsicsErrors(smoothed.run.results.estimate, truth, &out.smoother);
+  SetIntrinsicsErrors(smoothed.run.results.estimate, truth, &out.smoother);
   out.odometry = Summarize(ComputeMapMetrics(truth, *ekf_run.results.dead_reckoning, nullptr));
   return out;
 }

@@ -113,9 +113,8 @@ int RunMap(const MapArgs& args) {
       const SmoothingRun smoothed =
           RunSmoothing(pipeline, dataset, prepared, target, config.smoothing, progress);
       WriteMappingResults(out, smoothed.run.results);
-      WriteG2o(CameraNetworkGraph(smoothed.run.results.estimate, dataset.odometry,
-                                  OdometryModel(dataset.odometry_noise), smoothed.measurements),
-               out / "graph.g2o");
+      WriteNetworkGraph(out / "graph.g2o", smoothed.run.results.estimate, dataset,
+                        smoothed.measurements);
       PrintSmootherSummary(smoothed);
       std::cout << "  results in " << out.string() << "\n";
       if (!smoothed.summary.usable) exit_code = 2;
@@ -124,9 +123,7 @@ int RunMap(const MapArgs& args) {
     std::unique_ptr<Estimator> estimator = MakeEstimator(backend, dataset, backend_options);
     const MappingRun run = pipeline.Filter(dataset, prepared, *estimator, name, progress);
     WriteMappingResults(out, run.results);
-    WriteG2o(CameraNetworkGraph(run.results.estimate, dataset.odometry,
-                                OdometryModel(dataset.odometry_noise), prepared.measurements),
-             out / "graph.g2o");
+    WriteNetworkGraph(out / "graph.g2o", run.results.estimate, dataset, prepared.measurements);
     PrintSummary(prepared, name, run);
     std::cout << "  results in " << out.string() << "\n";
   }

@@ -100,4 +100,12 @@ PoseGraph3d CameraNetworkGraph(const MapEstimate& estimate,
   return graph;
 }
 
+void WriteNetworkGraph(const std::filesystem::path& path, const MapEstimate& estimate,
+                       const Dataset& dataset,
+                       const std::vector<RelativePoseMeasurement>& measurements) {
+  WriteG2o(CameraNetworkGraph(estimate, dataset.odometry, OdometryModel(dataset.odometry_noise),
+                              measurements),
+           path);
+}
+
 }  // namespace camnet

@@ -18,6 +18,7 @@
 // camnet's Mahalanobis distances to first order.
 
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include "camnet/calib/relative_pose_measurement.h"
@@ -46,5 +47,10 @@ PoseGraph3d CameraNetworkGraph(const MapEstimate& estimate,
                                const std::vector<OdometryRecord>& odometry,
                                const OdometryModel& odometry_model,
                                const std::vector<RelativePoseMeasurement>& measurements);
+
+// CameraNetworkGraph of a run of `dataset` (its odometry and noise model), written to `path`.
+void WriteNetworkGraph(const std::filesystem::path& path, const MapEstimate& estimate,
+                       const Dataset& dataset,
+                       const std::vector<RelativePoseMeasurement>& measurements);
 
 }  // namespace camnet
