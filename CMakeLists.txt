@@ -43,7 +43,7 @@ camnet_module(detection PUBLIC_DEPS camnet_io PRIVATE_DEPS apriltag::apriltag ap
 camnet_module(sim PUBLIC_DEPS camnet_io PRIVATE_DEPS camnet_config yaml-cpp apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS} Threads::Threads)
 camnet_module(calib PUBLIC_DEPS camnet_io PRIVATE_DEPS Ceres::ceres ${OpenCV_LIBS})
 camnet_module(estimation PUBLIC_DEPS camnet_calib PRIVATE_DEPS Ceres::ceres)
-camnet_module(pipeline PUBLIC_DEPS camnet_estimation camnet_detection)
+camnet_module(pipeline PUBLIC_DEPS camnet_estimation camnet_detection PRIVATE_DEPS Threads::Threads)
 camnet_module(explore PUBLIC_DEPS camnet_estimation camnet_sim)
 camnet_module(eval PUBLIC_DEPS camnet_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "camnet/commands.h"
@@ -49,6 +50,7 @@ struct CompareArgs {
   std::string solver;
   int threads = 0;
   bool no_calibration_images = false;
+  bool single_start = false;
   bool quiet = false;
 };
 
@@ -70,6 +72,7 @@ SmoothingOptions ToSmoothingOptions(const CompareArgs& args, SmoothingOptions op
   Override(args.solver, SmootherSolverNames(), &s.linear_solver);
   if (args.threads > 0) s.num_threads = args.threads;
   if (args.no_calibration_images) options.use_calibration_images = false;
+  if (args.single_start) options.alternative_starts = false;
   options.Validate();
   return options;
 }
@@ -138,8 +141,8 @@ int RunCompare(const CompareArgs& args) {
   MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf", progress);
   const double ekf_seconds = SecondsSince(ekf_start);
 
-  const SmoothingRun smoothed =
-      RunSmoothing(pipeline, dataset, prepared, target, smoothing, progress);
+  const SmoothingRun smoothed = RunSmoothing(pipeline, dataset, prepared, target, smoothing,
+                                             &ekf_run.results.estimate, progress);
   const SmootherSummary& summary = smoothed.summary;
   const double smoother_seconds = smoothed.seconds;
   if (!summary.usable) spdlog::warn("smoother: {}", summary.message);
@@ -175,6 +178,16 @@ int RunCompare(const CompareArgs& args) {
   smoother_json["num_pose_residuals"] = summary.num_pose_residuals;
   smoother_json["num_measurements"] = smoothed.num_measurements;
   smoother_json["uses_calibration_images"] = smoothing.use_calibration_images;
+  Json starts = Json::array();
+  for (const SmootherStart& start : smoothed.starts) {
+    starts.push_back({{"name", start.name},
+                      {"usable", start.usable},
+                      {"final_cost", start.final_cost},
+                      {"iterations", start.iterations},
+                      {"message", start.message}});
+  }
+  smoother_json["starts"] = starts;
+  smoother_json["chosen_start"] = smoothed.chosen_start;
   smoother_json["intrinsics"] = IntrinsicsErrorsJson(smoother_run.results.estimate, truth);
   const auto ratio = [](double a, double b) { return a != 0.0 ? b / a : NAN; };
   Json document{
@@ -215,6 +228,8 @@ int RunCompare(const CompareArgs& args) {
       summary.num_robot_poses, summary.num_corner_residuals, summary.num_pose_residuals,
       summary.iterations, summary.solve_seconds, summary.covariance_seconds,
       summary.covariance_ok ? "" : " (covariance FAILED)");
+  std::istringstream start_lines(DescribeStarts(smoothed));
+  for (std::string line; std::getline(start_lines, line);) std::printf("  %s\n", line.c_str());
   PrintTable(ekf_metrics, smoother_metrics, ekf_seconds, smoother_seconds);
   std::printf("wrote %s\n", metrics_path.string().c_str());
   return summary.usable ? 0 : 2;
@@ -256,6 +271,9 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_flag("--no-calibration-images", args->no_calibration_images,
                 "Feed the smoother only the detections after each camera's calibration, as the "
                 "EKF gets them (default: also the calibration images)");
+  cmd->add_flag("--single-start", args->single_start,
+                "Solve the smoother from its own initialization only (default: also from the "
+                "EKF's map and its chordal re-initialization, keeping the lowest cost)");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args] { SetExitCode(RunCompare(*args)); });
 }

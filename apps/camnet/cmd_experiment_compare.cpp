@@ -4,6 +4,7 @@
 // the smoother on that preparation, and evaluates both against the simulator's truth. Prints the
 // per-seed table and the means, and writes them as JSON with --out.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,9 @@
 namespace camnet::cli {
 namespace {
 
+// Relative cost above a truth-started solve that counts as a different (worse) optimum.
+constexpr double kOptimumTolerance = 1e-4;
+
 struct CompareStudyArgs {
   std::string scenario = "config/office.yaml";
   std::string config;
@@ -40,6 +44,7 @@ struct CompareStudyArgs {
   int first_seed = 1;
   int threads = 2;
   double odometry_noise_scale = 1.0;
+  bool check_optimum = false;
   std::string out;
 };
 
@@ -60,6 +65,10 @@ struct BackendResult {
 struct SeedResult {
   int seed = 0;
   BackendResult ekf, smoother, odometry;
+  std::string smoother_start;  // the start the smoother's answer came from
+  std::vector<SmootherStart> starts;
+  double final_cost = kNaN;        // of the smoother's answer
+  double truth_start_cost = kNaN;  // --check-optimum: the same problem solved from the truth
 };
 
 void SetIntrinsicsErrors(const MapEstimate& map, const GroundTruth& truth, BackendResult* r) {
@@ -83,7 +92,8 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int seed) {
+SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int seed,
+                   bool check_optimum) {
   const Dataset dataset = RunScenario(scenario, seed).dataset;
   const GroundTruth& truth = *dataset.groundtruth;
   const MappingPipeline pipeline(config.pipeline);
@@ -97,7 +107,8 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
       MakeEstimator(Backend::kEkf, dataset, BackendOptions{config.ekf});
   const MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf");
   const double ekf_seconds = Seconds(ekf_start);
-  const SmoothingRun smoothed = RunSmoothing(pipeline, dataset, prepared, target, config.smoothing);
+  const SmoothingRun smoothed = RunSmoothing(pipeline, dataset, prepared, target, config.smoothing,
+                                             &ekf_run.results.estimate);
 
   out.ekf = Summarize(ComputeMapMetrics(truth, ekf_run.results.estimate, &dataset.odometry));
   out.ekf.seconds = ekf_seconds;
@@ -107,6 +118,14 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
   out.smoother.seconds = smoothed.seconds;
   out.smoother.ok = smoothed.summary.usable && smoothed.summary.covariance_ok;
   SetIntrinsicsErrors(smoothed.run.results.estimate, truth, &out.smoother);
+  out.smoother_start = smoothed.chosen_start;
+  out.starts = smoothed.starts;
+  out.final_cost = smoothed.summary.final_cost;
+  if (check_optimum) {
+    const SmootherStart from_truth = SolveFromStart(pipeline, dataset, prepared, target,
+                                                    config.smoothing, MapEstimateFromTruth(truth));
+    if (from_truth.usable) out.truth_start_cost = from_truth.final_cost;
+  }
   out.odometry = Summarize(ComputeMapMetrics(truth, *ekf_run.results.dead_reckoning, nullptr));
   return out;
 }
@@ -138,20 +157,58 @@ int RunStudy(const CompareStudyArgs& args) {
   const MappingConfig config =
       args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
 
-  const std::vector<SeedResult> results =
-      RunSeeds<SeedResult>(args.seeds, args.first_seed, args.threads,
-                           [&](int seed) { return RunSeed(scenario, config, seed); });
+  const std::vector<SeedResult> results = RunSeeds<SeedResult>(
+      args.seeds, args.first_seed, args.threads,
+      [&](int seed) { return RunSeed(scenario, config, seed, args.check_optimum); });
 
   std::printf("%d seeds of %s, odometry noise x%g\n", args.seeds, args.scenario.c_str(),
               args.odometry_noise_scale);
-  std::printf("%5s | %8s %8s %8s | %8s %8s | %8s %8s | %7s %7s\n", "seed", "ATE ekf", "smooth",
-              "odom", "jump ekf", "smooth", "cam ekf", "smooth", "NEES e", "NEES s");
+  std::printf("%5s | %8s %8s %8s | %8s %8s | %8s %8s | %7s %7s | %s\n", "seed", "ATE ekf", "smooth",
+              "odom", "jump ekf", "smooth", "cam ekf", "smooth", "NEES e", "NEES s", "start");
+  nlohmann::ordered_json per_seed = nlohmann::ordered_json::array();
+  std::map<std::string, int> chosen_starts;  // how often each start gave the answer
   for (const SeedResult& r : results) {
-    std::printf("%5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %7.1f %7.1f%s\n", r.seed,
-                r.ekf.ate_m, r.smoother.ate_m, r.odometry.ate_m, r.ekf.max_jump_m,
+    std::printf("%5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %7.1f %7.1f | %s%s\n",
+                r.seed, r.ekf.ate_m, r.smoother.ate_m, r.odometry.ate_m, r.ekf.max_jump_m,
                 r.smoother.max_jump_m, r.ekf.camera_rmse_m, r.smoother.camera_rmse_m,
-                Mean(r.ekf.camera_nees), Mean(r.smoother.camera_nees),
+                Mean(r.ekf.camera_nees), Mean(r.smoother.camera_nees), r.smoother_start.c_str(),
                 r.smoother.ok ? "" : "  (smoother solve or covariance failed)");
+    ++chosen_starts[r.smoother_start];
+    nlohmann::ordered_json row;
+    row["seed"] = r.seed;
+    for (const auto& [name, b] : {std::pair<const char*, const BackendResult*>{"ekf", &r.ekf},
+                                  {"smoother", &r.smoother},
+                                  {"odometry_only", &r.odometry}}) {
+      row[name] = {{"robot_ate_m", b->ate_m},
+                   {"camera_position_rmse_m", b->camera_rmse_m},
+                   {"camera_nees_mean", Mean(b->camera_nees)}};
+    }
+    row["smoother"]["start"] = r.smoother_start;
+    row["smoother"]["final_cost"] = r.final_cost;
+    if (args.check_optimum) row["smoother"]["truth_start_cost"] = r.truth_start_cost;
+    for (const SmootherStart& start : r.starts) {
+      row["smoother"]["start_costs"][start.name] =
+          start.usable ? nlohmann::ordered_json(start.final_cost) : nlohmann::ordered_json();
+    }
+    per_seed.push_back(row);
+  }
+  std::printf("the smoother's answer came from the start:");
+  for (const auto& [name, count] : chosen_starts) std::printf(" %s %d", name.c_str(), count);
+  std::printf(" (of %zu seeds)\n", results.size());
+  // The optimality gap: how far the answer's cost is above that of a solve from the truth.
+  int above = 0;
+  double max_gap = 0.0;
+  if (args.check_optimum) {
+    for (const SeedResult& r : results) {
+      const double gap = (r.final_cost - r.truth_start_cost) / r.truth_start_cost;
+      if (!std::isfinite(gap)) continue;
+      max_gap = std::max(max_gap, gap);
+      above += gap > kOptimumTolerance ? 1 : 0;
+    }
+    std::printf(
+        "optimum check: the answer's cost is above the truth start's by more than %.0e on %d of "
+        "%zu seeds (largest relative gap %.2e)\n",
+        kOptimumTolerance, above, results.size(), max_gap);
   }
 
   nlohmann::ordered_json j;
@@ -220,6 +277,13 @@ int RunStudy(const CompareStudyArgs& args) {
   int failed = 0;
   for (const SeedResult& r : results) failed += r.smoother.ok ? 0 : 1;
   j["smoother_failed_seeds"] = failed;
+  j["smoother_chosen_starts"] = chosen_starts;
+  if (args.check_optimum) {
+    j["optimum_check"] = {{"relative_tolerance", kOptimumTolerance},
+                          {"seeds_above_truth_start", above},
+                          {"largest_relative_gap", max_gap}};
+  }
+  j["per_seed"] = per_seed;
   if (!args.out.empty()) {
     std::ofstream file(args.out);
     file << j.dump(2) << "\n";
@@ -250,6 +314,9 @@ void AddExperimentCompareCommand(CLI::App& experiment) {
                   "Multiply k_d, k_r, k_drift of the scenario")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--check-optimum", args->check_optimum,
+                "Also solve each seed's smoother problem from the ground truth, and report how "
+                "often the answer's cost is above that one (a wrong basin)");
   cmd->add_option("--out", args->out, "Write the summary as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });
 }

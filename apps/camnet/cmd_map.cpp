@@ -5,10 +5,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -64,6 +66,8 @@ void PrintSmootherSummary(const SmoothingRun& smoothed) {
             << " s, covariance " << s.covariance_seconds << " s"
             << (s.covariance_ok ? "" : " (covariance FAILED)") << "\n";
   if (!s.usable) std::cout << "  the solve did not finish: " << s.message << "\n";
+  std::istringstream starts(DescribeStarts(smoothed));
+  for (std::string line; std::getline(starts, line);) std::cout << "  " << line << "\n";
   spdlog::debug("smoother, Ceres' report of the main solve:\n{}", s.ceres_report);
   const Pose2& p = smoothed.run.results.estimate.final_robot.pose;
   std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
@@ -105,13 +109,21 @@ int RunMap(const MapArgs& args) {
             << " s)\n";
 
   const BackendOptions backend_options{config.ekf};
+  // The smoother also starts from the filter's map (SmoothingOptions::alternative_starts); the
+  // filter pass takes milliseconds.
+  std::optional<MappingRun> filter_run;
+  if (std::find(backends.begin(), backends.end(), Backend::kSmoother) != backends.end()) {
+    std::unique_ptr<Estimator> filter = MakeEstimator(Backend::kEkf, dataset, backend_options);
+    filter_run = pipeline.Filter(dataset, prepared, *filter, "ekf");
+  }
   int exit_code = 0;
   for (Backend backend : backends) {
     const std::string name = BackendName(backend);
     const fs::path out = backends.size() == 1 ? fs::path(args.out) : fs::path(args.out) / name;
     if (backend == Backend::kSmoother) {
       const SmoothingRun smoothed =
-          RunSmoothing(pipeline, dataset, prepared, target, config.smoothing, progress);
+          RunSmoothing(pipeline, dataset, prepared, target, config.smoothing,
+                       &filter_run->results.estimate, progress);
       WriteMappingResults(out, smoothed.run.results);
       WriteNetworkGraph(out / "graph.g2o", smoothed.run.results.estimate, dataset,
                         smoothed.measurements);

@@ -12,6 +12,23 @@
 
 namespace camnet {
 
+MapEstimate MapEstimateFromTruth(const GroundTruth& truth) {
+  MapEstimate estimate;
+  estimate.source = "truth";
+  estimate.trajectory = truth.robot;
+  if (!truth.robot.empty()) {
+    estimate.final_robot.t_ns = truth.robot.back().t_ns;
+    estimate.final_robot.pose = truth.robot.back().pose;
+  }
+  for (const CameraTruth& camera : truth.cameras) {
+    CameraPoseEstimate c;
+    c.cam = camera.cam;
+    c.T_world_cam = camera.T_world_cam;
+    estimate.cameras.push_back(c);
+  }
+  return estimate;
+}
+
 const CameraPoseEstimate* MapEstimate::FindCamera(int cam) const {
   for (const CameraPoseEstimate& c : cameras) {
     if (c.cam == cam) return &c;

@@ -3,8 +3,19 @@
 #include "camnet/pipeline/smoothing.h"
 
 #include <chrono>
+#include <exception>
+#include <iomanip>
 #include <limits>
 #include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "camnet/estimation/smoother/pose_graph_initialization.h"
+#include "camnet/geometry/pose2.h"
+#include "camnet/odometry/odometry_model.h"
+#include "camnet/pipeline/network_graph.h"
 
 namespace camnet {
 namespace {
@@ -52,33 +63,184 @@ PreparedRun WithCalibrationImagesMeasured(const MappingPipeline& pipeline,
   return prepared;
 }
 
-SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
-                          const PreparedRun& prepared, const TargetModel& target,
-                          const SmoothingOptions& options, const PipelineProgress& progress) {
+namespace {
+
+// One recorded smoother with its solve.
+struct Candidate {
+  std::unique_ptr<NetworkSmoother> smoother;
+  MappingRun run;
+  SmootherSummary summary;
+  SmootherStart start;
+  std::exception_ptr error;  // anything but Ceres rejecting the start (rethrown by the caller)
+};
+
+// The filter's map re-initialized by the chordal relaxation of the camera-network pose graph
+// (rotations first, globally, then translations): independent of where the filter's drift
+// put the cameras, so it reaches basins neither the filter nor dead reckoning is in.
+MapEstimate ChordalEstimate(const MapEstimate& filter, const Dataset& dataset,
+                            const std::vector<RelativePoseMeasurement>& measurements) {
+  PoseGraph3d graph = CameraNetworkGraph(filter, dataset.odometry,
+                                         OdometryModel(dataset.odometry_noise), measurements);
+  InitializeChordal(&graph, G2oInformationConvention::kG2o);
+  MapEstimate out;
+  out.source = "chordal";
+  const int n = static_cast<int>(filter.trajectory.size());
+  for (int k = 0; k < n; ++k) {
+    out.trajectory.push_back({filter.trajectory[k].t_ns, ProjectToPose2(graph.poses.at(k))});
+  }
+  for (std::size_t i = 0; i < filter.cameras.size(); ++i) {
+    CameraPoseEstimate camera = filter.cameras[i];
+    camera.T_world_cam = graph.poses.at(n + static_cast<int>(i));
+    out.cameras.push_back(camera);
+  }
+  return out;
+}
+
+// Records the run into a new smoother, started from `initial` if given.
+Candidate Record(const MappingPipeline& pipeline, const Dataset& dataset, const PreparedRun& input,
+                 const TargetModel& target, const PreparedRun& prepared,
+                 const SmootherOptions& options, const MapEstimate* initial,
+                 const PipelineProgress& progress) {
+  Candidate c;
+  c.start.name = initial == nullptr ? "default" : initial->source;
+  c.smoother = std::make_unique<NetworkSmoother>(dataset.initial_pose, Mat3::Zero(),
+                                                 InitialTimeNs(dataset), &target, options);
+  for (const auto& [cam, outcome] : prepared.calibrations) {
+    if (outcome.calibrated) {
+      c.smoother->SetIntrinsicsPrior(cam, outcome.result.intrinsics_covariance);
+    }
+  }
+  c.run = pipeline.Filter(dataset, input, *c.smoother, "smoother", progress);
+  if (initial != nullptr) {
+    std::map<int, Pose3> cameras;
+    for (const CameraPoseEstimate& camera : initial->cameras) {
+      if (c.smoother->HasCamera(camera.cam)) cameras[camera.cam] = camera.T_world_cam;
+    }
+    c.smoother->SetInitialEstimate(initial->trajectory, cameras);
+  }
+  return c;
+}
+
+void Solve(Candidate* c) {
+  try {
+    c->summary = c->smoother->Solve();
+    c->start.usable = c->summary.usable;
+    c->start.final_cost = c->summary.final_cost;
+    c->start.iterations = c->summary.iterations;
+    c->start.message = c->summary.message;
+  } catch (const std::runtime_error& e) {  // Ceres rejected the problem at this start
+    c->start.message = e.what();
+    c->smoother.reset();
+  } catch (...) {
+    c->error = std::current_exception();
+  }
+}
+
+SmootherOptions ForDataset(const SmoothingOptions& options, const Dataset& dataset) {
   options.Validate();
-  const auto start = std::chrono::steady_clock::now();
   SmootherOptions smoother_options = options.smoother;
   if (dataset.pixel_sigma > 0.0) smoother_options.pixel_sigma_px = dataset.pixel_sigma;
-  NetworkSmoother smoother(dataset.initial_pose, Mat3::Zero(), InitialTimeNs(dataset), &target,
-                           smoother_options);
-  for (const auto& [cam, outcome] : prepared.calibrations) {
-    if (outcome.calibrated) smoother.SetIntrinsicsPrior(cam, outcome.result.intrinsics_covariance);
+  return smoother_options;
+}
+
+PreparedRun SmootherInput(const MappingPipeline& pipeline, const TargetModel& target,
+                          const PreparedRun& prepared, const SmoothingOptions& options) {
+  return options.use_calibration_images ? WithCalibrationImagesMeasured(pipeline, target, prepared)
+                                        : prepared;
+}
+
+}  // namespace
+
+SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dataset,
+                             const PreparedRun& prepared, const TargetModel& target,
+                             const SmoothingOptions& options, const MapEstimate& start) {
+  const SmootherOptions smoother_options = ForDataset(options, dataset);
+  const PreparedRun input = SmootherInput(pipeline, target, prepared, options);
+  Candidate c = Record(pipeline, dataset, input, target, prepared, smoother_options, &start, {});
+  Solve(&c);
+  if (c.error) std::rethrow_exception(c.error);
+  return c.start;
+}
+
+SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
+                          const PreparedRun& prepared, const TargetModel& target,
+                          const SmoothingOptions& options, const MapEstimate* filter_estimate,
+                          const PipelineProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const SmootherOptions smoother_options = ForDataset(options, dataset);
+  const PreparedRun input = SmootherInput(pipeline, target, prepared, options);
+
+  std::vector<Candidate> candidates;
+  candidates.push_back(
+      Record(pipeline, dataset, input, target, prepared, smoother_options, nullptr, progress));
+  MapEstimate filter_start, chordal_start;
+  if (options.alternative_starts && filter_estimate != nullptr) {
+    filter_start = *filter_estimate;
+    filter_start.source = "filter";
+    candidates.push_back(
+        Record(pipeline, dataset, input, target, prepared, smoother_options, &filter_start, {}));
+    try {
+      chordal_start = ChordalEstimate(*filter_estimate, dataset, input.measurements);
+      candidates.push_back(
+          Record(pipeline, dataset, input, target, prepared, smoother_options, &chordal_start, {}));
+    } catch (const std::invalid_argument& e) {  // e.g. a camera the graph cannot reach
+      Candidate failed;
+      failed.start.name = "chordal";
+      failed.start.message = e.what();
+      candidates.push_back(std::move(failed));
+    }
   }
+  // The starts are independent problems: solve them side by side.
+  std::vector<std::thread> others;
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    if (candidates[i].smoother) others.emplace_back(Solve, &candidates[i]);
+  }
+  Solve(&candidates.front());
+  for (std::thread& t : others) t.join();
+  for (const Candidate& c : candidates) {
+    if (c.error) std::rethrow_exception(c.error);
+  }
+  // The lowest cost among usable solves; else the first that ran at all.
+  Candidate* best = nullptr;
+  for (Candidate& c : candidates) {
+    if (!c.smoother) continue;
+    const bool better =
+        best == nullptr || (c.start.usable && !best->start.usable) ||
+        (c.start.usable == best->start.usable && c.start.final_cost < best->start.final_cost);
+    if (better) best = &c;
+  }
+  if (best == nullptr) {
+    throw std::runtime_error(candidates.front().start.message);
+  }
+
   SmoothingRun out;
-  if (options.use_calibration_images) {
-    const PreparedRun all = WithCalibrationImagesMeasured(pipeline, target, prepared);
-    out.measurements = all.measurements;
-    out.run = pipeline.Filter(dataset, all, smoother, "smoother", progress);
-  } else {
-    out.measurements = prepared.measurements;
-    out.run = pipeline.Filter(dataset, prepared, smoother, "smoother", progress);
-  }
+  for (const Candidate& c : candidates) out.starts.push_back(c.start);
+  out.chosen_start = best->start.name;
+  out.measurements = input.measurements;
   out.num_measurements = static_cast<int>(out.measurements.size());
-  out.summary = smoother.Solve();
-  ReplaceWithSmoothed(smoother, &out.run.results.estimate);
+  out.run = std::move(best->run);
+  out.summary = best->summary;
+  ReplaceWithSmoothed(*best->smoother, &out.run.results.estimate);
   out.run.results.innovations.clear();  // the smoother gates nothing: no innovations to log
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+std::string DescribeStarts(const SmoothingRun& run) {
+  std::ostringstream out;
+  for (const SmootherStart& start : run.starts) {
+    out << "start " << start.name << ": ";
+    if (start.iterations > 0 || start.usable) {
+      out << "cost " << std::fixed << std::setprecision(1) << start.final_cost << " after "
+          << start.iterations << " iterations";
+      if (!start.usable) out << " (unusable: " << start.message << ")";
+    } else {
+      out << "failed: " << start.message;
+    }
+    if (start.name == run.chosen_start) out << " (chosen)";
+    out << "\n";
+  }
+  return out.str();
 }
 
 }  // namespace camnet

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <stdexcept>
 
@@ -221,6 +222,50 @@ TEST(NetworkSmootherTest, CovarianceBetweenSolvesGrowsWithOdometry) {
              F * joint_before.topRightCorner<3, 6>())
                 .norm(),
             1e-12);
+}
+
+TEST(NetworkSmootherTest, SetInitialEstimateStartsWhereItIsToldAndKeepsTheGauge) {
+  const Scene scene = MakeScene(SceneOptions{});
+  SmootherOptions options = DefaultTestOptions();
+  options.pose_graph_warm_start = false;
+  NetworkSmoother smoother(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
+  FeedScene(scene, smoother);
+  std::vector<StampedPose2> truth{{scene.t0_ns, Pose2{5.0, 5.0, 1.0}}};  // not the gauge pose
+  for (const auto& step : scene.steps) truth.push_back({step.t_ns, step.truth});
+  std::map<int, Pose3> cameras;
+  for (const auto& camera : scene.cameras) cameras[camera.cam] = camera.T_world_cam;
+  smoother.SetInitialEstimate(truth, cameras);
+  // Before any solve the estimate is the given start, except the first pose: with a constant
+  // gauge it is the world frame's definition.
+  const std::vector<StampedPose2> start = smoother.Trajectory();
+  EXPECT_DOUBLE_EQ(start.front().pose.x, scene.start.x);
+  EXPECT_DOUBLE_EQ(start.front().pose.theta, scene.start.theta);
+  EXPECT_NEAR(start.back().pose.x, scene.steps.back().truth.x, 1e-12);
+  EXPECT_NEAR(start.back().pose.y, scene.steps.back().truth.y, 1e-12);
+  for (const auto& camera : scene.cameras) {
+    EXPECT_LT(
+        (smoother.CameraPose(camera.cam).translation() - camera.T_world_cam.translation()).norm(),
+        1e-12);
+  }
+  // Started at the truth, the solve is already near its optimum: few iterations, and the
+  // same answer as the default start (odometry relocalized at the cameras).
+  const SmootherSummary from_truth = smoother.Solve();
+  ASSERT_TRUE(from_truth.usable) << from_truth.message;
+  NetworkSmoother reference(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
+  FeedScene(scene, reference);
+  const SmootherSummary from_default = reference.Solve();
+  ASSERT_TRUE(from_default.usable) << from_default.message;
+  EXPECT_NEAR(from_truth.final_cost, from_default.final_cost, 1e-6 * from_default.final_cost);
+  EXPECT_LT(from_truth.initial_cost, from_default.initial_cost);
+
+  // Bad input names what is wrong.
+  EXPECT_THROW(smoother.SetInitialEstimate({}, {{99, Pose3::Identity()}}), std::invalid_argument);
+  Pose3 bad = Pose3::Identity();
+  bad.translation().x() = std::nan("");
+  EXPECT_THROW(smoother.SetInitialEstimate({}, {{scene.cameras[0].cam, bad}}),
+               std::invalid_argument);
+  EXPECT_THROW(smoother.SetInitialEstimate({{scene.t0_ns, Pose2{std::nan(""), 0.0, 0.0}}}, {}),
+               std::invalid_argument);
 }
 
 TEST(NetworkSmootherTest, RejectsBadInput) {

@@ -38,7 +38,7 @@ const Both& RunBoth(std::uint64_t seed) {
   b.prepared = pipeline.Prepare(dataset, {}, target);
   std::unique_ptr<Estimator> ekf = MakeEstimator(Backend::kEkf, dataset, BackendOptions{});
   b.ekf = pipeline.Filter(dataset, b.prepared, *ekf, "ekf");
-  b.smoothed = RunSmoothing(pipeline, dataset, b.prepared, target, SmoothingOptions{});
+  b.smoothed = RunSmoothing(pipeline, dataset, b.prepared, target, SmoothingOptions{}, nullptr);
   b.ekf_metrics =
       ComputeMapMetrics(*dataset.groundtruth, b.ekf.results.estimate, &dataset.odometry);
   b.smoother_metrics =
@@ -124,7 +124,7 @@ TEST(Smoothing, FilterOnlyDataIsAnOption) {
   SmoothingOptions options;
   options.use_calibration_images = false;
   options.smoother.intrinsics = SmootherIntrinsics::kFreeWithPrior;
-  const SmoothingRun run = RunSmoothing(pipeline, dataset, b.prepared, target, options);
+  const SmoothingRun run = RunSmoothing(pipeline, dataset, b.prepared, target, options, nullptr);
   EXPECT_EQ(run.num_measurements, static_cast<int>(b.prepared.measurements.size()));
   EXPECT_TRUE(run.summary.usable) << run.summary.message;
 }
@@ -133,6 +133,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
   const MappingConfig c = LoadMappingConfigFromString(
       "smoother:\n"
       "  use_calibration_images: false\n"
+      "  alternative_starts: false\n"
       "  measurements: poses\n"
       "  robot_poses: keyframes\n"
       "  intrinsics: prior\n"
@@ -141,6 +142,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
       "  max_iterations: 7\n",
       "map.yaml");
   EXPECT_FALSE(c.smoothing.use_calibration_images);
+  EXPECT_FALSE(c.smoothing.alternative_starts);
   EXPECT_EQ(c.smoothing.smoother.measurements, SmootherMeasurements::kRelativePoses);
   EXPECT_EQ(c.smoothing.smoother.robot_poses, SmootherRobotPoses::kKeyframes);
   EXPECT_EQ(c.smoothing.smoother.intrinsics, SmootherIntrinsics::kFreeWithPrior);
@@ -150,6 +152,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
   // Defaults: the offline settings.
   const MappingConfig d = LoadMappingConfigFromString("{}", "map.yaml");
   EXPECT_TRUE(d.smoothing.use_calibration_images);
+  EXPECT_TRUE(d.smoothing.alternative_starts);
   EXPECT_EQ(d.smoothing.smoother.intrinsics, SmootherIntrinsics::kFree);
 
   const auto error = [](const std::string& yaml) -> std::string {

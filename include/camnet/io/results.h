@@ -103,6 +103,10 @@ inline constexpr const char* kInnovationsHeader =
 // Throws std::invalid_argument for inconsistent results (empty trajectory, times not
 // increasing, final_robot not at the last trajectory time, non-finite or asymmetric
 // covariances, repeated or unordered camera ids) and std::runtime_error for I/O failures.
+// The ground truth in an estimate's layout (source "truth", zero covariances): a start for a
+// solver in simulation studies, where the truth's optimum is the reference.
+MapEstimate MapEstimateFromTruth(const GroundTruth& truth);
+
 void WriteMappingResults(const std::filesystem::path& dir, const MappingResults& results);
 
 // Reads a folder written by WriteMappingResults. trajectory.tum and cameras.yaml are required;

@@ -10,6 +10,7 @@
 // because the camera is not calibrated yet when those images arrive.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "camnet/estimation/smoother/network_smoother.h"
@@ -29,7 +30,23 @@ struct SmoothingOptions {
   // intrinsics are best left kFree: the calibrator's prior comes from the same images, and
   // kFreeWithPrior would count them twice.
   bool use_calibration_images = true;
+  // When RunSmoothing is given a filter's estimate of the run, also solve from that estimate
+  // ("filter") and from its chordal re-initialization ("chordal": the camera-network pose
+  // graph's rotations solved globally first, then its translations), and keep the start that
+  // reaches the lowest cost. The three starts solve side by side. The default start alone
+  // (odometry relocalized at the cameras, then the pose graph) stalls in a wrong basin on some
+  // office runs, more often the larger the odometry noise (docs/filter_vs_smoother.md).
+  bool alternative_starts = true;
   void Validate() const { smoother.Validate(); }
+};
+
+// One start of the solve: where the variables began and where Ceres ended.
+struct SmootherStart {
+  std::string name;  // "default" (SmootherOptions::initialization), "filter" or "chordal"
+  bool usable = false;
+  double final_cost = 0.0;  // ½Σ‖r‖², comparable between starts (the same problem)
+  int iterations = 0;
+  std::string message;  // Ceres' termination message, or why the start failed
 };
 
 struct SmoothingRun {
@@ -39,16 +56,33 @@ struct SmoothingRun {
   // mode), time-ordered.
   std::vector<RelativePoseMeasurement> measurements;
   int num_measurements = 0;
-  double seconds = 0.0;  // recording + solve + covariances
+  double seconds = 0.0;               // recording + solve + covariances, every start
+  std::vector<SmootherStart> starts;  // in the order tried
+  std::string chosen_start;           // the one reported in run and summary
 };
 
 // `prepared` must come from pipeline.Prepare on this dataset. Sets each calibrated camera's
-// intrinsics prior (used only with kFreeWithPrior). Throws what NetworkSmoother throws for
-// invalid options; a solve that Ceres could not finish is reported in summary.usable, with the
-// estimate then at its initialization.
+// intrinsics prior (used only with kFreeWithPrior). `filter_estimate`, if given, is a filter's
+// answer on the same run (its trajectory, one pose per odometry record, and camera poses):
+// with options.alternative_starts the problem is also solved from it and from its chordal
+// re-initialization, and the start with the lowest final cost wins. Throws what
+// NetworkSmoother throws for invalid options, and std::runtime_error when Ceres rejects every
+// start; a solve that Ceres could not finish is reported in summary.usable, with the estimate
+// then at its initialization.
 SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
                           const PreparedRun& prepared, const TargetModel& target,
-                          const SmoothingOptions& options, const PipelineProgress& progress = {});
+                          const SmoothingOptions& options, const MapEstimate* filter_estimate,
+                          const PipelineProgress& progress = {});
+
+// The same problem as RunSmoothing's, solved from `start` alone (a trajectory with a pose per
+// odometry record or fewer, and camera poses; e.g. MapEstimateFromTruth in simulation studies,
+// whose optimum the other starts are measured against). Throws as RunSmoothing does.
+SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dataset,
+                             const PreparedRun& prepared, const TargetModel& target,
+                             const SmoothingOptions& options, const MapEstimate& start);
+
+// One line per start ("start default: cost 23137.0 after 94 iterations (chosen)"), for the CLI.
+std::string DescribeStarts(const SmoothingRun& run);
 
 // The preparation with every detection of a calibrated camera measured, the calibration
 // images included (what an offline back-end can use).

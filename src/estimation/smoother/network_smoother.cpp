@@ -5,6 +5,7 @@
 #include "camnet/estimation/smoother/network_smoother.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -320,6 +321,46 @@ void NetworkSmoother::SetIntrinsicsPrior(int cam, const IntrinsicsCovariance& co
   const auto it = s.graph.camera_index.find(cam);
   if (it != s.graph.camera_index.end() && !s.graph.cameras[it->second].solved) {
     s.intrinsics_covariance[it->second] = symmetric;
+  }
+}
+
+void NetworkSmoother::SetInitialEstimate(const std::vector<StampedPose2>& trajectory,
+                                         const std::map<int, Pose3>& cameras,
+                                         const std::map<int, CameraModel>& intrinsics) {
+  static constexpr char kWhere[] = "NetworkSmoother::SetInitialEstimate";
+  Impl& s = *impl_;
+  for (const auto& [cam, T_world_cam] : cameras) {
+    const int index = s.CameraIndex(cam, kWhere);
+    if (!T_world_cam.matrix().allFinite()) {
+      throw std::invalid_argument(std::string(kWhere) + ": camera " + std::to_string(cam) +
+                                  "'s pose is not finite");
+    }
+    CameraRecord& camera = s.graph.cameras[index];
+    if (!camera.solved) camera.pose = ToBlock(T_world_cam);
+  }
+  for (const auto& [cam, model] : intrinsics) {
+    CameraRecord& camera = s.graph.cameras[s.CameraIndex(cam, kWhere)];
+    model.Validate();
+    if (!camera.solved && camera.has_model) camera.model.params = model.params;
+  }
+  if (trajectory.empty()) return;
+  for (const StampedPose2& pose : trajectory) {
+    if (!std::isfinite(pose.pose.x) || !std::isfinite(pose.pose.y) ||
+        !std::isfinite(pose.pose.theta)) {
+      throw std::invalid_argument(std::string(kWhere) + ": the trajectory pose at " +
+                                  std::to_string(pose.t_ns) + " ns is not finite");
+    }
+  }
+  // With a constant gauge the first pose is the world frame's definition: it stays.
+  for (std::size_t n = s.graph.gauge_constant ? 1 : 0; n < s.graph.nodes.size(); ++n) {
+    RobotNode& node = s.graph.nodes[n];
+    if (node.solved) continue;
+    const auto it =
+        std::upper_bound(trajectory.begin(), trajectory.end(), node.t_ns,
+                         [](std::int64_t t, const StampedPose2& pose) { return t < pose.t_ns; });
+    if (it == trajectory.begin()) continue;
+    const Pose2& pose = std::prev(it)->pose;
+    node.pose = ToBlock(Pose2{pose.x, pose.y, WrapAngle(pose.theta)});
   }
 }
 

@@ -14,6 +14,7 @@
 // Math, solver choice and measured numbers: docs/smoother_network.md.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -87,6 +88,16 @@ class NetworkSmoother final : public Estimator {
   // prior's mean is the model given to AddCamera. May be called before or after AddCamera.
   // Throws std::invalid_argument unless it is symmetric positive semi-definite.
   void SetIntrinsicsPrior(int cam, const IntrinsicsCovariance& covariance);
+
+  // Replaces the starting values of the variables that have not been through a solve yet:
+  // each robot pose takes the pose of `trajectory` (time-ordered) at the latest entry at or
+  // before its time, each camera in `cameras` that pose, and each camera in `intrinsics` (corner
+  // mode) that model. Variables given no value keep theirs. For warm starts from another
+  // estimate of the same run: the filter's output, or the ground truth in simulation studies.
+  // Throws std::invalid_argument for a camera that is not mapped or a non-finite value.
+  void SetInitialEstimate(const std::vector<StampedPose2>& trajectory,
+                          const std::map<int, Pose3>& cameras,
+                          const std::map<int, CameraModel>& intrinsics = {});
 
   // Optimizes the whole recorded history, then (options.compute_covariance) recovers the
   // marginal covariances. Throws std::invalid_argument for kFreeWithPrior with a camera that
