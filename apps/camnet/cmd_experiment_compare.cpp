@@ -5,6 +5,7 @@
 // per-seed table and the means, and writes them as JSON with --out.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,6 +47,7 @@ struct CompareStudyArgs {
   int threads = 2;
   double odometry_noise_scale = 1.0;
   bool check_optimum = false;
+  std::optional<double> pixel_sigma;
   std::string out;
 };
 
@@ -56,6 +59,7 @@ struct BackendResult {
   double camera_orientation_rmse_deg = kNaN;
   double robot_nees = kNaN;
   std::vector<double> camera_nees;
+  std::array<std::vector<double>, 4> camera_nees_parts;  // x,y (2), z (1), tilt (2), yaw (1)
   double focal_rmse_px = kNaN;  // fx, fy against truth over the mapped cameras
   double principal_rmse_px = kNaN;
   double seconds = kNaN;
@@ -84,7 +88,13 @@ BackendResult Summarize(const MapMetrics& m) {
   r.camera_rmse_m = m.camera_position_rmse_m;
   r.camera_orientation_rmse_deg = m.camera_orientation_rmse_deg;
   r.robot_nees = m.robot.final_nees;
-  for (const CameraMetrics& c : m.cameras) r.camera_nees.push_back(c.nees);
+  for (const CameraMetrics& c : m.cameras) {
+    r.camera_nees.push_back(c.nees);
+    r.camera_nees_parts[0].push_back(c.nees_xy);
+    r.camera_nees_parts[1].push_back(c.nees_z);
+    r.camera_nees_parts[2].push_back(c.nees_tilt);
+    r.camera_nees_parts[3].push_back(c.nees_yaw);
+  }
   return r;
 }
 
@@ -151,9 +161,9 @@ std::vector<double> Column(const std::vector<SeedResult>& results, Field field) 
 
 int RunStudy(const CompareStudyArgs& args) {
   Scenario scenario = LoadScenario(args.scenario);
-  scenario.options.odometry_noise.k_d *= args.odometry_noise_scale;
-  scenario.options.odometry_noise.k_r *= args.odometry_noise_scale;
-  scenario.options.odometry_noise.k_drift *= args.odometry_noise_scale;
+  scenario.options.odometry_noise =
+      scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
+  if (args.pixel_sigma) scenario.options.observation.pixel_sigma = *args.pixel_sigma;
   const MappingConfig config =
       args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
 
@@ -161,8 +171,9 @@ int RunStudy(const CompareStudyArgs& args) {
       args.seeds, args.first_seed, args.threads,
       [&](int seed) { return RunSeed(scenario, config, seed, args.check_optimum); });
 
-  std::printf("%d seeds of %s, odometry noise x%g\n", args.seeds, args.scenario.c_str(),
-              args.odometry_noise_scale);
+  std::printf("%d seeds of %s, odometry noise x%g, corner noise %g px\n", args.seeds,
+              args.scenario.c_str(), args.odometry_noise_scale,
+              scenario.options.observation.pixel_sigma);
   std::printf("%5s | %8s %8s %8s | %8s %8s | %8s %8s | %7s %7s | %s\n", "seed", "ATE ekf", "smooth",
               "odom", "jump ekf", "smooth", "cam ekf", "smooth", "NEES e", "NEES s", "start");
   nlohmann::ordered_json per_seed = nlohmann::ordered_json::array();
@@ -216,6 +227,7 @@ int RunStudy(const CompareStudyArgs& args) {
   j["seeds"] = args.seeds;
   j["first_seed"] = args.first_seed;
   j["odometry_noise_scale"] = args.odometry_noise_scale;
+  j["pixel_sigma"] = scenario.options.observation.pixel_sigma;
   j["smoother_uses_calibration_images"] = config.smoothing.use_calibration_images;
   struct Row {
     const char* key;
@@ -273,6 +285,22 @@ int RunStudy(const CompareStudyArgs& args) {
     j[name]["camera_nees_samples"] = pooled.size();
     j[name]["camera_nees_band"] = {band.lower, band.upper};
     j[name]["camera_nees_inside_band"] = band.Contains(avg);
+    // The same pooled over parts of the pose (CameraMetrics::nees_xy ...): mean = dof if
+    // consistent.
+    static const char* kParts[] = {"xy", "z", "tilt", "yaw"};
+    static const int kPartDof[] = {2, 1, 2, 1};
+    std::printf("  parts (dof):");
+    for (int p = 0; p < 4; ++p) {
+      std::vector<double> part;
+      for (const SeedResult& r : results) {
+        const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+        part.insert(part.end(), b.camera_nees_parts[p].begin(), b.camera_nees_parts[p].end());
+      }
+      const double mean = Mean(part);
+      std::printf(" %s %.3f (%d)", kParts[p], mean, kPartDof[p]);
+      j[name]["camera_nees_parts"][kParts[p]] = mean;
+    }
+    std::printf("\n");
   }
   int failed = 0;
   for (const SeedResult& r : results) failed += r.smoother.ok ? 0 : 1;
@@ -314,6 +342,9 @@ void AddExperimentCompareCommand(CLI::App& experiment) {
                   "Multiply k_d, k_r, k_drift of the scenario")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--pixel-sigma", args->pixel_sigma,
+                  "Corner noise in px (default: the scenario's observation.pixel_sigma)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--check-optimum", args->check_optimum,
                 "Also solve each seed's smoother problem from the ground truth, and report how "
                 "often the answer's cost is above that one (a wrong basin)");

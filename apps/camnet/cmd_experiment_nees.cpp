@@ -132,9 +132,8 @@ double Mean(const std::vector<double>& v) {
 
 int RunNees(const NeesArgs& args) {
   Scenario scenario = LoadScenario(args.scenario);
-  scenario.options.odometry_noise.k_d *= args.odometry_noise_scale;
-  scenario.options.odometry_noise.k_r *= args.odometry_noise_scale;
-  scenario.options.odometry_noise.k_drift *= args.odometry_noise_scale;
+  scenario.options.odometry_noise =
+      scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
 
   const std::vector<SeedResult> results =
       RunSeeds<SeedResult>(args.seeds, args.first_seed, args.threads,

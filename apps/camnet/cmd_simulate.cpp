@@ -33,6 +33,8 @@ struct SimulateOptions {
   std::string out;
   std::optional<std::uint64_t> seed;
   bool render = false;
+  double odometry_noise_scale = 1.0;
+  std::optional<double> pixel_sigma;
   int threads = 0;
   bool overwrite = false;
   bool quiet = false;
@@ -76,7 +78,10 @@ int Run(const SimulateOptions& options) {
     fs::remove_all(out);
   }
 
-  const Scenario scenario = LoadScenario(options.scenario);
+  Scenario scenario = LoadScenario(options.scenario);
+  scenario.options.odometry_noise =
+      scenario.options.odometry_noise.Scaled(options.odometry_noise_scale);
+  if (options.pixel_sigma) scenario.options.observation.pixel_sigma = *options.pixel_sigma;
   const std::uint64_t seed = options.seed.value_or(scenario.seed);
   ProgressBar simulate_bar("simulate", !options.quiet);
   const ScenarioRun run = RunScenario(scenario, seed, std::ref(simulate_bar));
@@ -122,6 +127,13 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("-o,--out", options->out, "Dataset folder to create")->required();
   cmd->add_option("--seed", options->seed,
                   "Run seed: odometry and pixel noise (default: the scenario's)");
+  cmd->add_option("--odometry-noise-scale", options->odometry_noise_scale,
+                  "Multiply the scenario's k_d, k_r, k_drift (noise sweeps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--pixel-sigma", options->pixel_sigma,
+                  "Corner noise of the fast observation path in px (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--render", options->render,
                 "Also render every image (cam<i>/data/<t_ns>.png) for the real detector");
   cmd->add_option("--threads", options->threads,

@@ -116,6 +116,13 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
     c.position_error_m = c.error.head<3>().norm();
     c.orientation_error_deg = c.error.tail<3>().norm() * kRadToDeg;
     c.nees = Nees(c.error, est->covariance);
+    const auto part = [&](int first, int size) {
+      return Nees(c.error.segment(first, size), est->covariance.block(first, first, size, size));
+    };
+    c.nees_xy = part(0, 2);
+    c.nees_z = part(2, 1);
+    c.nees_tilt = part(3, 2);
+    c.nees_yaw = part(5, 1);
     c.ellipse_area_3sigma_m2 = EllipseArea3Sigma(est->covariance);
     c.position_std_m = est->covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
     c.orientation_std_deg =

@@ -150,6 +150,11 @@ TEST(CameraMetrics, ErrorsAndNeesOfKnownPerturbations) {
   EXPECT_NEAR(m.cameras[1].position_error_m, 0.0, 1e-15);
   EXPECT_NEAR(m.cameras[1].orientation_error_deg, 2.0, 1e-12);
   EXPECT_NEAR(m.cameras[1].nees, 4.0, 1e-9);
+  // The parts: camera 0's error is all in x, camera 1's all in yaw.
+  EXPECT_NEAR(m.cameras[0].nees_xy, 1.0, 1e-12);
+  EXPECT_NEAR(m.cameras[0].nees_z + m.cameras[0].nees_tilt + m.cameras[0].nees_yaw, 0.0, 1e-12);
+  EXPECT_NEAR(m.cameras[1].nees_yaw, 4.0, 1e-9);
+  EXPECT_NEAR(m.cameras[1].nees_xy + m.cameras[1].nees_z + m.cameras[1].nees_tilt, 0.0, 1e-9);
   EXPECT_NEAR(m.camera_nees_mean, 2.5, 1e-9);
   EXPECT_NEAR(m.camera_position_rmse_m, std::sqrt(0.01 / 2), 1e-14);
   EXPECT_NEAR(m.camera_position_max_m, 0.1, 1e-14);

@@ -47,9 +47,8 @@ TEST_P(SmoothingStarts, ReachTheOptimumOfAStartAtTheTruth) {
   // the default start alone ended far from the optimum.
   const StartCase& param = GetParam();
   Scenario scenario = LoadScenario(testing::SourceDir() / "config" / "office.yaml");
-  scenario.options.odometry_noise.k_d *= param.odometry_noise_scale;
-  scenario.options.odometry_noise.k_r *= param.odometry_noise_scale;
-  scenario.options.odometry_noise.k_drift *= param.odometry_noise_scale;
+  scenario.options.odometry_noise =
+      scenario.options.odometry_noise.Scaled(param.odometry_noise_scale);
   const Dataset dataset = RunScenario(scenario, param.seed).dataset;
   const MappingPipeline pipeline{MappingPipelineOptions{}};
   const TargetModel target = LoadTarget(dataset.target_config);

@@ -38,6 +38,10 @@ struct CameraMetrics {
   double position_error_m = kNaN;
   double orientation_error_deg = kNaN;
   double nees = kNaN;  // 6 dof, box-plus tangent
+  // The NEES of parts of the pose, each with its own marginal block: x, y (2 dof), z (1),
+  // tilt = the world-frame rotation about x and y (2), yaw = about z (1). Which part an
+  // inconsistency sits in says which noise source it follows (docs/smoother_network.md).
+  double nees_xy = kNaN, nees_z = kNaN, nees_tilt = kNaN, nees_yaw = kNaN;
   double ellipse_area_3sigma_m2 = kNaN;
   Vec3 position_std_m = Vec3::Constant(kNaN);  // sqrt of the covariance diagonal
   Vec3 orientation_std_deg = Vec3::Constant(kNaN);

@@ -28,6 +28,10 @@ struct OdometryNoise {
 
   // Throws std::invalid_argument naming the coefficient that is negative or non-finite.
   void Validate() const;
+  // Every coefficient times `factor` (noise sweeps: 2x the variances, 2x the noise power).
+  OdometryNoise Scaled(double factor) const {
+    return {k_d * factor, k_r * factor, k_drift * factor};
+  }
 };
 
 class OdometryModel {
