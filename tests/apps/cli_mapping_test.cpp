@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "camnet/io/dataset.h"
 #include "camnet/io/g2o.h"
 #include "cli_support.h"
 
@@ -41,6 +42,32 @@ nlohmann::json ReadJson(const fs::path& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << path;
   return nlohmann::json::parse(in);
+}
+
+// The noise overrides of `simulate` land in the dataset (its noise model and pixel sigma).
+TEST(CamnetSimulate, NoiseOverridesLandInTheDataset) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "camnet_cli_simulate_noise";
+  fs::remove_all(dir);
+  const auto r = RunCamnet(
+      "simulate -q --scenario tests/pipeline/small_loop.yaml --odometry-noise-scale 4 "
+      "--pixel-sigma 0.05 --out '" +
+      (dir / "data").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(RunCamnet("simulate -q --scenario tests/pipeline/small_loop.yaml --out '" +
+                      (dir / "plain").string() + "'")
+                .exit_code,
+            0);
+  const Dataset scaled = ReadDataset(dir / "data");
+  const Dataset plain = ReadDataset(dir / "plain");
+  EXPECT_DOUBLE_EQ(scaled.pixel_sigma, 0.05);
+  EXPECT_DOUBLE_EQ(scaled.odometry_noise.k_d, 4 * plain.odometry_noise.k_d);
+  EXPECT_DOUBLE_EQ(scaled.odometry_noise.k_r, 4 * plain.odometry_noise.k_r);
+  EXPECT_DOUBLE_EQ(scaled.odometry_noise.k_drift, 4 * plain.odometry_noise.k_drift);
+  EXPECT_NE(RunCamnet("simulate -q --scenario tests/pipeline/small_loop.yaml "
+                      "--odometry-noise-scale -1 --out '" +
+                      (dir / "bad").string() + "'")
+                .exit_code,
+            0);
 }
 
 TEST(CamnetMap, BothBackendsWriteResultsAndTheirGraph) {
@@ -141,7 +168,7 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
   fs::create_directories(dir);
   auto r = RunCamnet(
       "experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 2 "
-      "--threads 2 --out '" +
+      "--threads 2 --check-optimum --pixel-sigma 0.25 --out '" +
       (dir / "compare.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("camera NEES smoother"), std::string::npos) << r.output;
@@ -152,6 +179,16 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
     EXPECT_TRUE(j["smoother"][key].is_number()) << key;
   }
   EXPECT_EQ(j["smoother"]["camera_nees_samples"].get<int>(), 6);  // 2 seeds x 3 cameras
+  EXPECT_DOUBLE_EQ(j["pixel_sigma"].get<double>(), 0.25);
+  for (const char* part : {"xy", "z", "tilt", "yaw"}) {
+    EXPECT_TRUE(j["smoother"]["camera_nees_parts"][part].is_number()) << part;
+  }
+  // Every seed's answer is at the optimum of a solve from the truth (this loop is easy), and
+  // the per-seed rows say which start gave it.
+  EXPECT_EQ(j["optimum_check"]["seeds_above_truth_start"].get<int>(), 0) << r.output;
+  ASSERT_EQ(j["per_seed"].size(), 2u);
+  EXPECT_TRUE(j["per_seed"][0]["smoother"]["start"].is_string());
+  EXPECT_TRUE(j["per_seed"][0]["smoother"]["truth_start_cost"].is_number());
 
   r = RunCamnet("experiment nees --scenario tests/pipeline/small_loop.yaml --seeds 2 --out '" +
                 (dir / "nees.json").string() + "'");
