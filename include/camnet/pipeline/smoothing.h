@@ -76,7 +76,8 @@ SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& datase
 
 // The same problem as RunSmoothing's, solved from `start` alone (a trajectory with a pose per
 // odometry record or fewer, and camera poses; e.g. MapEstimateFromTruth in simulation studies,
-// whose optimum the other starts are measured against). Throws as RunSmoothing does.
+// whose optimum the other starts are measured against). A start Ceres rejects comes back with
+// usable false and the reason in message; invalid options throw as in RunSmoothing.
 SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dataset,
                              const PreparedRun& prepared, const TargetModel& target,
                              const SmoothingOptions& options, const MapEstimate& start);
