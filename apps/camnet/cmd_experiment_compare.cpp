@@ -23,6 +23,7 @@
 #include "camnet/commands.h"
 #include "camnet/eval/chi2.h"
 #include "camnet/eval/intrinsics_errors.h"
+#include "camnet/eval/mean_interval.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_pipeline.h"
@@ -285,6 +286,34 @@ int RunStudy(const CompareStudyArgs& args) {
     j[name]["camera_nees_samples"] = pooled.size();
     j[name]["camera_nees_band"] = {band.lower, band.upper};
     j[name]["camera_nees_inside_band"] = band.Contains(avg);
+    // The band above takes every camera pose as independent; one run's cameras share its drift
+    // and gauge. The per-seed averages are independent: the interval on their mean holds anyway.
+    std::vector<double> seed_means;
+    for (const SeedResult& r : results) {
+      const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+      std::vector<double> finite;
+      for (double x : b.camera_nees) {
+        if (std::isfinite(x)) finite.push_back(x);
+      }
+      if (!finite.empty()) seed_means.push_back(Mean(finite));
+    }
+    if (seed_means.size() >= 2) {
+      const MeanInterval seed = StudentTMeanInterval(seed_means);
+      std::vector<double> sorted = seed_means;
+      std::sort(sorted.begin(), sorted.end());
+      const size_t n = sorted.size();
+      const double median = 0.5 * (sorted[(n - 1) / 2] + sorted[n / 2]);
+      std::printf(
+          "  per seed: mean of %d seeds' averages %.3f, 95%% interval [%.3f, %.3f] (Student t): "
+          "6 %s; median %.3f\n",
+          seed.count, seed.mean, seed.lower, seed.upper, seed.Contains(6.0) ? "inside" : "OUT",
+          median);
+      j[name]["camera_nees_per_seed"] = {{"seeds", seed.count},
+                                         {"mean", seed.mean},
+                                         {"interval", {seed.lower, seed.upper}},
+                                         {"contains_6", seed.Contains(6.0)},
+                                         {"median", median}};
+    }
     // The same pooled over parts of the pose (CameraMetrics::nees_xy ...): mean = dof if
     // consistent.
     static const char* kParts[] = {"xy", "z", "tilt", "yaw"};

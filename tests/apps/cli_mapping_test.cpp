@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -189,6 +190,16 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
   ASSERT_EQ(j["per_seed"].size(), 2u);
   EXPECT_TRUE(j["per_seed"][0]["smoother"]["start"].is_string());
   EXPECT_TRUE(j["per_seed"][0]["smoother"]["truth_start_cost"].is_number());
+  // The per-seed interval is built on the per-seed rows' averages.
+  const nlohmann::json& seed = j["smoother"]["camera_nees_per_seed"];
+  EXPECT_EQ(seed["seeds"].get<int>(), 2);
+  const double a = j["per_seed"][0]["smoother"]["camera_nees_mean"].get<double>();
+  const double b = j["per_seed"][1]["smoother"]["camera_nees_mean"].get<double>();
+  EXPECT_NEAR(seed["mean"].get<double>(), 0.5 * (a + b), 1e-9);
+  EXPECT_NEAR(seed["median"].get<double>(), 0.5 * (a + b), 1e-9);
+  // Two values: t_0.975(1) = 12.706 times |a - b| / 2.
+  EXPECT_NEAR(seed["interval"][1].get<double>() - seed["mean"].get<double>(),
+              12.706 * std::abs(a - b) / 2.0, 1e-3 * std::abs(a - b) + 1e-9);
 
   r = RunCamnet("experiment nees --scenario tests/pipeline/small_loop.yaml --seeds 2 --out '" +
                 (dir / "nees.json").string() + "'");
