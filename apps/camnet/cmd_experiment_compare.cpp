@@ -61,7 +61,9 @@ struct BackendResult {
   double robot_nees = kNaN;
   std::vector<double> camera_nees;
   std::array<std::vector<double>, 4> camera_nees_parts;  // x,y (2), z (1), tilt (2), yaw (1)
-  double focal_rmse_px = kNaN;  // fx, fy against truth over the mapped cameras
+  double camera_joint_nees = kNaN;  // every camera of the run at once (JointCameraNees)
+  int camera_joint_dof = 0;         // 6 per camera
+  double focal_rmse_px = kNaN;      // fx, fy against truth over the mapped cameras
   double principal_rmse_px = kNaN;
   double seconds = kNaN;
   bool ok = true;
@@ -118,16 +120,27 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
       MakeEstimator(Backend::kEkf, dataset, BackendOptions{config.ekf});
   const MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf");
   const double ekf_seconds = Seconds(ekf_start);
-  const SmoothingRun smoothed = RunSmoothing(pipeline, dataset, prepared, target, config.smoothing,
-                                             &ekf_run.results.estimate);
+  SmoothingOptions smoothing = config.smoothing;
+  smoothing.joint_camera_covariance = true;  // for the joint NEES
+  const SmoothingRun smoothed =
+      RunSmoothing(pipeline, dataset, prepared, target, smoothing, &ekf_run.results.estimate);
 
   out.ekf = Summarize(ComputeMapMetrics(truth, ekf_run.results.estimate, &dataset.odometry));
   out.ekf.seconds = ekf_seconds;
+  const MapEstimate& ekf_map = ekf_run.results.estimate;
+  std::vector<int> ekf_cams;
+  for (const CameraPoseEstimate& c : ekf_map.cameras) ekf_cams.push_back(c.cam);
+  out.ekf.camera_joint_nees = JointCameraNees(truth, ekf_map, ekf->CamerasCovariance(ekf_cams));
+  out.ekf.camera_joint_dof = 6 * static_cast<int>(ekf_cams.size());
   SetIntrinsicsErrors(ekf_run.results.estimate, truth, &out.ekf);
   out.smoother =
       Summarize(ComputeMapMetrics(truth, smoothed.run.results.estimate, &dataset.odometry));
   out.smoother.seconds = smoothed.seconds;
   out.smoother.ok = smoothed.summary.usable && smoothed.summary.covariance_ok;
+  out.smoother.camera_joint_nees =
+      JointCameraNees(truth, smoothed.run.results.estimate, smoothed.camera_joint_covariance);
+  out.smoother.camera_joint_dof =
+      6 * static_cast<int>(smoothed.run.results.estimate.cameras.size());
   SetIntrinsicsErrors(smoothed.run.results.estimate, truth, &out.smoother);
   out.smoother_start = smoothed.chosen_start;
   out.starts = smoothed.starts;
@@ -194,6 +207,7 @@ int RunStudy(const CompareStudyArgs& args) {
       row[name] = {{"robot_ate_m", b->ate_m},
                    {"camera_position_rmse_m", b->camera_rmse_m},
                    {"camera_nees_mean", Mean(b->camera_nees)}};
+      if (b != &r.odometry) row[name]["camera_joint_nees"] = b->camera_joint_nees;
     }
     row["smoother"]["start"] = r.smoother_start;
     row["smoother"]["final_cost"] = r.final_cost;
@@ -286,6 +300,32 @@ int RunStudy(const CompareStudyArgs& args) {
     j[name]["camera_nees_samples"] = pooled.size();
     j[name]["camera_nees_band"] = {band.lower, band.upper};
     j[name]["camera_nees_inside_band"] = band.Contains(avg);
+    // Each seed's cameras at once against their joint covariance: chi-square with 6n dof per
+    // seed, independent between seeds, so the sum is chi-square with the summed dof.
+    double joint_sum = 0.0;
+    int joint_dof = 0, joint_seeds = 0;
+    for (const SeedResult& r : results) {
+      const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+      if (!std::isfinite(b.camera_joint_nees) || b.camera_joint_dof == 0) continue;
+      joint_sum += b.camera_joint_nees;
+      joint_dof += b.camera_joint_dof;
+      ++joint_seeds;
+    }
+    if (joint_dof > 0) {
+      const double per_dof = joint_sum / joint_dof;
+      const double lower = Chi2Quantile(0.025, joint_dof) / joint_dof;
+      const double upper = Chi2Quantile(0.975, joint_dof) / joint_dof;
+      const bool inside = per_dof >= lower && per_dof <= upper;
+      std::printf(
+          "  joint (each seed's cameras at once): %.3f per dof over %d seeds (%d dof), 95%% band "
+          "[%.3f, %.3f]: %s\n",
+          per_dof, joint_seeds, joint_dof, lower, upper, inside ? "inside" : "OUT");
+      j[name]["camera_joint_nees"] = {{"per_dof", per_dof},
+                                      {"seeds", joint_seeds},
+                                      {"dof", joint_dof},
+                                      {"band", {lower, upper}},
+                                      {"inside_band", inside}};
+    }
     // The band above takes every camera pose as independent; one run's cameras share its drift
     // and gauge. The per-seed averages are independent: the interval on their mean holds anyway.
     std::vector<double> seed_means;

@@ -144,6 +144,21 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
   return m;
 }
 
+double JointCameraNees(const GroundTruth& truth, const MapEstimate& map,
+                       const Eigen::MatrixXd& joint_covariance) {
+  const int n = static_cast<int>(map.cameras.size());
+  if (n == 0 || joint_covariance.rows() != 6 * n || joint_covariance.cols() != 6 * n) return kNaN;
+  Eigen::VectorXd error(6 * n);
+  for (int i = 0; i < n; ++i) {
+    const CameraPoseEstimate& est = map.cameras[i];
+    const auto t = std::find_if(truth.cameras.begin(), truth.cameras.end(),
+                                [&](const CameraTruth& c) { return c.cam == est.cam; });
+    if (t == truth.cameras.end()) return kNaN;
+    error.segment<6>(6 * i) = CameraPoseError(est.T_world_cam, t->T_world_cam);
+  }
+  return Nees(error, joint_covariance);
+}
+
 InnovationStatistics ComputeInnovationStatistics(const std::vector<InnovationRecord>& records) {
   InnovationStatistics s;
   double sum = 0.0;

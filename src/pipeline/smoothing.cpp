@@ -221,6 +221,13 @@ SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& datase
   out.run = std::move(best->run);
   out.summary = best->summary;
   ReplaceWithSmoothed(*best->smoother, &out.run.results.estimate);
+  if (options.joint_camera_covariance && out.summary.covariance_ok) {
+    std::vector<int> cams;
+    for (const CameraPoseEstimate& camera : out.run.results.estimate.cameras) {
+      cams.push_back(camera.cam);
+    }
+    out.camera_joint_covariance = best->smoother->CamerasCovariance(cams);
+  }
   out.run.results.innovations.clear();  // the smoother gates nothing: no innovations to log
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -59,13 +59,15 @@ SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions o
                                                               {"huber", SmootherLoss::kHuber},
                                                               {"cauchy", SmootherLoss::kCauchy}};
   node.ExpectMap();
-  node.ExpectKeys({"use_calibration_images", "alternative_starts", "measurements", "robot_poses",
-                   "keyframe_distance_m", "keyframe_angle_rad", "intrinsics", "initialization",
-                   "linear_solver", "corner_loss", "corner_loss_scale_px", "pose_graph_warm_start",
-                   "max_iterations", "num_threads", "compute_covariance"});
+  node.ExpectKeys({"use_calibration_images", "alternative_starts", "joint_camera_covariance",
+                   "measurements", "robot_poses", "keyframe_distance_m", "keyframe_angle_rad",
+                   "intrinsics", "initialization", "linear_solver", "corner_loss",
+                   "corner_loss_scale_px", "pose_graph_warm_start", "max_iterations", "num_threads",
+                   "compute_covariance"});
   SmootherOptions& s = o.smoother;
   o.use_calibration_images = node.Get<bool>("use_calibration_images", o.use_calibration_images);
   o.alternative_starts = node.Get<bool>("alternative_starts", o.alternative_starts);
+  o.joint_camera_covariance = node.Get<bool>("joint_camera_covariance", o.joint_camera_covariance);
   if (const auto n = node.Optional("measurements"))
     s.measurements = ParseName(*n, SmootherMeasurementNames());
   if (const auto n = node.Optional("robot_poses"))

@@ -190,6 +190,14 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
   ASSERT_EQ(j["per_seed"].size(), 2u);
   EXPECT_TRUE(j["per_seed"][0]["smoother"]["start"].is_string());
   EXPECT_TRUE(j["per_seed"][0]["smoother"]["truth_start_cost"].is_number());
+  // Each seed's cameras at once: 2 seeds x 3 cameras x 6 dof, the sum of the per-seed rows.
+  const nlohmann::json& joint = j["smoother"]["camera_joint_nees"];
+  EXPECT_EQ(joint["dof"].get<int>(), 36);
+  EXPECT_NEAR(joint["per_dof"].get<double>() * 36,
+              j["per_seed"][0]["smoother"]["camera_joint_nees"].get<double>() +
+                  j["per_seed"][1]["smoother"]["camera_joint_nees"].get<double>(),
+              1e-9);
+  EXPECT_TRUE(j["ekf"]["camera_joint_nees"]["per_dof"].is_number());
   // The per-seed interval is built on the per-seed rows' averages.
   const nlohmann::json& seed = j["smoother"]["camera_nees_per_seed"];
   EXPECT_EQ(seed["seeds"].get<int>(), 2);

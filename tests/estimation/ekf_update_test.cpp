@@ -373,6 +373,28 @@ TEST(EkfUpdateTest, EstimatorInterfaceReportsTangentCovariances) {
   }
   EXPECT_TRUE(estimator.HasCamera(3));
   EXPECT_FALSE(estimator.HasCamera(4));
+
+  // Several cameras at once, in the order asked for: T_a P_ab T_b^T, and the diagonal blocks
+  // are CameraCovariance.
+  const std::vector<int> order = {2, 0, 3};
+  const Eigen::MatrixXd all = estimator.CamerasCovariance(order);
+  ASSERT_EQ(all.rows(), 18);
+  ASSERT_EQ(all.cols(), 18);
+  const Eigen::MatrixXd P = ekf.State().Covariance();
+  for (int a = 0; a < 3; ++a) {
+    const EkfCamera& ca = ekf.State().Camera(order[a]);
+    EXPECT_LT((all.block<6, 6>(6 * a, 6 * a) - estimator.CameraCovariance(order[a])).norm(),
+              1e-12 * all.norm());
+    for (int b = 0; b < 3; ++b) {
+      const EkfCamera& cb = ekf.State().Camera(order[b]);
+      const Mat6 expected = XyzRpyToTangent(ca.xyz_rpy) * P.block<6, 6>(ca.offset, cb.offset) *
+                            XyzRpyToTangent(cb.xyz_rpy).transpose();
+      EXPECT_LT((all.block<6, 6>(6 * a, 6 * b) - expected).norm(), 1e-12 * all.norm())
+          << order[a] << ", " << order[b];
+    }
+  }
+  EXPECT_GT((all.block<6, 6>(0, 6).norm()), 1e-6 * all.norm());  // cross terms present
+  EXPECT_THROW(estimator.CamerasCovariance({0, 4}), std::invalid_argument);
 }
 
 TEST(EkfUpdateTest, ObserveAndAddCameraGoThroughTheSeam) {

@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <map>
 #include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include "camnet/estimation/smoother/corner_reprojection_factor.h"
 #include "camnet/estimation/smoother/network_smoother.h"
@@ -189,6 +191,26 @@ TEST_P(CovarianceVsDenseHessian, MarginalsAreBlocksOfTheInverseHessian) {
     }
     ++c;
   }
+  // Every camera at once, cross terms included, in the order asked for (here the reverse of
+  // the id order of `cameras`, which fixes the column offsets).
+  std::vector<int> reversed;
+  for (auto it = cameras.rbegin(); it != cameras.rend(); ++it) reversed.push_back(it->first);
+  const Eigen::MatrixXd all = smoother.CamerasCovariance(reversed);
+  const int n_cams = static_cast<int>(reversed.size());
+  ASSERT_EQ(all.rows(), 6 * n_cams);
+  for (int a = 0; a < n_cams; ++a) {
+    for (int b = 0; b < n_cams; ++b) {
+      const int oa = camera_offset + 6 * (n_cams - 1 - a);
+      const int ob = camera_offset + 6 * (n_cams - 1 - b);
+      EXPECT_TRUE(close(all.block(6 * a, 6 * b, 6, 6), Sigma.block(oa, ob, 6, 6)))
+          << "cameras " << reversed[a] << ", " << reversed[b];
+    }
+  }
+  // The cross terms are not negligible here: the cameras share the robot's drift.
+  EXPECT_GT(Sigma.block(camera_offset, camera_offset + 6, 6, 6).norm(),
+            1e-2 * Sigma.block(camera_offset, camera_offset, 6, 6).norm());
+  EXPECT_THROW(smoother.CamerasCovariance({reversed[0], reversed[0]}), std::invalid_argument);
+  EXPECT_THROW(smoother.CamerasCovariance({12345}), std::invalid_argument);
   // A robot pose in the middle of the run, on demand.
   const int middle = n_nodes / 2;
   const Mat3 mid = smoother.RobotCovariances({trajectory[middle].t_ns}).front();

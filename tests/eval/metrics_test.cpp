@@ -162,6 +162,28 @@ TEST(CameraMetrics, ErrorsAndNeesOfKnownPerturbations) {
   EXPECT_NEAR(m.camera_orientation_max_deg, 2.0, 1e-12);
 }
 
+TEST(CameraMetrics, JointNeesCountsTheCrossCovarianceOfTheCameras) {
+  const GroundTruth truth = MakeTruth();
+  MapEstimate map = MakeEstimate(truth);
+  map.cameras.pop_back();
+  // Both cameras 0.1 m off along x, each with sigma 0.1 m, correlated by rho along x: the
+  // pair's NEES is e^T P^-1 e = 2 / (1 + rho), where the per-camera NEES add up to 2.
+  for (CameraPoseEstimate& c : map.cameras) c.T_world_cam.translation().x() += 0.1;
+  const double rho = 0.9;
+  Eigen::MatrixXd joint = Eigen::MatrixXd::Identity(12, 12) * 0.01;
+  joint(0, 6) = joint(6, 0) = rho * 0.01;
+  EXPECT_NEAR(JointCameraNees(truth, map, joint), 2.0 / (1.0 + rho), 1e-12);
+  // Uncorrelated: the sum of the per-camera NEES.
+  const MapMetrics m = ComputeMapMetrics(truth, map);
+  EXPECT_NEAR(JointCameraNees(truth, map, Eigen::MatrixXd::Identity(12, 12) * 0.01),
+              m.cameras[0].nees + m.cameras[1].nees, 1e-12);
+  // Sizes that do not match the cameras, a camera without truth, a singular matrix: NaN.
+  EXPECT_TRUE(std::isnan(JointCameraNees(truth, map, Eigen::MatrixXd::Identity(6, 6))));
+  EXPECT_TRUE(std::isnan(JointCameraNees(truth, map, Eigen::MatrixXd::Zero(12, 12))));
+  map.cameras[1].cam = 7;
+  EXPECT_TRUE(std::isnan(JointCameraNees(truth, map, joint)));
+}
+
 TEST(CameraMetrics, EllipseAreaIsNinePiSqrtDetOfTheXyBlock) {
   const GroundTruth truth = MakeTruth();
   MapEstimate map = MakeEstimate(truth);

@@ -134,6 +134,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
       "smoother:\n"
       "  use_calibration_images: false\n"
       "  alternative_starts: false\n"
+      "  joint_camera_covariance: true\n"
       "  measurements: poses\n"
       "  robot_poses: keyframes\n"
       "  intrinsics: prior\n"
@@ -143,6 +144,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
       "map.yaml");
   EXPECT_FALSE(c.smoothing.use_calibration_images);
   EXPECT_FALSE(c.smoothing.alternative_starts);
+  EXPECT_TRUE(c.smoothing.joint_camera_covariance);
   EXPECT_EQ(c.smoothing.smoother.measurements, SmootherMeasurements::kRelativePoses);
   EXPECT_EQ(c.smoothing.smoother.robot_poses, SmootherRobotPoses::kKeyframes);
   EXPECT_EQ(c.smoothing.smoother.intrinsics, SmootherIntrinsics::kFreeWithPrior);
@@ -153,6 +155,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
   const MappingConfig d = LoadMappingConfigFromString("{}", "map.yaml");
   EXPECT_TRUE(d.smoothing.use_calibration_images);
   EXPECT_TRUE(d.smoothing.alternative_starts);
+  EXPECT_FALSE(d.smoothing.joint_camera_covariance);
   EXPECT_EQ(d.smoothing.smoother.intrinsics, SmootherIntrinsics::kFree);
 
   const auto error = [](const std::string& yaml) -> std::string {

@@ -106,6 +106,13 @@ class Estimator {
   // Joint 9x9 covariance of the robot (x, y, theta; rows 0-2) and one camera (box-plus tangent;
   // rows 3-8): what an explorer needs to predict how informative a visit would be.
   virtual Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const = 0;
+
+  // Joint covariance of several cameras' poses, 6n x 6n: block (i, j) is the cross covariance
+  // of cams[i] and cams[j] in the box-plus tangent, and the diagonal blocks are
+  // CameraCovariance. A run's cameras are correlated through the drift of the robot that
+  // placed them; a consistency check of the whole map needs these cross terms. Throws
+  // std::invalid_argument for an unknown camera.
+  virtual Eigen::MatrixXd CamerasCovariance(const std::vector<int>& cams) const = 0;
 };
 
 }  // namespace camnet

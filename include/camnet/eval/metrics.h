@@ -81,6 +81,15 @@ struct Evaluation {
 MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
                              const std::vector<OdometryRecord>* odometry = nullptr);
 
+// The NEES of all of map's cameras at once, e^T P^-1 e with e the stacked CameraPoseError of
+// map.cameras in order and P their joint covariance (6n x 6n in that order;
+// Estimator::CamerasCovariance). Chi-square with 6n dof for a consistent estimator, whatever
+// the correlation between the cameras, which the mean of the per-camera NEES cannot account
+// for. NaN when a camera has no ground truth, the size of P is not 6n, or P is not positive
+// definite.
+double JointCameraNees(const GroundTruth& truth, const MapEstimate& map,
+                       const Eigen::MatrixXd& joint_covariance);
+
 InnovationStatistics ComputeInnovationStatistics(const std::vector<InnovationRecord>& records);
 
 // Everything `camnet eval` reports. Throws std::invalid_argument if the dataset has no ground

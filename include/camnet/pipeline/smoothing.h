@@ -37,6 +37,11 @@ struct SmoothingOptions {
   // (odometry relocalized at the cameras, then the pose graph) stalls in a wrong basin on some
   // office runs, more often the larger the odometry noise (docs/filter_vs_smoother.md).
   bool alternative_starts = true;
+  // Also compute the joint covariance of every camera pose (SmoothingRun::
+  // camera_joint_covariance), for consistency checks of the whole map. One more
+  // ceres::Covariance after the solve (up to about 0.5 s on an office run;
+  // docs/smoother_network.md, Covariances).
+  bool joint_camera_covariance = false;
   void Validate() const { smoother.Validate(); }
 };
 
@@ -59,6 +64,11 @@ struct SmoothingRun {
   double seconds = 0.0;               // recording + solve + covariances, every start
   std::vector<SmootherStart> starts;  // in the order tried
   std::string chosen_start;           // the one reported in run and summary
+  // The joint covariance of every camera pose of run.results.estimate (6n x 6n, in the order
+  // of its `cameras`; NetworkSmoother::CamerasCovariance), for consistency checks of the whole
+  // map. Empty unless options.joint_camera_covariance, or when the covariances could not be
+  // computed (summary.covariance_ok false).
+  Eigen::MatrixXd camera_joint_covariance;
 };
 
 // `prepared` must come from pipeline.Prepare on this dataset. Sets each calibrated camera's

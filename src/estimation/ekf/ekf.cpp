@@ -199,6 +199,27 @@ Mat6 Ekf::CameraCovariance(int cam) const {
   return 0.5 * (C + C.transpose());
 }
 
+Eigen::MatrixXd Ekf::CamerasCovariance(const std::vector<int>& cams) const {
+  const auto P = state_.Covariance();
+  const int n = static_cast<int>(cams.size());
+  std::vector<const EkfCamera*> cameras;
+  std::vector<Mat6> T;
+  for (int cam : cams) {
+    cameras.push_back(&state_.Camera(cam));
+    T.push_back(XyzRpyToTangent(cameras.back()->xyz_rpy));
+  }
+  Eigen::MatrixXd C(kC * n, kC * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      C.block<kC, kC>(kC * i, kC * j) =
+          T[i] * P.block<kC, kC>(cameras[i]->offset, cameras[j]->offset) * T[j].transpose();
+    }
+    // Each camera's calibration bias is its own: it adds to its diagonal block only.
+    C.block<kC, kC>(kC * i, kC * i) += BiasTangentCovariance(*cameras[i]);
+  }
+  return 0.5 * (C + C.transpose());
+}
+
 Eigen::Matrix<double, 9, 9> Ekf::RobotCameraCovariance(int cam) const {
   const EkfCamera& camera = state_.Camera(cam);
   const auto P = state_.Covariance();

@@ -94,6 +94,31 @@ SmootherSummary NetworkSmoother::Solve() {
 
 const SmootherSummary& NetworkSmoother::LastSummary() const { return impl_->summary; }
 
+Eigen::MatrixXd NetworkSmoother::CamerasCovariance(const std::vector<int>& cams) const {
+  Impl& s = *impl_;
+  std::vector<int> indices;
+  for (int cam : cams) {
+    const int c = s.CameraIndex(cam, "NetworkSmoother::CamerasCovariance");
+    if (!s.graph.cameras[c].solved) {
+      throw std::invalid_argument("NetworkSmoother::CamerasCovariance: camera " +
+                                  std::to_string(cam) + " has not been through a solve");
+    }
+    if (std::find(indices.begin(), indices.end(), c) != indices.end()) {
+      // ceres::Covariance takes each pair of blocks once.
+      throw std::invalid_argument("NetworkSmoother::CamerasCovariance: camera " +
+                                  std::to_string(cam) + " is asked for twice");
+    }
+    indices.push_back(c);
+  }
+  SmootherProblem problem(s.graph, s.options, MainKind(s.options));
+  Eigen::MatrixXd joint;
+  std::string message;
+  if (!ComputeCamerasCovariance(problem, s.graph, indices, s.options, &joint, &message)) {
+    throw std::runtime_error("NetworkSmoother::CamerasCovariance: " + message);
+  }
+  return joint;
+}
+
 std::vector<Mat3> NetworkSmoother::RobotCovariances(const std::vector<std::int64_t>& times_ns) {
   Impl& s = *impl_;
   std::vector<int> node_of_time;

@@ -79,6 +79,33 @@ bool ComputeMarginals(SmootherProblem& problem, SmootherGraph& graph, int robot_
   return true;
 }
 
+bool ComputeCamerasCovariance(SmootherProblem& problem, SmootherGraph& graph,
+                              const std::vector<int>& cameras, const SmootherOptions& options,
+                              Eigen::MatrixXd* joint, std::string* message) {
+  const int n = static_cast<int>(cameras.size());
+  std::vector<const double*> poses;
+  for (int c : cameras) poses.push_back(graph.cameras.at(c).pose.data());
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) blocks.emplace_back(poses[i], poses[j]);
+  }
+  ceres::Covariance covariance(CovarianceOptions(options));
+  if (!covariance.Compute(blocks, &problem.problem())) {
+    *message = "ceres::Covariance failed (rank-deficient Jacobian?)";
+    return false;
+  }
+  joint->setZero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      Eigen::Matrix<double, 6, 6, Eigen::RowMajor> block;
+      covariance.GetCovarianceBlockInTangentSpace(poses[i], poses[j], block.data());
+      joint->block<6, 6>(6 * i, 6 * j) = block;
+      joint->block<6, 6>(6 * j, 6 * i) = block.transpose();
+    }
+  }
+  return true;
+}
+
 bool ComputeRobotMarginals(SmootherProblem& problem, SmootherGraph& graph,
                            const std::vector<int>& nodes, const SmootherOptions& options,
                            std::vector<Mat3>* marginals, std::string* message) {

@@ -27,6 +27,11 @@ bool ComputeMarginals(SmootherProblem& problem, SmootherGraph& graph, int robot_
                       const SmootherOptions& options, SmootherMarginals* marginals,
                       std::string* message);
 
+// The 6n x 6n joint covariance of the given cameras (graph indices), cross terms included.
+bool ComputeCamerasCovariance(SmootherProblem& problem, SmootherGraph& graph,
+                              const std::vector<int>& cameras, const SmootherOptions& options,
+                              Eigen::MatrixXd* joint, std::string* message);
+
 // The 3x3 marginals of the given robot nodes.
 bool ComputeRobotMarginals(SmootherProblem& problem, SmootherGraph& graph,
                            const std::vector<int>& nodes, const SmootherOptions& options,

@@ -65,6 +65,7 @@ class Ekf final : public Estimator {
   // calibration-bias covariance (SharedErrorModel::kCameraBias), which is not in P.
   Mat6 CameraCovariance(int cam) const override;
   Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
+  Eigen::MatrixXd CamerasCovariance(const std::vector<int>& cams) const override;
 
   // Makes room for this many cameras in total, so later augmentations do not reallocate P.
   void ReserveCameras(int num_cameras) { state_.ReserveCameras(num_cameras); }

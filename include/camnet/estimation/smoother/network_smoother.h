@@ -114,6 +114,11 @@ class NetworkSmoother final : public Estimator {
   Pose3 CameraPose(int cam) const override;
   Mat6 CameraCovariance(int cam) const override;
   Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
+  // From a ceres::Covariance at the current estimate, computed on each call (the marginals of
+  // Solve hold no cross terms between cameras). Throws std::invalid_argument for an unknown
+  // camera, one that has not been through a solve or one asked for twice, std::runtime_error
+  // if the covariance is rank deficient.
+  Eigen::MatrixXd CamerasCovariance(const std::vector<int>& cams) const override;
 
   // The camera model as currently estimated (the given one when intrinsics are fixed).
   CameraModel Intrinsics(int cam) const;
