@@ -285,9 +285,13 @@ int RunStudy(const CompareStudyArgs& args) {
   }
   // Pooled camera NEES against the band for that many 6-dof samples.
   for (const char* name : {"ekf", "smoother"}) {
+    const bool is_ekf = std::string(name) == "ekf";
+    const auto backend = [is_ekf](const SeedResult& r) -> const BackendResult& {
+      return is_ekf ? r.ekf : r.smoother;
+    };
     std::vector<double> pooled;
     for (const SeedResult& r : results) {
-      const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+      const BackendResult& b = backend(r);
       for (double x : b.camera_nees) {
         if (std::isfinite(x)) pooled.push_back(x);
       }
@@ -305,17 +309,19 @@ int RunStudy(const CompareStudyArgs& args) {
     double joint_sum = 0.0;
     int joint_dof = 0, joint_seeds = 0;
     for (const SeedResult& r : results) {
-      const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+      const BackendResult& b = backend(r);
       if (!std::isfinite(b.camera_joint_nees) || b.camera_joint_dof == 0) continue;
       joint_sum += b.camera_joint_nees;
       joint_dof += b.camera_joint_dof;
       ++joint_seeds;
     }
     if (joint_dof > 0) {
+      // One chi-square(joint_dof) sample, scaled per dof.
       const double per_dof = joint_sum / joint_dof;
-      const double lower = Chi2Quantile(0.025, joint_dof) / joint_dof;
-      const double upper = Chi2Quantile(0.975, joint_dof) / joint_dof;
-      const bool inside = per_dof >= lower && per_dof <= upper;
+      const NeesBand sum_band = AverageNeesBand(1, joint_dof);
+      const double lower = sum_band.lower / joint_dof;
+      const double upper = sum_band.upper / joint_dof;
+      const bool inside = sum_band.Contains(joint_sum);
       std::printf(
           "  joint (each seed's cameras at once): %.3f per dof over %d seeds (%d dof), 95%% band "
           "[%.3f, %.3f]: %s\n",
@@ -330,7 +336,7 @@ int RunStudy(const CompareStudyArgs& args) {
     // and gauge. The per-seed averages are independent: the interval on their mean holds anyway.
     std::vector<double> seed_means;
     for (const SeedResult& r : results) {
-      const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+      const BackendResult& b = backend(r);
       std::vector<double> finite;
       for (double x : b.camera_nees) {
         if (std::isfinite(x)) finite.push_back(x);
@@ -362,7 +368,7 @@ int RunStudy(const CompareStudyArgs& args) {
     for (int p = 0; p < 4; ++p) {
       std::vector<double> part;
       for (const SeedResult& r : results) {
-        const BackendResult& b = std::string(name) == "ekf" ? r.ekf : r.smoother;
+        const BackendResult& b = backend(r);
         part.insert(part.end(), b.camera_nees_parts[p].begin(), b.camera_nees_parts[p].end());
       }
       const double mean = Mean(part);
