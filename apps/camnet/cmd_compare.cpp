@@ -104,6 +104,7 @@ void PrintTable(const MapMetrics& ekf, const MapMetrics& smoother, double ekf_se
   row("camera orientation RMSE", ekf.camera_orientation_rmse_deg,
       smoother.camera_orientation_rmse_deg, "deg");
   row("camera NEES (mean, 6 dof)", ekf.camera_nees_mean, smoother.camera_nees_mean, "");
+  row("  the same, floor chart", ekf.camera_nees_floor_mean, smoother.camera_nees_floor_mean, "");
   row("final robot NEES (3 dof)", ekf.robot.final_nees, smoother.robot.final_nees, "");
   row("run time", ekf_seconds, smoother_seconds, "s");
 }

@@ -29,8 +29,9 @@ void PrintMap(const MapMetrics& m) {
             << "), final NEES " << m.robot.final_nees << " (3 dof); cameras " << m.cameras.size()
             << " mapped, position RMSE " << m.camera_position_rmse_m << " m (max "
             << m.camera_position_max_m << "), orientation RMSE " << m.camera_orientation_rmse_deg
-            << " deg, mean NEES " << m.camera_nees_mean << " (6 dof), 3-sigma area sum "
-            << m.ellipse_area_3sigma_sum_m2 << " m^2\n";
+            << " deg, mean NEES " << m.camera_nees_mean << " (6 dof; floor chart "
+            << m.camera_nees_floor_mean << "), 3-sigma area sum " << m.ellipse_area_3sigma_sum_m2
+            << " m^2\n";
 }
 
 int RunEval(const EvalArgs& args) {

@@ -59,11 +59,13 @@ struct BackendResult {
   double camera_rmse_m = kNaN;
   double camera_orientation_rmse_deg = kNaN;
   double robot_nees = kNaN;
-  std::vector<double> camera_nees;
-  std::array<std::vector<double>, 4> camera_nees_parts;  // x,y (2), z (1), tilt (2), yaw (1)
-  double camera_joint_nees = kNaN;  // every camera of the run at once (JointCameraNees)
-  int camera_joint_dof = 0;         // 6 per camera
-  double focal_rmse_px = kNaN;      // fx, fy against truth over the mapped cameras
+  // Camera NEES in each chart (eval/nees.h): [0] box-plus, [1] floor.
+  std::array<std::vector<double>, 2> camera_nees;
+  std::array<double, 2> camera_joint_nees = {kNaN, kNaN};  // the run's cameras at once
+  int camera_joint_dof = 0;                                // 6 per camera
+  // Box-plus parts: x,y (2), z (1), tilt (2), yaw (1); then the floor chart's x,y (2).
+  std::array<std::vector<double>, 5> camera_nees_parts;
+  double focal_rmse_px = kNaN;  // fx, fy against truth over the mapped cameras
   double principal_rmse_px = kNaN;
   double seconds = kNaN;
   bool ok = true;
@@ -92,11 +94,13 @@ BackendResult Summarize(const MapMetrics& m) {
   r.camera_orientation_rmse_deg = m.camera_orientation_rmse_deg;
   r.robot_nees = m.robot.final_nees;
   for (const CameraMetrics& c : m.cameras) {
-    r.camera_nees.push_back(c.nees);
+    r.camera_nees[0].push_back(c.nees);
+    r.camera_nees[1].push_back(c.nees_floor);
     r.camera_nees_parts[0].push_back(c.nees_xy);
     r.camera_nees_parts[1].push_back(c.nees_z);
     r.camera_nees_parts[2].push_back(c.nees_tilt);
     r.camera_nees_parts[3].push_back(c.nees_yaw);
+    r.camera_nees_parts[4].push_back(c.nees_floor_xy);
   }
   return r;
 }
@@ -130,15 +134,19 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
   const MapEstimate& ekf_map = ekf_run.results.estimate;
   std::vector<int> ekf_cams;
   for (const CameraPoseEstimate& c : ekf_map.cameras) ekf_cams.push_back(c.cam);
-  out.ekf.camera_joint_nees = JointCameraNees(truth, ekf_map, ekf->CamerasCovariance(ekf_cams));
+  const Eigen::MatrixXd ekf_joint = ekf->CamerasCovariance(ekf_cams);
+  out.ekf.camera_joint_nees = {JointCameraNees(truth, ekf_map, ekf_joint),
+                               JointCameraNees(truth, ekf_map, ekf_joint, PoseChart::kFloor)};
   out.ekf.camera_joint_dof = 6 * static_cast<int>(ekf_cams.size());
   SetIntrinsicsErrors(ekf_run.results.estimate, truth, &out.ekf);
   out.smoother =
       Summarize(ComputeMapMetrics(truth, smoothed.run.results.estimate, &dataset.odometry));
   out.smoother.seconds = smoothed.seconds;
   out.smoother.ok = smoothed.summary.usable && smoothed.summary.covariance_ok;
-  out.smoother.camera_joint_nees =
-      JointCameraNees(truth, smoothed.run.results.estimate, smoothed.camera_joint_covariance);
+  const MapEstimate& smoothed_map = smoothed.run.results.estimate;
+  out.smoother.camera_joint_nees = {
+      JointCameraNees(truth, smoothed_map, smoothed.camera_joint_covariance),
+      JointCameraNees(truth, smoothed_map, smoothed.camera_joint_covariance, PoseChart::kFloor)};
   out.smoother.camera_joint_dof =
       6 * static_cast<int>(smoothed.run.results.estimate.cameras.size());
   SetIntrinsicsErrors(smoothed.run.results.estimate, truth, &out.smoother);
@@ -173,6 +181,83 @@ std::vector<double> Column(const std::vector<SeedResult>& results, Field field) 
   return v;
 }
 
+// Pooled, joint and per-seed camera NEES of one back-end in chart `chart` (the index into
+// BackendResult::camera_nees), printed and put into `j` under camera_nees<key>_average ...,
+// camera_joint_nees<key>, camera_nees<key>_per_seed.
+template <typename Backend>
+void ReportCameraNees(const char* name, int chart, const std::vector<SeedResult>& results,
+                      Backend backend, nlohmann::ordered_json* j) {
+  const std::string key = chart == 0 ? "" : "_floor";
+  const auto cameras = [&](const SeedResult& r) { return backend(r).camera_nees[chart]; };
+  const auto joint = [&](const SeedResult& r) { return backend(r).camera_joint_nees[chart]; };
+  const auto joint_dof = [&](const SeedResult& r) { return backend(r).camera_joint_dof; };
+  // Every camera pose against the band for that many independent 6-dof samples.
+  std::vector<double> pooled;
+  std::vector<double> seed_means;
+  for (const SeedResult& r : results) {
+    std::vector<double> finite;
+    for (double x : cameras(r)) {
+      if (std::isfinite(x)) finite.push_back(x);
+    }
+    pooled.insert(pooled.end(), finite.begin(), finite.end());
+    if (!finite.empty()) seed_means.push_back(Mean(finite));
+  }
+  const NeesBand band = AverageNeesBand(static_cast<int>(pooled.size()), 6);
+  const double avg = Mean(pooled);
+  std::printf("camera NEES %-8s (%s) %8.3f over %zu camera poses, 95%% band [%.3f, %.3f]: %s\n",
+              name, chart == 0 ? "box-plus" : "floor chart", avg, pooled.size(), band.lower,
+              band.upper, band.Contains(avg) ? "inside" : "OUT");
+  (*j)["camera_nees" + key + "_average"] = avg;
+  (*j)["camera_nees" + key + "_samples"] = pooled.size();
+  (*j)["camera_nees" + key + "_band"] = {band.lower, band.upper};
+  (*j)["camera_nees" + key + "_inside_band"] = band.Contains(avg);
+  // Each seed's cameras at once against their joint covariance: chi-square with 6n dof per
+  // seed, independent between seeds, so the sum is chi-square with the summed dof.
+  double joint_sum = 0.0;
+  int dof = 0, joint_seeds = 0;
+  for (const SeedResult& r : results) {
+    if (!std::isfinite(joint(r)) || joint_dof(r) == 0) continue;
+    joint_sum += joint(r);
+    dof += joint_dof(r);
+    ++joint_seeds;
+  }
+  if (dof > 0) {
+    const double per_dof = joint_sum / dof;
+    const NeesBand sum_band = AverageNeesBand(1, dof);
+    const double lower = sum_band.lower / dof;
+    const double upper = sum_band.upper / dof;
+    const bool inside = sum_band.Contains(joint_sum);
+    std::printf(
+        "  joint (each seed's cameras at once): %.3f per dof over %d seeds (%d dof), 95%% band "
+        "[%.3f, %.3f]: %s\n",
+        per_dof, joint_seeds, dof, lower, upper, inside ? "inside" : "OUT");
+    (*j)["camera_joint_nees" + key] = {{"per_dof", per_dof},
+                                       {"seeds", joint_seeds},
+                                       {"dof", dof},
+                                       {"band", {lower, upper}},
+                                       {"inside_band", inside}};
+  }
+  // The pooled band takes every camera pose as independent; one run's cameras share its drift
+  // and gauge. The per-seed averages are independent: the interval on their mean holds anyway.
+  if (seed_means.size() >= 2) {
+    const MeanInterval seed = StudentTMeanInterval(seed_means);
+    std::vector<double> sorted = seed_means;
+    std::sort(sorted.begin(), sorted.end());
+    const size_t n = sorted.size();
+    const double median = 0.5 * (sorted[(n - 1) / 2] + sorted[n / 2]);
+    std::printf(
+        "  per seed: mean of %d seeds' averages %.3f, 95%% interval [%.3f, %.3f] (Student t): "
+        "6 %s; median %.3f\n",
+        seed.count, seed.mean, seed.lower, seed.upper, seed.Contains(6.0) ? "inside" : "OUT",
+        median);
+    (*j)["camera_nees" + key + "_per_seed"] = {{"seeds", seed.count},
+                                               {"mean", seed.mean},
+                                               {"interval", {seed.lower, seed.upper}},
+                                               {"contains_6", seed.Contains(6.0)},
+                                               {"median", median}};
+  }
+}
+
 int RunStudy(const CompareStudyArgs& args) {
   Scenario scenario = LoadScenario(args.scenario);
   scenario.options.odometry_noise =
@@ -196,7 +281,8 @@ int RunStudy(const CompareStudyArgs& args) {
     std::printf("%5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %7.1f %7.1f | %s%s\n",
                 r.seed, r.ekf.ate_m, r.smoother.ate_m, r.odometry.ate_m, r.ekf.max_jump_m,
                 r.smoother.max_jump_m, r.ekf.camera_rmse_m, r.smoother.camera_rmse_m,
-                Mean(r.ekf.camera_nees), Mean(r.smoother.camera_nees), r.smoother_start.c_str(),
+                Mean(r.ekf.camera_nees[0]), Mean(r.smoother.camera_nees[0]),
+                r.smoother_start.c_str(),
                 r.smoother.ok ? "" : "  (smoother solve or covariance failed)");
     ++chosen_starts[r.smoother_start];
     nlohmann::ordered_json row;
@@ -206,8 +292,12 @@ int RunStudy(const CompareStudyArgs& args) {
                                   {"odometry_only", &r.odometry}}) {
       row[name] = {{"robot_ate_m", b->ate_m},
                    {"camera_position_rmse_m", b->camera_rmse_m},
-                   {"camera_nees_mean", Mean(b->camera_nees)}};
-      if (b != &r.odometry) row[name]["camera_joint_nees"] = b->camera_joint_nees;
+                   {"camera_nees_mean", Mean(b->camera_nees[0])},
+                   {"camera_nees_floor_mean", Mean(b->camera_nees[1])}};
+      if (b != &r.odometry) {
+        row[name]["camera_joint_nees"] = b->camera_joint_nees[0];
+        row[name]["camera_joint_nees_floor"] = b->camera_joint_nees[1];
+      }
     }
     row["smoother"]["start"] = r.smoother_start;
     row["smoother"]["final_cost"] = r.final_cost;
@@ -283,89 +373,19 @@ int RunStudy(const CompareStudyArgs& args) {
     j["ratio_of_means_smoother_over_ekf"][row.key] = s / e;
     j["mean_of_ratios_smoother_over_ekf"][row.key] = per_seed_ratio;
   }
-  // Pooled camera NEES against the band for that many 6-dof samples.
+  // The three consistency tests of docs/smoother_network.md, in each chart.
   for (const char* name : {"ekf", "smoother"}) {
     const bool is_ekf = std::string(name) == "ekf";
     const auto backend = [is_ekf](const SeedResult& r) -> const BackendResult& {
       return is_ekf ? r.ekf : r.smoother;
     };
-    std::vector<double> pooled;
-    for (const SeedResult& r : results) {
-      const BackendResult& b = backend(r);
-      for (double x : b.camera_nees) {
-        if (std::isfinite(x)) pooled.push_back(x);
-      }
-    }
-    const NeesBand band = AverageNeesBand(static_cast<int>(pooled.size()), 6);
-    const double avg = Mean(pooled);
-    std::printf("camera NEES %-8s %8.3f over %zu camera poses, 95%% band [%.3f, %.3f]: %s\n", name,
-                avg, pooled.size(), band.lower, band.upper, band.Contains(avg) ? "inside" : "OUT");
-    j[name]["camera_nees_average"] = avg;
-    j[name]["camera_nees_samples"] = pooled.size();
-    j[name]["camera_nees_band"] = {band.lower, band.upper};
-    j[name]["camera_nees_inside_band"] = band.Contains(avg);
-    // Each seed's cameras at once against their joint covariance: chi-square with 6n dof per
-    // seed, independent between seeds, so the sum is chi-square with the summed dof.
-    double joint_sum = 0.0;
-    int joint_dof = 0, joint_seeds = 0;
-    for (const SeedResult& r : results) {
-      const BackendResult& b = backend(r);
-      if (!std::isfinite(b.camera_joint_nees) || b.camera_joint_dof == 0) continue;
-      joint_sum += b.camera_joint_nees;
-      joint_dof += b.camera_joint_dof;
-      ++joint_seeds;
-    }
-    if (joint_dof > 0) {
-      // One chi-square(joint_dof) sample, scaled per dof.
-      const double per_dof = joint_sum / joint_dof;
-      const NeesBand sum_band = AverageNeesBand(1, joint_dof);
-      const double lower = sum_band.lower / joint_dof;
-      const double upper = sum_band.upper / joint_dof;
-      const bool inside = sum_band.Contains(joint_sum);
-      std::printf(
-          "  joint (each seed's cameras at once): %.3f per dof over %d seeds (%d dof), 95%% band "
-          "[%.3f, %.3f]: %s\n",
-          per_dof, joint_seeds, joint_dof, lower, upper, inside ? "inside" : "OUT");
-      j[name]["camera_joint_nees"] = {{"per_dof", per_dof},
-                                      {"seeds", joint_seeds},
-                                      {"dof", joint_dof},
-                                      {"band", {lower, upper}},
-                                      {"inside_band", inside}};
-    }
-    // The band above takes every camera pose as independent; one run's cameras share its drift
-    // and gauge. The per-seed averages are independent: the interval on their mean holds anyway.
-    std::vector<double> seed_means;
-    for (const SeedResult& r : results) {
-      const BackendResult& b = backend(r);
-      std::vector<double> finite;
-      for (double x : b.camera_nees) {
-        if (std::isfinite(x)) finite.push_back(x);
-      }
-      if (!finite.empty()) seed_means.push_back(Mean(finite));
-    }
-    if (seed_means.size() >= 2) {
-      const MeanInterval seed = StudentTMeanInterval(seed_means);
-      std::vector<double> sorted = seed_means;
-      std::sort(sorted.begin(), sorted.end());
-      const size_t n = sorted.size();
-      const double median = 0.5 * (sorted[(n - 1) / 2] + sorted[n / 2]);
-      std::printf(
-          "  per seed: mean of %d seeds' averages %.3f, 95%% interval [%.3f, %.3f] (Student t): "
-          "6 %s; median %.3f\n",
-          seed.count, seed.mean, seed.lower, seed.upper, seed.Contains(6.0) ? "inside" : "OUT",
-          median);
-      j[name]["camera_nees_per_seed"] = {{"seeds", seed.count},
-                                         {"mean", seed.mean},
-                                         {"interval", {seed.lower, seed.upper}},
-                                         {"contains_6", seed.Contains(6.0)},
-                                         {"median", median}};
-    }
-    // The same pooled over parts of the pose (CameraMetrics::nees_xy ...): mean = dof if
-    // consistent.
-    static const char* kParts[] = {"xy", "z", "tilt", "yaw"};
-    static const int kPartDof[] = {2, 1, 2, 1};
+    for (int chart = 0; chart < 2; ++chart)
+      ReportCameraNees(name, chart, results, backend, &j[name]);
+    // Pooled over parts of the pose (CameraMetrics::nees_xy ...): mean = dof if consistent.
+    static const char* kParts[] = {"xy", "z", "tilt", "yaw", "floor_xy"};
+    static const int kPartDof[] = {2, 1, 2, 1, 2};
     std::printf("  parts (dof):");
-    for (int p = 0; p < 4; ++p) {
+    for (int p = 0; p < 5; ++p) {
       std::vector<double> part;
       for (const SeedResult& r : results) {
         const BackendResult& b = backend(r);

@@ -144,6 +144,7 @@ def main():
         ("camera position RMSE (m)", "camera_position_rmse_m"),
         ("camera orientation RMSE (deg)", "camera_orientation_rmse_deg"),
         ("camera NEES, mean (6 dof)", "camera_nees_mean"),
+        ("camera NEES in the floor chart, mean (6 dof)", "camera_nees_floor_mean"),
         ("final robot NEES (3 dof)", "robot_final_nees"),
         ("3-sigma ellipse area, sum (m^2)", "ellipse_area_3sigma_sum_m2"),
         ("run time (s)", "run_time_s"),

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "camnet/eval/nees.h"
+#include "camnet/geometry/floor_chart.h"
 #include "camnet/geometry/so3.h"
 
 namespace camnet {
@@ -103,6 +104,8 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
   std::vector<double> orientation_errors;
   double nees_sum = 0.0;
   int nees_count = 0;
+  double floor_nees_sum = 0.0;
+  int floor_nees_count = 0;
   m.ellipse_area_3sigma_sum_m2 = 0.0;
   for (const CameraTruth& t : truth.cameras) {
     const CameraPoseEstimate* est = map.FindCamera(t.cam);
@@ -123,6 +126,10 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
     c.nees_z = part(2, 1);
     c.nees_tilt = part(3, 2);
     c.nees_yaw = part(5, 1);
+    const Vec6 floor_error = CameraPoseFloorError(est->T_world_cam, t.T_world_cam);
+    const Mat6 floor_covariance = CameraCovarianceInFloorChart(est->T_world_cam, est->covariance);
+    c.nees_floor = Nees(floor_error, floor_covariance);
+    c.nees_floor_xy = Nees(floor_error.head<2>(), floor_covariance.topLeftCorner<2, 2>());
     c.ellipse_area_3sigma_m2 = EllipseArea3Sigma(est->covariance);
     c.position_std_m = est->covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
     c.orientation_std_deg =
@@ -133,6 +140,10 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
       nees_sum += c.nees;
       ++nees_count;
     }
+    if (std::isfinite(c.nees_floor)) {
+      floor_nees_sum += c.nees_floor;
+      ++floor_nees_count;
+    }
     m.ellipse_area_3sigma_sum_m2 += c.ellipse_area_3sigma_m2;
     m.cameras.push_back(c);
   }
@@ -141,22 +152,30 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
   m.camera_orientation_rmse_deg = Rms(orientation_errors);
   m.camera_orientation_max_deg = Max(orientation_errors);
   if (nees_count > 0) m.camera_nees_mean = nees_sum / nees_count;
+  if (floor_nees_count > 0) m.camera_nees_floor_mean = floor_nees_sum / floor_nees_count;
   return m;
 }
 
 double JointCameraNees(const GroundTruth& truth, const MapEstimate& map,
-                       const Eigen::MatrixXd& joint_covariance) {
+                       const Eigen::MatrixXd& joint_covariance, PoseChart chart) {
   const int n = static_cast<int>(map.cameras.size());
   if (n == 0 || joint_covariance.rows() != 6 * n || joint_covariance.cols() != 6 * n) return kNaN;
   Eigen::VectorXd error(6 * n);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(6 * n, 6 * n);
   for (int i = 0; i < n; ++i) {
     const CameraPoseEstimate& est = map.cameras[i];
     const auto t = std::find_if(truth.cameras.begin(), truth.cameras.end(),
                                 [&](const CameraTruth& c) { return c.cam == est.cam; });
     if (t == truth.cameras.end()) return kNaN;
-    error.segment<6>(6 * i) = CameraPoseError(est.T_world_cam, t->T_world_cam);
+    if (chart == PoseChart::kFloor) {
+      error.segment<6>(6 * i) = CameraPoseFloorError(est.T_world_cam, t->T_world_cam);
+      A.block<6, 6>(6 * i, 6 * i) = FloorChartFromBoxPlus(est.T_world_cam);
+    } else {
+      error.segment<6>(6 * i) = CameraPoseError(est.T_world_cam, t->T_world_cam);
+    }
   }
-  return Nees(error, joint_covariance);
+  if (chart == PoseChart::kBoxPlus) return Nees(error, joint_covariance);
+  return Nees(error, A * joint_covariance * A.transpose());
 }
 
 InnovationStatistics ComputeInnovationStatistics(const std::vector<InnovationRecord>& records) {

@@ -41,6 +41,7 @@ json MapObject(const MapMetrics& m) {
   j["camera_orientation_max_deg"] = Number(m.camera_orientation_max_deg);
   j["camera_nees_mean"] = Number(m.camera_nees_mean);
   j["camera_nees_dof"] = 6;
+  j["camera_nees_floor_mean"] = Number(m.camera_nees_floor_mean);
   j["ellipse_area_3sigma_sum_m2"] = Number(m.ellipse_area_3sigma_sum_m2);
   j["num_cameras_mapped"] = m.cameras.size();
   j["unmapped_cameras"] = m.unmapped_cameras;
@@ -51,6 +52,7 @@ json MapObject(const MapMetrics& m) {
     cj["position_error_m"] = Number(c.position_error_m);
     cj["orientation_error_deg"] = Number(c.orientation_error_deg);
     cj["nees"] = Number(c.nees);
+    cj["nees_floor"] = Number(c.nees_floor);
     cj["ellipse_area_3sigma_m2"] = Number(c.ellipse_area_3sigma_m2);
     cj["error_box_minus"] = Numbers(c.error);
     cj["position_std_m"] = Numbers(c.position_std_m);

@@ -8,12 +8,22 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "camnet/geometry/floor_chart.h"
 #include "camnet/geometry/pose3.h"
 
 namespace camnet {
 
 Vec6 CameraPoseError(const Pose3& T_world_cam_est, const Pose3& T_world_cam_true) {
   return BoxMinus(T_world_cam_est, T_world_cam_true);
+}
+
+Vec6 CameraPoseFloorError(const Pose3& T_world_cam_est, const Pose3& T_world_cam_true) {
+  return FloorChartMinus(T_world_cam_true, T_world_cam_est);
+}
+
+Mat6 CameraCovarianceInFloorChart(const Pose3& T_world_cam_est, const Mat6& covariance) {
+  const Mat6 A = FloorChartFromBoxPlus(T_world_cam_est);
+  return A * covariance * A.transpose();
 }
 
 Vec3 RobotPoseError(const Pose2& est, const Pose2& truth) {

@@ -104,9 +104,9 @@ TEST(CamnetCompare, MetricsHoldEveryFieldForBothBackends) {
   EXPECT_NE(r.output.find("robot max jump"), std::string::npos) << r.output;
   const nlohmann::json m = ReadJson(out / "metrics.json");
   for (const char* backend : {"ekf", "smoother"}) {
-    for (const char* key :
-         {"camera_position_rmse_m", "camera_orientation_rmse_deg", "robot_ate_m",
-          "robot_max_jump_m", "camera_nees_mean", "robot_final_nees", "run_time_s"}) {
+    for (const char* key : {"camera_position_rmse_m", "camera_orientation_rmse_deg", "robot_ate_m",
+                            "robot_max_jump_m", "camera_nees_mean", "camera_nees_floor_mean",
+                            "robot_final_nees", "run_time_s"}) {
       ASSERT_TRUE(m[backend].contains(key)) << backend << "." << key;
       EXPECT_TRUE(m[backend][key].is_number()) << backend << "." << key;
     }
@@ -181,7 +181,7 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
   }
   EXPECT_EQ(j["smoother"]["camera_nees_samples"].get<int>(), 6);  // 2 seeds x 3 cameras
   EXPECT_DOUBLE_EQ(j["pixel_sigma"].get<double>(), 0.25);
-  for (const char* part : {"xy", "z", "tilt", "yaw"}) {
+  for (const char* part : {"xy", "z", "tilt", "yaw", "floor_xy"}) {
     EXPECT_TRUE(j["smoother"]["camera_nees_parts"][part].is_number()) << part;
   }
   // Every seed's answer is at the optimum of a solve from the truth (this loop is easy), and
@@ -198,6 +198,18 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
                   j["per_seed"][1]["smoother"]["camera_joint_nees"].get<double>(),
               1e-9);
   EXPECT_TRUE(j["ekf"]["camera_joint_nees"]["per_dof"].is_number());
+  // The same three tests in the floor chart, built the same way from the per-seed rows.
+  const nlohmann::json& joint_floor = j["smoother"]["camera_joint_nees_floor"];
+  EXPECT_EQ(joint_floor["dof"].get<int>(), 36);
+  EXPECT_NEAR(joint_floor["per_dof"].get<double>() * 36,
+              j["per_seed"][0]["smoother"]["camera_joint_nees_floor"].get<double>() +
+                  j["per_seed"][1]["smoother"]["camera_joint_nees_floor"].get<double>(),
+              1e-9);
+  EXPECT_NEAR(j["smoother"]["camera_nees_floor_per_seed"]["mean"].get<double>(),
+              0.5 * (j["per_seed"][0]["smoother"]["camera_nees_floor_mean"].get<double>() +
+                     j["per_seed"][1]["smoother"]["camera_nees_floor_mean"].get<double>()),
+              1e-9);
+  EXPECT_EQ(j["smoother"]["camera_nees_floor_samples"].get<int>(), 6);
   // The per-seed interval is built on the per-seed rows' averages.
   const nlohmann::json& seed = j["smoother"]["camera_nees_per_seed"];
   EXPECT_EQ(seed["seeds"].get<int>(), 2);

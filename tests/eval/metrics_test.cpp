@@ -225,6 +225,58 @@ TEST(Nees, ErrorsDrawnFromTheCovarianceAverageTheDegreesOfFreedom) {
   EXPECT_TRUE(std::isnan(Nees(Vec6::Ones(), Mat6::Zero())));
 }
 
+// The case the floor chart is for (eval/nees.h): a map turned about a far vertical axis by a
+// Gaussian heading error, plus a small independent jitter, with the covariance a Laplace
+// approximation would give (the first-order propagation, built here by hand at the estimate).
+// Read in the floor chart the error is that Gaussian and the NEES averages 6; in the box-plus
+// tangent the arc bends away from the straight ellipse and the NEES is inflated.
+TEST(Nees, FloorChartIsConsistentForAMapTurnedAboutAFarPivot) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01;
+  GroundTruth truth = MakeTruth();
+  truth.cameras.resize(1);
+  const Pose3 T_true = truth.cameras[0].T_world_cam;
+  const Vec3 pivot(-30.0, 2.0, 0.0);  // 30 m from the camera
+  const double sigma_turn = 0.1;      // rad
+  Vec6 jitter_sd;
+  jitter_sd << 0.05, 0.05, 0.01, 0.002, 0.002, 0.002;
+  double sum_floor = 0.0, sum_box_plus = 0.0, sum_floor_xy = 0.0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double a = sigma_turn * n01(rng);
+    const Mat3 Rz = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+    Pose3 turned = Pose3::Identity();
+    turned.linear() = Rz * T_true.linear();
+    turned.translation() = Rz * (T_true.translation() - pivot) + pivot;
+    Vec6 jitter;
+    for (int k = 0; k < 6; ++k) jitter(k) = jitter_sd(k) * n01(rng);
+    MapEstimate map = MakeEstimate(truth);
+    map.cameras[0].T_world_cam = BoxPlus(turned, jitter);
+    // d(estimate)/d(turn) at the estimate: the position swings about the pivot, the rotation
+    // turns about z.
+    Vec6 J;
+    J.head<3>() = Vec3::UnitZ().cross(map.cameras[0].T_world_cam.translation() - pivot);
+    J.tail<3>() = Vec3::UnitZ();
+    map.cameras[0].covariance =
+        sigma_turn * sigma_turn * J * J.transpose() + Mat6(jitter_sd.cwiseAbs2().asDiagonal());
+    const MapMetrics m = ComputeMapMetrics(truth, map);
+    sum_floor += m.cameras[0].nees_floor;
+    sum_floor_xy += m.cameras[0].nees_floor_xy;
+    sum_box_plus += m.cameras[0].nees;
+    if (i == 0) {
+      EXPECT_EQ(m.camera_nees_floor_mean, m.cameras[0].nees_floor);
+      // One camera: the joint NEES in each chart is that camera's.
+      EXPECT_NEAR(JointCameraNees(truth, map, map.cameras[0].covariance, PoseChart::kFloor),
+                  m.cameras[0].nees_floor, 1e-9);
+      EXPECT_NEAR(JointCameraNees(truth, map, map.cameras[0].covariance), m.cameras[0].nees, 1e-9);
+    }
+  }
+  // Mean of n chi-square(6): standard deviation sqrt(12 / n) = 0.055.
+  EXPECT_NEAR(sum_floor / n, 6.0, 0.25);
+  EXPECT_NEAR(sum_floor_xy / n, 2.0, 0.15);
+  EXPECT_GT(sum_box_plus / n, 7.0);
+}
+
 TEST(Evaluation, InnovationStatisticsAndJson) {
   std::vector<InnovationRecord> records(4);
   records[0].accepted = true;

@@ -42,6 +42,12 @@ struct CameraMetrics {
   // tilt = the world-frame rotation about x and y (2), yaw = about z (1). Which part an
   // inconsistency sits in says which noise source it follows (docs/smoother_network.md).
   double nees_xy = kNaN, nees_z = kNaN, nees_tilt = kNaN, nees_yaw = kNaN;
+  // The NEES in the floor chart (CameraPoseFloorError against CameraCovarianceInFloorChart):
+  // the same covariance, with the error read so that a turn of the map about a vertical axis is
+  // linear. Its x, y part (2 dof) is the one that differs from nees_xy; z, tilt and yaw are the
+  // same to first order.
+  double nees_floor = kNaN;
+  double nees_floor_xy = kNaN;
   double ellipse_area_3sigma_m2 = kNaN;
   Vec3 position_std_m = Vec3::Constant(kNaN);  // sqrt of the covariance diagonal
   Vec3 orientation_std_deg = Vec3::Constant(kNaN);
@@ -57,6 +63,7 @@ struct MapMetrics {
   double camera_orientation_rmse_deg = kNaN;
   double camera_orientation_max_deg = kNaN;
   double camera_nees_mean = kNaN;            // mean over the mapped cameras
+  double camera_nees_floor_mean = kNaN;      // the same in the floor chart
   double ellipse_area_3sigma_sum_m2 = kNaN;  // over the mapped cameras (0 when none)
 };
 
@@ -86,9 +93,12 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
 // Estimator::CamerasCovariance). Chi-square with 6n dof for a consistent estimator, whatever
 // the correlation between the cameras, which the mean of the per-camera NEES cannot account
 // for. NaN when a camera has no ground truth, the size of P is not 6n, or P is not positive
-// definite.
+// definite. With `chart` kFloor, each camera's error is CameraPoseFloorError and P's blocks are
+// taken into the floor chart (A_i P_ij A_j^T).
+enum class PoseChart { kBoxPlus, kFloor };
 double JointCameraNees(const GroundTruth& truth, const MapEstimate& map,
-                       const Eigen::MatrixXd& joint_covariance);
+                       const Eigen::MatrixXd& joint_covariance,
+                       PoseChart chart = PoseChart::kBoxPlus);
 
 InnovationStatistics ComputeInnovationStatistics(const std::vector<InnovationRecord>& records);
 

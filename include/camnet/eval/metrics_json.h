@@ -11,8 +11,9 @@
 //       "robot_max_jump_m",
 //       "camera_position_rmse_m", "camera_position_max_m", "camera_orientation_rmse_deg",
 //       "camera_orientation_max_deg", "camera_nees_mean", "camera_nees_dof": 6,
+//       "camera_nees_floor_mean" (the same NEES in the floor chart, camnet/eval/nees.h),
 //       "ellipse_area_3sigma_sum_m2", "num_cameras_mapped", "unmapped_cameras": [...],
-//       "cameras": [{"cam", "position_error_m", "orientation_error_deg", "nees",
+//       "cameras": [{"cam", "position_error_m", "orientation_error_deg", "nees", "nees_floor",
 //                    "ellipse_area_3sigma_m2", "error_box_minus": [6], "position_std_m": [3],
 //                    "orientation_std_deg": [3]}, ...]
 //     },

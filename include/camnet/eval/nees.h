@@ -16,6 +16,15 @@
 namespace camnet {
 
 Vec6 CameraPoseError(const Pose3& T_world_cam_est, const Pose3& T_world_cam_true);
+
+// The same error read in the floor chart (camnet/geometry/floor_chart.h), where a turn about a
+// vertical axis (the robot's heading error carried into the map) is linear at any angle:
+// zeta = FloorChartMinus(T_true, T_est), the truth seen from the estimate, to be tested against
+// the estimate's covariance in that chart, CameraCovarianceInFloorChart.
+Vec6 CameraPoseFloorError(const Pose3& T_world_cam_est, const Pose3& T_world_cam_true);
+// A P A^T with A = FloorChartFromBoxPlus(T_world_cam_est): a box-plus covariance at the estimate
+// in the floor chart at the estimate (the same Gaussian to first order).
+Mat6 CameraCovarianceInFloorChart(const Pose3& T_world_cam_est, const Mat6& covariance);
 Vec3 RobotPoseError(const Pose2& est, const Pose2& truth);
 
 // e^T P^-1 e through a Cholesky factorization of P. NaN when P is not positive definite (a
