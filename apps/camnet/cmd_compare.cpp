@@ -99,8 +99,11 @@ void PrintTable(const MapMetrics& ekf, const MapMetrics& smoother, double ekf_se
   };
   std::printf("  %-28s %12s %12s %9s\n", "", "ekf", "smoother", "ratio");
   row("robot ATE", ekf.robot.ate_rmse_m, smoother.robot.ate_rmse_m, "m");
+  row("  aligned (SE(2))", ekf.robot.ate_aligned_rmse_m, smoother.robot.ate_aligned_rmse_m, "m");
   row("robot max jump", ekf.robot.max_jump_m, smoother.robot.max_jump_m, "m");
   row("camera position RMSE", ekf.camera_position_rmse_m, smoother.camera_position_rmse_m, "m");
+  row("  aligned (SE(2))", ekf.camera_position_rmse_aligned_m,
+      smoother.camera_position_rmse_aligned_m, "m");
   row("camera orientation RMSE", ekf.camera_orientation_rmse_deg,
       smoother.camera_orientation_rmse_deg, "deg");
   row("camera NEES (mean, 6 dof)", ekf.camera_nees_mean, smoother.camera_nees_mean, "");

@@ -55,8 +55,10 @@ struct CompareStudyArgs {
 // What one back-end did on one seed.
 struct BackendResult {
   double ate_m = kNaN;
+  double ate_aligned_m = kNaN;
   double max_jump_m = kNaN;
   double camera_rmse_m = kNaN;
+  double camera_rmse_aligned_m = kNaN;
   double camera_orientation_rmse_deg = kNaN;
   double robot_nees = kNaN;
   // Camera NEES in each chart (eval/nees.h): [0] box-plus, [1] floor.
@@ -89,6 +91,8 @@ void SetIntrinsicsErrors(const MapEstimate& map, const GroundTruth& truth, Backe
 BackendResult Summarize(const MapMetrics& m) {
   BackendResult r;
   r.ate_m = m.robot.ate_rmse_m;
+  r.ate_aligned_m = m.robot.ate_aligned_rmse_m;
+  r.camera_rmse_aligned_m = m.camera_position_rmse_aligned_m;
   r.max_jump_m = m.robot.max_jump_m;
   r.camera_rmse_m = m.camera_position_rmse_m;
   r.camera_orientation_rmse_deg = m.camera_orientation_rmse_deg;
@@ -291,7 +295,9 @@ int RunStudy(const CompareStudyArgs& args) {
                                   {"smoother", &r.smoother},
                                   {"odometry_only", &r.odometry}}) {
       row[name] = {{"robot_ate_m", b->ate_m},
+                   {"robot_ate_aligned_m", b->ate_aligned_m},
                    {"camera_position_rmse_m", b->camera_rmse_m},
+                   {"camera_position_rmse_aligned_m", b->camera_rmse_aligned_m},
                    {"camera_nees_mean", Mean(b->camera_nees[0])},
                    {"camera_nees_floor_mean", Mean(b->camera_nees[1])}};
       if (b != &r.odometry) {
@@ -342,10 +348,14 @@ int RunStudy(const CompareStudyArgs& args) {
   };
   const Row rows[] = {
       {"robot_ate_m", "robot ATE", "m", [](const BackendResult& b) { return b.ate_m; }},
+      {"robot_ate_aligned_m", "  aligned (SE(2))", "m",
+       [](const BackendResult& b) { return b.ate_aligned_m; }},
       {"robot_max_jump_m", "robot max jump", "m",
        [](const BackendResult& b) { return b.max_jump_m; }},
       {"camera_position_rmse_m", "camera position RMSE", "m",
        [](const BackendResult& b) { return b.camera_rmse_m; }},
+      {"camera_position_rmse_aligned_m", "  aligned (SE(2))", "m",
+       [](const BackendResult& b) { return b.camera_rmse_aligned_m; }},
       {"camera_orientation_rmse_deg", "camera orientation RMSE", "deg",
        [](const BackendResult& b) { return b.camera_orientation_rmse_deg; }},
       {"final_robot_nees", "final robot NEES (3 dof)", "",

@@ -140,8 +140,10 @@ def main():
 
     rows = [
         ("robot ATE (m)", "robot_ate_m"),
+        ("robot ATE after the SE(2) alignment (m)", "robot_ate_aligned_m"),
         ("robot max single-step correction (m)", "robot_max_jump_m"),
         ("camera position RMSE (m)", "camera_position_rmse_m"),
+        ("camera position RMSE after that alignment (m)", "camera_position_rmse_aligned_m"),
         ("camera orientation RMSE (deg)", "camera_orientation_rmse_deg"),
         ("camera NEES, mean (6 dof)", "camera_nees_mean"),
         ("camera NEES in the floor chart, mean (6 dof)", "camera_nees_floor_mean"),

@@ -2,6 +2,7 @@
 
 #include "camnet/eval/metrics.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -52,10 +53,13 @@ TrajectoryMetrics ComputeTrajectoryMetrics(const std::vector<StampedPose2>& trut
   TrajectoryMetrics m;
   std::vector<double> errors;
   errors.reserve(map.trajectory.size());
+  std::vector<Vec2> estimated, true_positions;
   for (const StampedPose2& p : map.trajectory) {
     const std::optional<Pose2> t = TruthAt(truth, p.t_ns);
     if (!t) continue;
     errors.push_back(std::hypot(p.pose.x - t->x, p.pose.y - t->y));
+    estimated.emplace_back(p.pose.x, p.pose.y);
+    true_positions.emplace_back(t->x, t->y);
   }
   if (errors.empty()) {
     throw std::invalid_argument("ComputeMapMetrics: the " + map.source +
@@ -64,6 +68,19 @@ TrajectoryMetrics ComputeTrajectoryMetrics(const std::vector<StampedPose2>& trut
   m.num_poses = static_cast<int>(errors.size());
   m.ate_rmse_m = Rms(errors);
   m.ate_max_m = Max(errors);
+  if (estimated.size() >= 2) {
+    // Dynamic sizes: GCC 12 warns (falsely) inside Eigen::umeyama for a fixed 2 x N.
+    const Eigen::Index n = static_cast<Eigen::Index>(estimated.size());
+    Eigen::MatrixXd src(2, n), dst(2, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      src.col(i) = estimated[i];
+      dst.col(i) = true_positions[i];
+    }
+    const Eigen::MatrixXd T = Eigen::umeyama(src, dst, /*with_scaling=*/false);
+    const Eigen::MatrixXd moved = (T.topLeftCorner(2, 2) * src).colwise() + T.col(2).head(2);
+    m.ate_aligned_rmse_m = std::sqrt((moved - dst).colwise().squaredNorm().mean());
+    m.alignment = Pose2{T(0, 2), T(1, 2), std::atan2(T(1, 0), T(0, 0))};
+  }
   if (const std::optional<Pose2> t = TruthAt(truth, map.final_robot.t_ns)) {
     const Vec3 e = RobotPoseError(map.final_robot.pose, *t);
     m.final_position_error_m = e.head<2>().norm();
@@ -101,6 +118,7 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
   m.robot = ComputeTrajectoryMetrics(truth.robot, map, odometry);
 
   std::vector<double> position_errors;
+  std::vector<double> aligned_position_errors;
   std::vector<double> orientation_errors;
   double nees_sum = 0.0;
   int nees_count = 0;
@@ -135,6 +153,13 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
     c.orientation_std_deg =
         est->covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt() * kRadToDeg;
     position_errors.push_back(c.position_error_m);
+    if (m.robot.alignment) {
+      const Pose2& a = *m.robot.alignment;
+      const Vec3 p = est->T_world_cam.translation();
+      const double c_a = std::cos(a.theta), s_a = std::sin(a.theta);
+      const Vec3 moved(c_a * p.x() - s_a * p.y() + a.x, s_a * p.x() + c_a * p.y() + a.y, p.z());
+      aligned_position_errors.push_back((moved - t.T_world_cam.translation()).norm());
+    }
     orientation_errors.push_back(c.orientation_error_deg);
     if (std::isfinite(c.nees)) {
       nees_sum += c.nees;
@@ -149,6 +174,7 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
   }
   m.camera_position_rmse_m = Rms(position_errors);
   m.camera_position_max_m = Max(position_errors);
+  m.camera_position_rmse_aligned_m = Rms(aligned_position_errors);
   m.camera_orientation_rmse_deg = Rms(orientation_errors);
   m.camera_orientation_max_deg = Max(orientation_errors);
   if (nees_count > 0) m.camera_nees_mean = nees_sum / nees_count;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <stdexcept>
 #include <system_error>
 
@@ -29,6 +30,10 @@ json MapObject(const MapMetrics& m) {
   j["source"] = m.source;
   j["robot_ate_m"] = Number(m.robot.ate_rmse_m);
   j["robot_ate_max_m"] = Number(m.robot.ate_max_m);
+  j["robot_ate_aligned_m"] = Number(m.robot.ate_aligned_rmse_m);
+  j["robot_alignment_deg"] = m.robot.alignment
+                                 ? Number(m.robot.alignment->theta * 180.0 / std::numbers::pi)
+                                 : json(nullptr);
   j["robot_num_poses"] = m.robot.num_poses;
   j["robot_final_position_error_m"] = Number(m.robot.final_position_error_m);
   j["robot_final_heading_error_deg"] = Number(m.robot.final_heading_error_deg);
@@ -37,6 +42,7 @@ json MapObject(const MapMetrics& m) {
   j["robot_max_jump_m"] = Number(m.robot.max_jump_m);
   j["camera_position_rmse_m"] = Number(m.camera_position_rmse_m);
   j["camera_position_max_m"] = Number(m.camera_position_max_m);
+  j["camera_position_rmse_aligned_m"] = Number(m.camera_position_rmse_aligned_m);
   j["camera_orientation_rmse_deg"] = Number(m.camera_orientation_rmse_deg);
   j["camera_orientation_max_deg"] = Number(m.camera_orientation_max_deg);
   j["camera_nees_mean"] = Number(m.camera_nees_mean);

@@ -104,9 +104,10 @@ TEST(CamnetCompare, MetricsHoldEveryFieldForBothBackends) {
   EXPECT_NE(r.output.find("robot max jump"), std::string::npos) << r.output;
   const nlohmann::json m = ReadJson(out / "metrics.json");
   for (const char* backend : {"ekf", "smoother"}) {
-    for (const char* key : {"camera_position_rmse_m", "camera_orientation_rmse_deg", "robot_ate_m",
-                            "robot_max_jump_m", "camera_nees_mean", "camera_nees_floor_mean",
-                            "robot_final_nees", "run_time_s"}) {
+    for (const char* key :
+         {"camera_position_rmse_m", "camera_orientation_rmse_deg", "robot_ate_m",
+          "robot_max_jump_m", "camera_nees_mean", "camera_nees_floor_mean", "robot_final_nees",
+          "run_time_s", "robot_ate_aligned_m", "camera_position_rmse_aligned_m"}) {
       ASSERT_TRUE(m[backend].contains(key)) << backend << "." << key;
       EXPECT_TRUE(m[backend][key].is_number()) << backend << "." << key;
     }

@@ -77,6 +77,82 @@ TEST(TrajectoryMetrics, AteIsTheRootMeanSquareOfMixedOffsets) {
   EXPECT_NEAR(m.robot.ate_max_m, 0.4, 1e-15);
 }
 
+// A curved drive and a map moved by a planar rigid motion (turn `angle` about the origin, then
+// shift): the aligned ATE and camera RMSE undo exactly that motion.
+GroundTruth CurvedTruth() {
+  GroundTruth truth = MakeTruth();
+  truth.robot.clear();
+  for (int k = 0; k < 40; ++k) {
+    const double s = 0.1 * k;
+    truth.robot.push_back(
+        {k * 1'000'000'000LL, Pose2{5.0 * std::cos(s) + s, 3.0 * std::sin(1.3 * s), 0.0}});
+  }
+  return truth;
+}
+
+Vec2 MovePlanar(double angle, const Vec2& shift, double x, double y) {
+  return Vec2(std::cos(angle) * x - std::sin(angle) * y,
+              std::sin(angle) * x + std::cos(angle) * y) +
+         shift;
+}
+
+TEST(TrajectoryMetrics, AlignedAteUndoesARigidPlanarMotionOfTheWholeMap) {
+  const GroundTruth truth = CurvedTruth();
+  MapEstimate map = MakeEstimate(truth);
+  const double angle = 0.2;
+  const Vec2 shift(1.5, -0.7);
+  for (StampedPose2& p : map.trajectory) {
+    const Vec2 q = MovePlanar(angle, shift, p.pose.x, p.pose.y);
+    p.pose.x = q.x();
+    p.pose.y = q.y();
+  }
+  for (CameraPoseEstimate& c : map.cameras) {
+    auto t = c.T_world_cam.translation();
+    const Vec2 q = MovePlanar(angle, shift, t.x(), t.y());
+    t.x() = q.x();
+    t.y() = q.y();
+  }
+  const MapMetrics m = ComputeMapMetrics(truth, map);
+  EXPECT_GT(m.robot.ate_rmse_m, 1.0);
+  EXPECT_NEAR(m.robot.ate_aligned_rmse_m, 0.0, 1e-9);
+  ASSERT_TRUE(m.robot.alignment.has_value());
+  EXPECT_NEAR(m.robot.alignment->theta, -angle, 1e-12);
+  EXPECT_GT(m.camera_position_rmse_m, 1.0);
+  EXPECT_NEAR(m.camera_position_rmse_aligned_m, 0.0, 1e-9);
+}
+
+TEST(TrajectoryMetrics, AlignedAteIsTheSmallestOverEveryRigidPlanarMotion) {
+  const GroundTruth truth = CurvedTruth();
+  MapEstimate map = MakeEstimate(truth);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  for (StampedPose2& p : map.trajectory) {
+    const Vec2 q = MovePlanar(-0.4, Vec2(0.3, 2.0), p.pose.x, p.pose.y);
+    p.pose.x = q.x() + noise(rng);
+    p.pose.y = q.y() + noise(rng);
+  }
+  const MapMetrics m = ComputeMapMetrics(truth, map);
+  // Brute force: for each angle the best shift is the mean of truth - turned estimate.
+  double best = 1e9;
+  for (double a = -kPi; a < kPi; a += 1e-5) {
+    Vec2 mean = Vec2::Zero();
+    std::vector<Vec2> turned;
+    for (std::size_t k = 0; k < truth.robot.size(); ++k) {
+      turned.push_back(
+          MovePlanar(a, Vec2::Zero(), map.trajectory[k].pose.x, map.trajectory[k].pose.y));
+      mean += Vec2(truth.robot[k].pose.x, truth.robot[k].pose.y) - turned.back();
+    }
+    mean /= static_cast<double>(turned.size());
+    double sum = 0.0;
+    for (std::size_t k = 0; k < turned.size(); ++k) {
+      sum += (turned[k] + mean - Vec2(truth.robot[k].pose.x, truth.robot[k].pose.y)).squaredNorm();
+    }
+    best = std::min(best, std::sqrt(sum / turned.size()));
+  }
+  EXPECT_NEAR(m.robot.ate_aligned_rmse_m, best, 1e-7);
+  EXPECT_LT(m.robot.ate_aligned_rmse_m, m.robot.ate_rmse_m);
+}
+
 TEST(TrajectoryMetrics, EstimatesBetweenTruthSamplesAreComparedWithInterpolatedTruth) {
   const GroundTruth truth = MakeTruth();
   MapEstimate map;

@@ -3,8 +3,12 @@
 // results (camnet/io/results.h), so experiments need no disk; `camnet eval` reads the files and
 // calls the same functions.
 //
-// No alignment is applied anywhere: the world frame is fixed by the robot's first pose, which
-// every estimator shares with the ground truth.
+// The world frame is fixed by the robot's first pose, which every estimator shares with the
+// ground truth, and every metric is in it, with one exception each for the trajectory and the
+// camera positions: the *_aligned_* values are taken after the planar rigid motion (SE(2), no
+// scale) that best fits the estimated trajectory onto the truth (Horn/Umeyama, the ATE of Sturm
+// et al., IROS 2012). The map's turn about the start is fixed only by the odometry before the
+// first camera sighting, the same for every back-end; the aligned values leave that out.
 
 #include <limits>
 #include <optional>
@@ -23,6 +27,11 @@ struct TrajectoryMetrics {
   int num_poses = 0;         // estimated poses compared (those inside the ground-truth span)
   double ate_rmse_m = kNaN;  // sqrt(mean |p_est - p_true|^2) over those poses
   double ate_max_m = kNaN;
+  // The same after the SE(2) alignment: sqrt(mean |R p_est + t - p_true|^2), minimal over
+  // (R, t). NaN with fewer than 2 poses.
+  double ate_aligned_rmse_m = kNaN;
+  // That alignment (R, t) as a pose: world-frame x, y of t and the angle of R.
+  std::optional<Pose2> alignment;
   double final_position_error_m = kNaN;
   double final_heading_error_deg = kNaN;  // |wrap(theta_est - theta_true)| of the last pose
   double final_nees = kNaN;               // 3 dof, (x, y, theta)
@@ -59,6 +68,8 @@ struct MapMetrics {
   std::vector<CameraMetrics> cameras;  // mapped cameras that have ground truth, ascending id
   std::vector<int> unmapped_cameras;   // in the ground truth but not in the estimate
   double camera_position_rmse_m = kNaN;
+  // Camera positions moved by the trajectory's alignment (x, y turned and shifted, z kept).
+  double camera_position_rmse_aligned_m = kNaN;
   double camera_position_max_m = kNaN;
   double camera_orientation_rmse_deg = kNaN;
   double camera_orientation_max_deg = kNaN;
