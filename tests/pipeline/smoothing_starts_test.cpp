@@ -82,6 +82,8 @@ TEST_P(SmoothingStarts, ReachTheOptimumOfAStartAtTheTruth) {
   for (const CameraMetrics& c : smoothed.cameras) nees += c.nees / smoothed.cameras.size();
   EXPECT_LT(nees, 12.0);
   EXPECT_LT(smoothed.robot.ate_rmse_m, 0.5 * filter.robot.ate_rmse_m);
+  // Also once the turn of the whole map about the start (the same for both) is taken out.
+  EXPECT_LT(smoothed.robot.ate_aligned_rmse_m, 0.5 * filter.robot.ate_aligned_rmse_m);
 }
 
 INSTANTIATE_TEST_SUITE_P(
