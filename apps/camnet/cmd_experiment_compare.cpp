@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <thread>
@@ -56,6 +57,7 @@ struct CompareStudyArgs {
 struct BackendResult {
   double ate_m = kNaN;
   double ate_aligned_m = kNaN;
+  double alignment_turn_deg = kNaN;  // |angle| of that alignment
   double max_jump_m = kNaN;
   double camera_rmse_m = kNaN;
   double camera_rmse_aligned_m = kNaN;
@@ -92,6 +94,8 @@ BackendResult Summarize(const MapMetrics& m) {
   BackendResult r;
   r.ate_m = m.robot.ate_rmse_m;
   r.ate_aligned_m = m.robot.ate_aligned_rmse_m;
+  if (m.robot.alignment)
+    r.alignment_turn_deg = std::abs(m.robot.alignment->theta) * 180.0 / std::numbers::pi;
   r.camera_rmse_aligned_m = m.camera_position_rmse_aligned_m;
   r.max_jump_m = m.robot.max_jump_m;
   r.camera_rmse_m = m.camera_position_rmse_m;
@@ -350,6 +354,8 @@ int RunStudy(const CompareStudyArgs& args) {
       {"robot_ate_m", "robot ATE", "m", [](const BackendResult& b) { return b.ate_m; }},
       {"robot_ate_aligned_m", "  aligned (SE(2))", "m",
        [](const BackendResult& b) { return b.ate_aligned_m; }},
+      {"robot_alignment_turn_deg", "  |turn of that alignment|", "deg",
+       [](const BackendResult& b) { return b.alignment_turn_deg; }},
       {"robot_max_jump_m", "robot max jump", "m",
        [](const BackendResult& b) { return b.max_jump_m; }},
       {"camera_position_rmse_m", "camera position RMSE", "m",
