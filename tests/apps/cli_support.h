@@ -22,10 +22,9 @@ inline std::string CamnetBinary() {
   return std::string(CAMNET_BINARY_DIR) + "/bin/camnet";
 }
 
-// Runs `camnet <args>` from the source directory (so config/ paths resolve).
-inline CliResult RunCamnet(const std::string& args) {
-  const std::string cmd =
-      "cd '" + std::string(CAMNET_SOURCE_DIR) + "' && '" + CamnetBinary() + "' " + args + " 2>&1";
+// Runs a shell command from the source directory (so config/ paths resolve).
+inline CliResult RunInSourceDir(const std::string& command) {
+  const std::string cmd = "cd '" + std::string(CAMNET_SOURCE_DIR) + "' && " + command + " 2>&1";
   CliResult result;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -34,6 +33,15 @@ inline CliResult RunCamnet(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs `camnet <args>` from the source directory.
+inline CliResult RunCamnet(const std::string& args) {
+  std::string command = "'";  // += throughout: GCC 12 warns falsely on "..." + std::string&&
+  command += CamnetBinary();
+  command += "' ";
+  command += args;
+  return RunInSourceDir(command);
 }
 
 }  // namespace camnet::testing
