@@ -49,6 +49,7 @@ struct CompareStudyArgs {
   int threads = 2;
   double odometry_noise_scale = 1.0;
   bool check_optimum = false;
+  bool truth_intrinsics = false;
   std::optional<double> pixel_sigma;
   std::string out;
 };
@@ -117,13 +118,33 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// --truth-intrinsics: every calibrated camera's model replaced by the simulator's (no
+// calibration error, so none in the measurements either), held fixed in the smoother.
+void HoldIntrinsicsAtTruth(const GroundTruth& truth, PreparedRun* prepared,
+                           SmoothingOptions* smoothing) {
+  for (auto& [cam, outcome] : prepared->calibrations) {
+    const auto t = std::find_if(truth.cameras.begin(), truth.cameras.end(),
+                                [cam](const CameraTruth& c) { return c.cam == cam; });
+    if (t == truth.cameras.end()) continue;
+    outcome.result.camera = t->camera;
+    outcome.result.param_std.setZero();
+    outcome.result.intrinsics_covariance.setZero();
+  }
+  smoothing->smoother.intrinsics = SmootherIntrinsics::kFixed;
+}
+
 SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int seed,
-                   bool check_optimum) {
+                   bool check_optimum, bool truth_intrinsics) {
   const Dataset dataset = RunScenario(scenario, seed).dataset;
   const GroundTruth& truth = *dataset.groundtruth;
   const MappingPipeline pipeline(config.pipeline);
   const TargetModel target = LoadTarget(dataset.target_config);
-  const PreparedRun prepared = pipeline.Prepare(dataset, {}, target);
+  PreparedRun prepared = pipeline.Prepare(dataset, {}, target);
+  SmoothingOptions smoothing = config.smoothing;
+  if (truth_intrinsics) {
+    HoldIntrinsicsAtTruth(truth, &prepared, &smoothing);
+    pipeline.MeasureDetections(target, &prepared);
+  }
 
   SeedResult out;
   out.seed = seed;
@@ -132,7 +153,6 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
       MakeEstimator(Backend::kEkf, dataset, BackendOptions{config.ekf});
   const MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf");
   const double ekf_seconds = Seconds(ekf_start);
-  SmoothingOptions smoothing = config.smoothing;
   smoothing.joint_camera_covariance = true;  // for the joint NEES
   const SmoothingRun smoothed =
       RunSmoothing(pipeline, dataset, prepared, target, smoothing, &ekf_run.results.estimate);
@@ -162,8 +182,8 @@ SeedResult RunSeed(const Scenario& scenario, const MappingConfig& config, int se
   out.starts = smoothed.starts;
   out.final_cost = smoothed.summary.final_cost;
   if (check_optimum) {
-    const SmootherStart from_truth = SolveFromStart(pipeline, dataset, prepared, target,
-                                                    config.smoothing, MapEstimateFromTruth(truth));
+    const SmootherStart from_truth =
+        SolveFromStart(pipeline, dataset, prepared, target, smoothing, MapEstimateFromTruth(truth));
     if (from_truth.usable) out.truth_start_cost = from_truth.final_cost;
   }
   out.odometry = Summarize(ComputeMapMetrics(truth, *ekf_run.results.dead_reckoning, nullptr));
@@ -274,13 +294,15 @@ int RunStudy(const CompareStudyArgs& args) {
   const MappingConfig config =
       args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
 
-  const std::vector<SeedResult> results = RunSeeds<SeedResult>(
-      args.seeds, args.first_seed, args.threads,
-      [&](int seed) { return RunSeed(scenario, config, seed, args.check_optimum); });
+  const std::vector<SeedResult> results =
+      RunSeeds<SeedResult>(args.seeds, args.first_seed, args.threads, [&](int seed) {
+        return RunSeed(scenario, config, seed, args.check_optimum, args.truth_intrinsics);
+      });
 
-  std::printf("%d seeds of %s, odometry noise x%g, corner noise %g px\n", args.seeds,
+  std::printf("%d seeds of %s, odometry noise x%g, corner noise %g px%s\n", args.seeds,
               args.scenario.c_str(), args.odometry_noise_scale,
-              scenario.options.observation.pixel_sigma);
+              scenario.options.observation.pixel_sigma,
+              args.truth_intrinsics ? ", intrinsics held at the truth" : "");
   std::printf("%5s | %8s %8s %8s | %8s %8s | %8s %8s | %7s %7s | %s\n", "seed", "ATE ekf", "smooth",
               "odom", "jump ekf", "smooth", "cam ekf", "smooth", "NEES e", "NEES s", "start");
   nlohmann::ordered_json per_seed = nlohmann::ordered_json::array();
@@ -343,6 +365,7 @@ int RunStudy(const CompareStudyArgs& args) {
   j["first_seed"] = args.first_seed;
   j["odometry_noise_scale"] = args.odometry_noise_scale;
   j["pixel_sigma"] = scenario.options.observation.pixel_sigma;
+  j["truth_intrinsics"] = args.truth_intrinsics;
   j["smoother_uses_calibration_images"] = config.smoothing.use_calibration_images;
   struct Row {
     const char* key;
@@ -459,6 +482,9 @@ void AddExperimentCompareCommand(CLI::App& experiment) {
   cmd->add_flag("--check-optimum", args->check_optimum,
                 "Also solve each seed's smoother problem from the ground truth, and report how "
                 "often the answer's cost is above that one (a wrong basin)");
+  cmd->add_flag("--truth-intrinsics", args->truth_intrinsics,
+                "Give every camera the simulator's intrinsics and hold them fixed in the smoother "
+                "(isolates the poses' consistency from the calibration's)");
   cmd->add_option("--out", args->out, "Write the summary as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });
 }

@@ -163,6 +163,27 @@ namespace camnet {
 namespace {
 
 // The two studies on a small scenario, one seed each: they run, print their tables and write
+// --truth-intrinsics: both back-ends get the simulator's camera models, and the smoother holds
+// them, so the intrinsics errors against the truth are zero.
+TEST(CamnetExperiment, TruthIntrinsicsHoldsTheCamerasAtTheSimulatorsModels) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "camnet_cli_experiment_truth_k";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto r = RunCamnet(
+      "experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 1 --truth-intrinsics "
+      "--out '" +
+      (dir / "compare.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("intrinsics held at the truth"), std::string::npos) << r.output;
+  const nlohmann::json j = ReadJson(dir / "compare.json");
+  EXPECT_TRUE(j["truth_intrinsics"].get<bool>());
+  for (const char* backend : {"ekf", "smoother"}) {
+    EXPECT_EQ(j[backend]["focal_rmse_px"].get<double>(), 0.0) << backend;
+    EXPECT_EQ(j[backend]["principal_point_rmse_px"].get<double>(), 0.0) << backend;
+    EXPECT_TRUE(j[backend]["camera_nees_floor_average"].is_number()) << backend;
+  }
+}
+
 // JSON with the fields the docs quote.
 TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
   const fs::path dir = fs::path(::testing::TempDir()) / "camnet_cli_experiment";
