@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -44,7 +45,8 @@ std::string Script(std::initializer_list<std::string> args) {
 class CameraErrorArcScript : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(::testing::TempDir()) / "camnet_cli_arc_script");
+    // ctest runs each test of this file as its own process, in parallel: one folder each.
+    dir_ = new fs::path(fs::path(::testing::TempDir()) / Name("camnet_cli_arc_script_", getpid()));
     fs::remove_all(*dir_);
     for (int seed = 1; seed <= 3; ++seed) {
       const fs::path data = *dir_ / Name("d", seed);
