@@ -6,7 +6,9 @@ Usage: demo_report.py DATASET COMPARE_DIR OUT_DIR
 Reads the dataset's ground truth (groundtruth/robot.tum, groundtruth/cameras.yaml), the EKF's and
 the smoother's results (COMPARE_DIR/{ekf,smoother}/trajectory.tum, cameras.yaml, and the
 odometry-only estimate ekf/dead_reckoning.tum) and COMPARE_DIR/metrics.json, and writes:
-  OUT_DIR/map.png        cameras with their 3-sigma x-y ellipses over the four trajectories
+  OUT_DIR/map.png        cameras with their 3-sigma x-y regions over the four trajectories (the
+                         x-y ellipse taken through the floor chart: an arc where the heading
+                         error dominates)
   OUT_DIR/errors.png     robot position error against time, per estimate
   OUT_DIR/report.md      the comparison table and the figures
 Exits non-zero with a message naming the file when an input is missing or malformed.
@@ -49,13 +51,13 @@ def read_yaml(path):
 
 
 def cameras_of(path):
-    """cam -> (position xyz, 2x2 x-y covariance or None, forward direction xy)."""
+    """cam -> (position xyz, 6x6 box-plus covariance or None, forward direction xy)."""
     doc = read_yaml(path)
     out = {}
     for c in doc.get("cameras", []):
         try:
             T = np.array(c["T_world_cam"], dtype=float)
-            cov = np.array(c["covariance"], dtype=float)[:2, :2] if "covariance" in c else None
+            cov = np.array(c["covariance"], dtype=float) if "covariance" in c else None
         except (KeyError, ValueError) as e:
             fail(f"{path}: camera {c.get('cam')}: {e}")
         out[int(c["cam"])] = (T[:3, 3], cov, T[:2, 2])
@@ -69,6 +71,35 @@ def ellipse(mean, cov, sigmas=3.0, n=100):
     circle = np.stack([np.cos(angles), np.sin(angles)])
     points = vectors @ (sigmas * np.sqrt(values)[:, None] * circle)
     return mean[0] + points[0], mean[1] + points[1]
+
+
+def floor_chart_outline(position, cov6, sigmas=3.0, n=100):
+    """The 3-sigma x-y ellipse of a box-plus covariance, bent the way the floor chart bends it
+    (docs/conventions.md): each point of the ellipse is traced back to the smallest chart step
+    (rho_x, rho_y, a) that reaches it to first order, and that step is then taken exactly (turn by
+    a about the world's vertical axis, then translate by V(a) rho). Far from the start, where the
+    heading error dominates, the ellipse becomes the arc the camera can swing on."""
+    t = np.asarray(position[:2], dtype=float)
+    A = np.eye(6)
+    A[0, 5], A[1, 5] = t[1], -t[0]
+    chart = A @ cov6 @ A.T
+    idx = [0, 1, 5]
+    C = chart[np.ix_(idx, idx)]
+    J = np.array([[1.0, 0.0, -t[1]], [0.0, 1.0, t[0]]])  # d position / d (rho_x, rho_y, a)
+    S = J @ C @ J.T  # = the box-plus x-y block
+    ex, ey = ellipse(t, S, sigmas, n)
+    steps = C @ J.T @ np.linalg.solve(S, np.stack([ex - t[0], ey - t[1]]))
+    xs, ys = [], []
+    for rx, ry, a in steps.T:
+        if abs(a) < 1e-9:
+            V = np.eye(2)
+        else:
+            V = np.array([[math.sin(a), -(1.0 - math.cos(a))], [1.0 - math.cos(a), math.sin(a)]]) / a
+        R = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        q = R @ t + V @ np.array([rx, ry])
+        xs.append(q[0])
+        ys.append(q[1])
+    return np.array(xs), np.array(ys)
 
 
 def interpolate_truth(t, truth):
@@ -114,12 +145,13 @@ def main():
         for cam, (p, cov, _) in estimate.items():
             ax.plot(p[0], p[1], "o", color=colours[name], ms=4)
             if cov is not None and np.all(np.isfinite(cov)):
-                ex, ey = ellipse(p[:2], cov)
+                ex, ey = floor_chart_outline(p, cov)
                 ax.plot(ex, ey, color=colours[name], lw=1.0)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title("cameras (triangles: truth; dots and 3-sigma ellipses: estimates) and trajectories")
+    ax.set_title("cameras (triangles: truth; dots and 3-sigma regions, bent along the heading "
+                 "turn: estimates) and trajectories", fontsize=10)
     ax.legend(loc="best", fontsize=8)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()

@@ -117,5 +117,32 @@ TEST_F(CameraErrorArcScript, BadInputNamesWhatIsWrong) {
   EXPECT_NE(r.output.find("--backend takes smoother or ekf"), std::string::npos) << r.output;
 }
 
+// demo_report.py's floor-chart outline: a covariance that is nothing but a turn about the
+// world's vertical axis through the origin bends the 3-sigma ellipse onto the circle through the
+// camera (every point as far from the origin as the camera); one with no turn in it stays the
+// plain ellipse.
+TEST(DemoReportScript, FloorChartOutlineFollowsTheTurn) {
+  const std::string check =
+      "import sys, math; sys.path.insert(0, 'apps/scripts'); import numpy as np; "
+      "import demo_report as d; "
+      "t = np.array([30.0, 4.0, 2.0]); s = 0.1; "
+      "J = np.array([-t[1], t[0], 0, 0, 0, 1.0]); "
+      "P = s * s * np.outer(J, J) + 1e-10 * np.eye(6); "
+      "x, y = d.floor_chart_outline(t, P); r = np.hypot(x, y); "
+      "bent = float(np.max(np.abs(r - np.hypot(30.0, 4.0)))); "
+      "ex, ey = d.ellipse(t[:2], P[:2, :2]); "
+      "chord = float(np.max(np.abs(np.hypot(ex, ey) - np.hypot(30.0, 4.0)))); "
+      "Q = np.diag([0.04, 0.01, 1e-4, 1e-6, 1e-6, 1e-12]); "
+      "x2, y2 = d.floor_chart_outline(t, Q); ex2, ey2 = d.ellipse(t[:2], Q[:2, :2]); "
+      "plain = float(max(np.max(np.abs(x2 - ex2)), np.max(np.abs(y2 - ey2)))); "
+      "print('bent', bent, 'chord', chord, 'plain', plain); "
+      "sys.exit(0 if bent < 1e-3 and chord > 0.5 and plain < 1e-6 else 1)";
+  std::string command = "/usr/bin/python3 -c \"";
+  command += check;
+  command += "\"";
+  const auto r = RunInSourceDir(command);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 }  // namespace
 }  // namespace camnet
