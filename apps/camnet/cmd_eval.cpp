@@ -26,7 +26,8 @@ struct EvalArgs {
 
 void PrintMap(const MapMetrics& m) {
   std::cout << m.source << ": robot ATE " << m.robot.ate_rmse_m << " m (max " << m.robot.ate_max_m
-            << "), final NEES " << m.robot.final_nees << " (3 dof); cameras " << m.cameras.size()
+            << "; " << m.robot.ate_aligned_rmse_m << " m after the SE(2) alignment), final NEES "
+            << m.robot.final_nees << " (3 dof); cameras " << m.cameras.size()
             << " mapped, position RMSE " << m.camera_position_rmse_m << " m (max "
             << m.camera_position_max_m << "), orientation RMSE " << m.camera_orientation_rmse_deg
             << " deg, mean NEES " << m.camera_nees_mean << " (6 dof; floor chart "
