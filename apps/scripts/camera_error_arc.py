@@ -7,9 +7,11 @@ DATASET is any one of the runs' datasets (`camnet simulate`): its groundtruth/ca
 the truth, which must be the same for every run (a scenario's seeds differ only in noise).
 Each COMPARE_DIR is a `camnet compare --out` folder of one run. For each camera, over the runs:
 
-  slope y, x     least-squares fit of the position error on the yaw error psi and psi^2
+  dy/dpsi, dx/dpsi, x: psi^2, y: psi^2
+                 least-squares fit of the position error on the yaw error psi and psi^2
                  (x, y: world frame; a turn about a vertical axis at distance L gives a linear
-                 term across the lever arm and -L/2 psi^2 along it)
+                 term across the lever arm and -L/2 psi^2 along it); "P:" the linear
+                 slopes the mean covariance implies, P_y,yaw / P_yaw,yaw and P_x,yaw / P_yaw,yaw
   NEES own / mean  box-plus NEES against each run's covariance, and against the mean of them
   var ratio x y  variance of the x, y errors over the runs / the mean covariance's
   intrinsics z^2 mean squared (estimate - truth) / reported sigma of fx fy cx cy k1 k2 p1 p2
@@ -102,7 +104,8 @@ def main(argv):
                 intrinsics_z.setdefault(cam, []).append((est - K_true[cam][:8]) / sd[:8])
 
     print(f"{backend}, {len(argv) - 2} runs")
-    print(f"{'cam':>3} {'runs':>4} | {'dy/dpsi':>8} {'dx/dpsi':>8} {'x: psi^2':>15} "
+    print(f"{'cam':>3} {'runs':>4} | {'dy/dpsi':>8} {'dx/dpsi':>8} {'P: dy':>6} {'dx':>5} "
+          f"{'x: psi^2':>15} "
           f"{'y: psi^2':>15} | {'NEES own':>8} {'mean P':>7} | {'var x':>5} {'var y':>5}")
     for cam in sorted(errors):
         E = np.array(errors[cam])
@@ -121,7 +124,9 @@ def main(argv):
         mean = np.mean([e @ np.linalg.solve(P_mean, e) for e in E])
         var = E[:, :2].var(0, ddof=1) / np.diag(P_mean)[:2]
         (cx, sx), (cy, sy) = fits
-        print(f"{cam:>3} {n:>4} | {cy[1]:>8.1f} {cx[1]:>8.1f} {cx[2]:>7.1f} ± {sx[2]:<5.1f} "
+        slope_y, slope_x = P_mean[1, 5] / P_mean[5, 5], P_mean[0, 5] / P_mean[5, 5]
+        print(f"{cam:>3} {n:>4} | {cy[1]:>8.1f} {cx[1]:>8.1f} {slope_y:>6.1f} {slope_x:>5.1f} "
+              f"{cx[2]:>7.1f} ± {sx[2]:<5.1f} "
               f"{cy[2]:>7.1f} ± {sy[2]:<5.1f} | {own:>8.2f} {mean:>7.2f} | {var[0]:>5.2f} "
               f"{var[1]:>5.2f}")
     if intrinsics_z:
