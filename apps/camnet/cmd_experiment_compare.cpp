@@ -97,9 +97,9 @@ BackendResult Summarize(const MapMetrics& m) {
   r.ate_aligned_m = m.robot.ate_aligned_rmse_m;
   if (m.robot.alignment)
     r.alignment_turn_deg = std::abs(m.robot.alignment->theta) * 180.0 / std::numbers::pi;
-  r.camera_rmse_aligned_m = m.camera_position_rmse_aligned_m;
   r.max_jump_m = m.robot.max_jump_m;
   r.camera_rmse_m = m.camera_position_rmse_m;
+  r.camera_rmse_aligned_m = m.camera_position_rmse_aligned_m;
   r.camera_orientation_rmse_deg = m.camera_orientation_rmse_deg;
   r.robot_nees = m.robot.final_nees;
   for (const CameraMetrics& c : m.cameras) {
@@ -123,9 +123,8 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 void HoldIntrinsicsAtTruth(const GroundTruth& truth, PreparedRun* prepared,
                            SmoothingOptions* smoothing) {
   for (auto& [cam, outcome] : prepared->calibrations) {
-    const auto t = std::find_if(truth.cameras.begin(), truth.cameras.end(),
-                                [cam](const CameraTruth& c) { return c.cam == cam; });
-    if (t == truth.cameras.end()) continue;
+    const CameraTruth* t = truth.FindCamera(cam);
+    if (t == nullptr) continue;
     outcome.result.camera = t->camera;
     outcome.result.param_std.setZero();
     outcome.result.intrinsics_covariance.setZero();

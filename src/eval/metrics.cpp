@@ -10,6 +10,7 @@
 
 #include "camnet/eval/nees.h"
 #include "camnet/geometry/floor_chart.h"
+#include "camnet/geometry/pose2.h"
 #include "camnet/geometry/so3.h"
 
 namespace camnet {
@@ -154,10 +155,7 @@ MapMetrics ComputeMapMetrics(const GroundTruth& truth, const MapEstimate& map,
         est->covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt() * kRadToDeg;
     position_errors.push_back(c.position_error_m);
     if (m.robot.alignment) {
-      const Pose2& a = *m.robot.alignment;
-      const Vec3 p = est->T_world_cam.translation();
-      const double c_a = std::cos(a.theta), s_a = std::sin(a.theta);
-      const Vec3 moved(c_a * p.x() - s_a * p.y() + a.x, s_a * p.x() + c_a * p.y() + a.y, p.z());
+      const Vec3 moved = Lift(*m.robot.alignment) * est->T_world_cam.translation();
       aligned_position_errors.push_back((moved - t.T_world_cam.translation()).norm());
     }
     orientation_errors.push_back(c.orientation_error_deg);
@@ -190,9 +188,8 @@ double JointCameraNees(const GroundTruth& truth, const MapEstimate& map,
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(6 * n, 6 * n);
   for (int i = 0; i < n; ++i) {
     const CameraPoseEstimate& est = map.cameras[i];
-    const auto t = std::find_if(truth.cameras.begin(), truth.cameras.end(),
-                                [&](const CameraTruth& c) { return c.cam == est.cam; });
-    if (t == truth.cameras.end()) return kNaN;
+    const CameraTruth* t = truth.FindCamera(est.cam);
+    if (t == nullptr) return kNaN;
     if (chart == PoseChart::kFloor) {
       error.segment<6>(6 * i) = CameraPoseFloorError(est.T_world_cam, t->T_world_cam);
       A.block<6, 6>(6 * i, 6 * i) = FloorChartFromBoxPlus(est.T_world_cam);

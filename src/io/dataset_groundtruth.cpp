@@ -167,3 +167,14 @@ std::vector<CameraTruth> ReadCamerasYaml(const std::filesystem::path& file) {
 }
 
 }  // namespace camnet::dataset_parts
+
+namespace camnet {
+
+const CameraTruth* GroundTruth::FindCamera(int cam) const {
+  for (const CameraTruth& c : cameras) {
+    if (c.cam == cam) return &c;
+  }
+  return nullptr;
+}
+
+}  // namespace camnet

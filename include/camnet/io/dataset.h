@@ -67,6 +67,9 @@ struct StampedPose2 {
 struct GroundTruth {
   std::vector<StampedPose2> robot;   // time-ordered
   std::vector<CameraTruth> cameras;  // ordered by cam id
+
+  // The camera with this id, or nullptr.
+  const CameraTruth* FindCamera(int cam) const;
 };
 
 // A stretch of the run in which the robot performed a local calibration
