@@ -14,6 +14,12 @@ option(CAMNET_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CAMNET_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 
 add_compile_options(-Wall -Wextra)
+# A compiler cache when there is one (the build works the same without it).
+find_program(CAMNET_CCACHE ccache)
+if(CAMNET_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CAMNET_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CAMNET_CCACHE})
+endif()
 if(CAMNET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -31,21 +37,38 @@ find_package(Threads REQUIRED)
 
 include(cmake/camnet_module.cmake)
 
-# Modules in dependency order: a module may only use the ones above it.
-# camnet_module(<name> [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Modules in dependency order: a module may only use the ones above it (docs/design.md draws
+# the graph). camnet_module(<name> [DIR <dir>] [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 camnet_module(geometry PUBLIC_DEPS Eigen3::Eigen)
-camnet_module(config PUBLIC_DEPS yaml-cpp)
-camnet_module(odometry PUBLIC_DEPS camnet_geometry PRIVATE_DEPS camnet_config)
-camnet_module(camera PUBLIC_DEPS camnet_geometry Eigen3::Eigen)
-camnet_module(target PUBLIC_DEPS camnet_geometry PRIVATE_DEPS camnet_config yaml-cpp apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS})
-camnet_module(io PUBLIC_DEPS camnet_camera camnet_target camnet_odometry PRIVATE_DEPS camnet_config yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-camnet_module(detection PUBLIC_DEPS camnet_io PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS} Threads::Threads)
-camnet_module(sim PUBLIC_DEPS camnet_io PRIVATE_DEPS camnet_config yaml-cpp apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS} Threads::Threads)
+camnet_module(core PUBLIC_DEPS camnet_geometry)
+camnet_module(config PRIVATE_DEPS yaml-cpp)
+camnet_module(odometry PUBLIC_DEPS camnet_geometry camnet_core PRIVATE_DEPS camnet_config)
+camnet_module(camera PUBLIC_DEPS camnet_geometry)
+camnet_module(target PUBLIC_DEPS camnet_geometry camnet_config
+              PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS})
+# The environment: floor plans, walls, camera graphs, paths, visibility, where cameras hang.
+camnet_module(world PUBLIC_DEPS camnet_camera camnet_target camnet_odometry
+              PRIVATE_DEPS camnet_config ${OpenCV_LIBS})
+camnet_module(io PUBLIC_DEPS camnet_core camnet_camera camnet_target camnet_odometry
+              PRIVATE_DEPS camnet_config yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+camnet_module(detection PUBLIC_DEPS camnet_io
+              PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS}
+                           Threads::Threads)
+camnet_module(sim PUBLIC_DEPS camnet_world camnet_io
+              PRIVATE_DEPS camnet_config apriltag::apriltag apriltag::apriltag-utils
+                           ${OpenCV_LIBS} Threads::Threads)
 camnet_module(calib PUBLIC_DEPS camnet_io PRIVATE_DEPS Ceres::ceres ${OpenCV_LIBS})
-camnet_module(estimation PUBLIC_DEPS camnet_calib PRIVATE_DEPS Ceres::ceres)
-camnet_module(pipeline PUBLIC_DEPS camnet_estimation camnet_detection PRIVATE_DEPS Threads::Threads)
-camnet_module(explore PUBLIC_DEPS camnet_estimation camnet_sim)
+# The two back-ends behind camnet/estimation/estimator.h. The EKF needs only Eigen: a program
+# that filters on the robot links no Ceres, OpenCV or AprilTag (tests/link checks it).
+camnet_module(ekf DIR estimation/ekf PUBLIC_DEPS camnet_core camnet_geometry)
+camnet_module(smoother DIR estimation/smoother
+              PUBLIC_DEPS camnet_ekf camnet_camera camnet_target PRIVATE_DEPS Ceres::ceres)
+camnet_module(pipeline PUBLIC_DEPS camnet_ekf camnet_smoother camnet_calib camnet_detection
+              PRIVATE_DEPS camnet_config Threads::Threads)
 camnet_module(eval PUBLIC_DEPS camnet_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# Comparisons and Monte Carlo studies over seeds (what `camnet compare` / `experiment` report).
+camnet_module(experiment PUBLIC_DEPS camnet_pipeline camnet_sim camnet_eval
+              PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 add_subdirectory(apps)
 

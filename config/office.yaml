@@ -1,4 +1,4 @@
-# The default scenario ("office", DESIGN.md §6; Rekleitis, Meger & Dudek 2006, Sec. 6.1):
+# The default scenario ("office", docs/design.md; Rekleitis, Meger & Dudek 2006, Sec. 6.1):
 # seven wall-mounted cameras in a building about 50 m across. A 12 x 8 m rectangular loop and a
 # triangular loop with 10 m sides are joined by a 25 m hallway; one lap (rectangle, hallway,
 # triangle, hallway back) is 120 m and the robot drives three (360 m). The first time the robot
@@ -14,7 +14,7 @@ name: office
 seed: 1                          # default run seed: drives odometry and pixel noise only
 target: target_paper.yaml        # relative to this file
 
-# Odometry noise (DESIGN §3): variances linear in the motion.
+# Odometry noise (docs/design.md, Models): variances linear in the motion.
 odometry_noise:
   k_d: 4.0e-4                    # m^2 per m driven      (2 cm after 1 m)
   k_r: 7.76e-4                   # rad^2 per rad turned  (2 deg after 90 deg)

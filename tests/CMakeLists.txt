@@ -1,19 +1,23 @@
 include(GoogleTest)
 
-# Extra modules that a module's tests use beyond the module itself.
+# The modules a test folder's tests use beyond the module of the same name (a folder named for
+# no module, like estimation, lists them all).
 set(CAMNET_TEST_EXTRA_sim detection)
 set(CAMNET_TEST_EXTRA_calib sim detection)
-set(CAMNET_TEST_EXTRA_estimation sim calib)
-set(CAMNET_TEST_EXTRA_explore sim calib estimation)
-set(CAMNET_TEST_EXTRA_eval sim calib estimation pipeline)
+set(CAMNET_TEST_EXTRA_estimation ekf smoother sim calib)
+set(CAMNET_TEST_EXTRA_explore sim calib pipeline)
+set(CAMNET_TEST_EXTRA_eval sim calib pipeline)
 set(CAMNET_TEST_EXTRA_pipeline sim eval)
+set(CAMNET_TEST_EXTRA_world config)
+set(CAMNET_TEST_EXTRA_experiment sim)
 set(CAMNET_TEST_EXTRA_apps io)
 
 # One test executable per module folder: tests/<module>/*.cpp -> test_<module>.
 file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS test_dirs)
-  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "bench")
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "bench" OR
+     dir STREQUAL "link")
     continue()
   endif()
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -45,6 +49,13 @@ foreach(dir IN LISTS test_dirs)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "CAMNET_BIN=${PROJECT_BINARY_DIR}/bin/camnet")
 endforeach()
+
+# A program that uses only the EKF links no Ceres, OpenCV or AprilTag (docs/design.md): built
+# against camnet_ekf alone, then its libraries and symbols checked.
+add_executable(ekf_only_program link/ekf_only_main.cpp)
+target_link_libraries(ekf_only_program PRIVATE camnet_ekf)
+add_test(NAME EkfOnlyProgramLinksNoCeresOpenCvOrAprilTag
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link/check_ekf_only.sh $<TARGET_FILE:ekf_only_program>)
 
 if(CAMNET_BUILD_BENCHMARKS)
   add_subdirectory(bench)

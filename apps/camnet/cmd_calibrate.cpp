@@ -28,6 +28,7 @@
 #include "camnet/detection/gray_image_view.h"
 #include "camnet/io/camera_yaml.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_layout.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -137,8 +138,7 @@ std::optional<std::pair<int, int>> ImageSize(const CalibrateOptions& cli, const 
                                              const std::filesystem::path& dir, int cam) {
   if (!cli.image_size.empty()) return ParseSize(cli.image_size, "--image-size");
   if (const auto it = dataset.images.find(cam); it != dataset.images.end() && !it->second.empty()) {
-    const GrayImage image =
-        LoadGrayImage(dir / ("cam" + std::to_string(cam)) / "data" / it->second.front().file);
+    const GrayImage image = LoadGrayImage(ImagePath(dir, cam, it->second.front()));
     return std::make_pair(image.width, image.height);
   }
   if (dataset.groundtruth) {
@@ -190,7 +190,7 @@ int RunDataset(const CalibrateOptions& cli) {
                                size->second, cli.max_images, options.min_points_per_view);
     row.result = CalibrateCamera(data, options);
     if (row.result->ok()) {
-      const std::string name = "cam" + std::to_string(cam);
+      const std::string name = CameraFolderName(cam);
       std::filesystem::create_directories(out);
       WriteResult(out / (name + ".yaml"), *row.result, name);
     } else {

@@ -5,38 +5,28 @@
 // intrinsics errors), and prints a table.
 
 #include <spdlog/spdlog.h>
-#include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
 #include <string>
 
 #include "camnet/commands.h"
-#include "camnet/estimation/smoother/network_smoother.h"
-#include "camnet/eval/intrinsics_errors.h"
 #include "camnet/eval/metrics.h"
-#include "camnet/eval/metrics_json.h"
+#include "camnet/experiment/compare_report.h"
+#include "camnet/io/atomic_file.h"
 #include "camnet/io/dataset.h"
-#include "camnet/io/g2o.h"
-#include "camnet/io/results.h"
-#include "camnet/pipeline/backend.h"
-#include "camnet/pipeline/mapping_pipeline.h"
-#include "camnet/pipeline/network_graph.h"
 #include "camnet/pipeline/pipeline_config.h"
-#include "camnet/pipeline/smoothing.h"
-#include "camnet/target/target_config.h"
+#include "camnet/pipeline/results_folder.h"
+#include "camnet/pipeline/run_mapping.h"
 
 namespace camnet::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
 
 struct CompareArgs {
   std::string dataset;
@@ -53,10 +43,6 @@ struct CompareArgs {
   bool single_start = false;
   bool quiet = false;
 };
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 template <typename Enum>
 void Override(const std::string& value, const std::map<std::string, Enum>& names, Enum* field) {
@@ -75,20 +61,6 @@ SmoothingOptions ToSmoothingOptions(const CompareArgs& args, SmoothingOptions op
   if (args.single_start) options.alternative_starts = false;
   options.Validate();
   return options;
-}
-
-// The intrinsics errors against the ground truth as JSON (px for fx, fy, cx, cy).
-Json IntrinsicsErrorsJson(const MapEstimate& estimate, const GroundTruth& truth) {
-  const IntrinsicsErrors errors = ComputeIntrinsicsErrors(estimate, truth);
-  Json cameras = Json::array();
-  for (const CameraIntrinsicsError& c : errors.cameras) {
-    cameras.push_back(
-        {{"cam", c.cam},
-         {"error", std::vector<double>(c.error.data(), c.error.data() + kNumIntrinsics)}});
-  }
-  return Json{{"focal_rmse_px", errors.focal_rmse_px},
-              {"principal_point_rmse_px", errors.principal_point_rmse_px},
-              {"cameras", cameras}};
 }
 
 void PrintTable(const MapMetrics& ekf, const MapMetrics& smoother, double ekf_seconds,
@@ -121,11 +93,9 @@ int RunCompare(const CompareArgs& args) {
     spdlog::error("{} has no ground truth: nothing to compare against", dataset_dir.string());
     return 1;
   }
-  const TargetModel target = LoadTarget(dataset.target_config);
-  const MappingConfig config =
-      args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
-  const SmoothingOptions smoothing = ToSmoothingOptions(args, config.smoothing);
-  const MappingPipeline pipeline(config.pipeline);
+  SessionOptions options;
+  if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
+  options.config.smoothing = ToSmoothingOptions(args, options.config.smoothing);
   const PipelineProgress progress = [&](std::string_view stage, std::size_t done,
                                         std::size_t total) {
     if (args.quiet || total == 0) return;
@@ -134,97 +104,25 @@ int RunCompare(const CompareArgs& args) {
       if (done == total) std::fprintf(stderr, "\n");
     }
   };
-
-  const auto prepare_start = std::chrono::steady_clock::now();
-  const PreparedRun prepared = pipeline.Prepare(dataset, dataset_dir, target, progress);
-  const double prepare_seconds = SecondsSince(prepare_start);
-
-  const auto ekf_start = std::chrono::steady_clock::now();
-  std::unique_ptr<Estimator> ekf =
-      MakeEstimator(Backend::kEkf, dataset, BackendOptions{config.ekf});
-  MappingRun ekf_run = pipeline.Filter(dataset, prepared, *ekf, "ekf", progress);
-  const double ekf_seconds = SecondsSince(ekf_start);
-
-  const SmoothingRun smoothed = RunSmoothing(pipeline, dataset, prepared, target, smoothing,
-                                             &ekf_run.results.estimate, progress);
+  const MappingOutcome outcome = RunMapping(dataset, dataset_dir, options, true, progress);
+  const SmoothingRun& smoothed = *outcome.session.smoother;
   const SmootherSummary& summary = smoothed.summary;
-  const double smoother_seconds = smoothed.seconds;
   if (!summary.usable) spdlog::warn("smoother: {}", summary.message);
+  if (!summary.initialization_warning.empty()) spdlog::warn("{}", summary.initialization_warning);
   spdlog::debug("smoother, Ceres' report of the main solve:\n{}", summary.ceres_report);
-  const MappingRun& smoother_run = smoothed.run;
 
-  fs::create_directories(out);
-  WriteMappingResults(out / "ekf", ekf_run.results);
-  WriteMappingResults(out / "smoother", smoother_run.results);
-  WriteNetworkGraph(out / "ekf" / "graph.g2o", ekf_run.results.estimate, dataset,
-                    prepared.measurements);
-  WriteNetworkGraph(out / "smoother" / "graph.g2o", smoother_run.results.estimate, dataset,
-                    smoothed.measurements);
-
-  const GroundTruth& truth = *dataset.groundtruth;
-  const MapMetrics ekf_metrics =
-      ComputeMapMetrics(truth, ekf_run.results.estimate, &dataset.odometry);
-  const MapMetrics smoother_metrics =
-      ComputeMapMetrics(truth, smoother_run.results.estimate, &dataset.odometry);
-
-  Json ekf_json = Json::parse(MapMetricsJson(ekf_metrics));
-  ekf_json["run_time_s"] = ekf_seconds;
-  ekf_json["intrinsics"] = IntrinsicsErrorsJson(ekf_run.results.estimate, truth);
-  Json smoother_json = Json::parse(MapMetricsJson(smoother_metrics));
-  smoother_json["run_time_s"] = smoother_seconds;
-  smoother_json["solve_time_s"] = summary.solve_seconds;
-  smoother_json["covariance_time_s"] = summary.covariance_seconds;
-  smoother_json["iterations"] = summary.iterations;
-  smoother_json["converged"] = summary.usable;
-  smoother_json["covariance_ok"] = summary.covariance_ok;
-  smoother_json["num_robot_poses"] = summary.num_robot_poses;
-  smoother_json["num_corner_residuals"] = summary.num_corner_residuals;
-  smoother_json["num_pose_residuals"] = summary.num_pose_residuals;
-  smoother_json["num_measurements"] = smoothed.num_measurements;
-  smoother_json["uses_calibration_images"] = smoothing.use_calibration_images;
-  Json starts = Json::array();
-  for (const SmootherStart& start : smoothed.starts) {
-    starts.push_back({{"name", start.name},
-                      {"usable", start.usable},
-                      {"final_cost", start.final_cost},
-                      {"iterations", start.iterations},
-                      {"message", start.message}});
-  }
-  smoother_json["starts"] = starts;
-  smoother_json["chosen_start"] = smoothed.chosen_start;
-  smoother_json["intrinsics"] = IntrinsicsErrorsJson(smoother_run.results.estimate, truth);
-  const auto ratio = [](double a, double b) { return a != 0.0 ? b / a : NAN; };
-  Json document{
-      {"format", "camnet-compare"},
-      {"version", 1},
-      {"dataset", dataset.name},
-      {"prepare_time_s", prepare_seconds},
-      {"robot_max_jump_definition",
-       "max over odometry steps k of |p_k - position of (pose_{k-1} o odometry_k)| (m)"},
-      {"ekf", ekf_json},
-      {"smoother", smoother_json},
-      {"ratios_smoother_over_ekf",
-       {{"robot_ate_m", ratio(ekf_metrics.robot.ate_rmse_m, smoother_metrics.robot.ate_rmse_m)},
-        {"robot_max_jump_m",
-         ratio(ekf_metrics.robot.max_jump_m, smoother_metrics.robot.max_jump_m)},
-        {"camera_position_rmse_m",
-         ratio(ekf_metrics.camera_position_rmse_m, smoother_metrics.camera_position_rmse_m)},
-        {"camera_orientation_rmse_deg", ratio(ekf_metrics.camera_orientation_rmse_deg,
-                                              smoother_metrics.camera_orientation_rmse_deg)}}}};
+  const CompareReport report = MakeCompareReport(dataset, outcome);
+  ReplaceFolder(out, [&](const fs::path& staging) {
+    WriteResults(staging, {Backend::kEkf, Backend::kSmoother}, outcome.session);
+    WriteFileAtomically(staging / "metrics.json",
+                        CompareReportJson(dataset, outcome, options.config.smoothing, report));
+  });
   const fs::path metrics_path = out / "metrics.json";
-  {
-    const fs::path tmp = metrics_path.string() + ".tmp";
-    std::ofstream file(tmp);
-    file << document.dump(2) << "\n";
-    file.close();
-    if (!file) throw std::runtime_error("cannot write " + tmp.string());
-    fs::rename(tmp, metrics_path);
-  }
 
   std::printf(
       "compare: %s, %zu odometry records, %zu measurements after calibration (ekf), %d for "
       "the smoother, %d cameras mapped\n",
-      dataset.name.c_str(), dataset.odometry.size(), prepared.measurements.size(),
+      dataset.name.c_str(), dataset.odometry.size(), outcome.session.prepared.measurements.size(),
       smoothed.num_measurements, summary.num_cameras);
   std::printf(
       "smoother: %d robot poses, %d corner + %d pose residuals, %d iterations, "
@@ -234,7 +132,7 @@ int RunCompare(const CompareArgs& args) {
       summary.covariance_ok ? "" : " (covariance FAILED)");
   std::istringstream start_lines(DescribeStarts(smoothed));
   for (std::string line; std::getline(start_lines, line);) std::printf("  %s\n", line.c_str());
-  PrintTable(ekf_metrics, smoother_metrics, ekf_seconds, smoother_seconds);
+  PrintTable(report.ekf, report.smoother, report.ekf_seconds, report.smoother_seconds);
   std::printf("wrote %s\n", metrics_path.string().c_str());
   return summary.usable ? 0 : 2;
 }

@@ -21,6 +21,7 @@
 #include "camnet/detection/batch_detection.h"
 #include "camnet/detection/detector_config.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_layout.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -101,7 +102,7 @@ int Run(const DetectOptions& options) {
 
   std::vector<ImageJob> jobs;
   for (const auto& [cam, records] : dataset.images) {
-    const std::filesystem::path data_dir = dir / ("cam" + std::to_string(cam)) / "data";
+    const std::filesystem::path data_dir = CameraImageFolder(dir, cam);
     for (const ImageRecord& record : records) {
       jobs.push_back(ImageJob{cam, record.t_ns, data_dir / record.file});
     }

@@ -1,37 +1,18 @@
-// `camnet experiment nees --scenario config/office.yaml --seeds 50`: the consistency experiment
-// of docs/ekf_consistency.md. Each seed simulates the scenario with the fast observation path,
-// runs the mapping pipeline with the EKF and evaluates it against the simulator's truth; the
-// average NEES of every camera pose (6 dof) and of the final robot pose (3 dof) over the seeds
-// is compared with the two-sided chi-square band for that many runs. Seeds run on --threads
-// workers. Options isolate the causes of inconsistency: scaled odometry noise, the true lenses
-// instead of the calibrations, no intrinsics term in C_w, another gate.
+// `camnet experiment nees --scenario config/office.yaml --seeds 50`: the EKF consistency study of
+// docs/ekf_consistency.md (camnet/experiment/nees_study.h): the average NEES of every camera
+// pose and of the final robot pose over the seeds against the chi-square band, printed, and as
+// JSON with --out.
 
-#include <atomic>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <map>
 #include <memory>
-#include <mutex>
-#include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "camnet/commands.h"
-#include "camnet/eval/chi2.h"
-#include "camnet/eval/metrics.h"
-#include "camnet/eval/nees.h"
-#include "camnet/geometry/pose3.h"
-#include "camnet/pipeline/backend.h"
-#include "camnet/pipeline/mapping_pipeline.h"
-#include "camnet/seed_runner.h"
+#include "camnet/experiment/nees_study.h"
+#include "camnet/io/atomic_file.h"
+#include "camnet/pipeline/pipeline_config.h"
 #include "camnet/sim/scenario.h"
-#include "camnet/sim/scenario_runner.h"
-#include "camnet/target/target_config.h"
 
 namespace camnet::cli {
 namespace {
@@ -52,105 +33,34 @@ struct NeesArgs {
   std::string out;
 };
 
-struct SeedResult {
-  int seed = 0;
-  std::map<int, double> camera_nees;
-  double robot_nees = kNaN;
-  double camera_rmse_m = kNaN;
-  double ate_m = kNaN;
-  double dr_ate_m = kNaN;
-  double dr_camera_rmse_m = kNaN;
-  double measurement_nees = kNaN;  // mean over the run's measurements of z vs truth with C_w
-  int accepted = 0;
-  int rejected = 0;
-  int delayed_placements = 0;
-  double seconds = 0.0;
-};
-
-SharedErrorModel ParseSharedError(const std::string& name) {
-  if (name == "per_measurement") return SharedErrorModel::kPerMeasurement;
-  if (name == "camera_bias_in_state") return SharedErrorModel::kCameraBiasInState;
-  return SharedErrorModel::kCameraBias;
-}
-
-SeedResult RunSeed(const Scenario& scenario, const NeesArgs& args, int seed) {
-  const auto start = std::chrono::steady_clock::now();
-  const Dataset dataset = RunScenario(scenario, seed).dataset;
-  MappingPipelineOptions options;
-  options.intrinsics_in_measurement_covariance = !args.no_intrinsics_covariance;
-  options.delayed_camera_placement = !args.no_delayed_placement;
-  const MappingPipeline pipeline(options);
-  const TargetModel target = LoadTarget(dataset.target_config);
-  PreparedRun prepared = pipeline.Prepare(dataset, {}, target);
-  if (args.true_intrinsics) {
-    for (const CameraTruth& t : dataset.groundtruth->cameras) {
-      auto it = prepared.calibrations.find(t.cam);
-      if (it == prepared.calibrations.end()) continue;
-      it->second.result.camera = t.camera;
-      it->second.result.intrinsics_covariance.setZero();
-    }
-    pipeline.MeasureDetections(target, &prepared);
-  }
-  BackendOptions backend;
-  backend.ekf.gate_chi2 = args.gate_chi2;
-  backend.ekf.shared_error = ParseSharedError(args.shared_error);
-  backend.ekf.first_estimate_jacobians = !args.plain_jacobians;
-  backend.ekf.first_estimate_propagation = !args.plain_propagation;
-  std::unique_ptr<Estimator> ekf = MakeEstimator(Backend::kEkf, dataset, backend);
-  const MappingRun run = pipeline.Filter(dataset, prepared, *ekf, "ekf");
-  const Evaluation e = Evaluate(dataset, run.results);
-
-  SeedResult r;
-  r.seed = seed;
-  for (const CameraMetrics& c : e.estimate.cameras) r.camera_nees[c.cam] = c.nees;
-  r.robot_nees = e.estimate.robot.final_nees;
-  r.camera_rmse_m = e.estimate.camera_position_rmse_m;
-  r.ate_m = e.estimate.robot.ate_rmse_m;
-  r.dr_ate_m = e.dead_reckoning->robot.ate_rmse_m;
-  r.dr_camera_rmse_m = e.dead_reckoning->camera_position_rmse_m;
-  r.accepted = run.statistics.num_accepted;
-  r.rejected = run.statistics.num_rejected;
-  r.delayed_placements = run.statistics.num_delayed_placements;
-  std::map<int, Pose3> T_world_cam;
-  for (const CameraTruth& t : dataset.groundtruth->cameras) T_world_cam[t.cam] = t.T_world_cam;
-  double sum = 0.0;
-  for (const RelativePoseMeasurement& z : prepared.measurements) {
-    const Pose2 robot = *TruthAt(dataset.groundtruth->robot, z.t_ns);
-    sum +=
-        Nees(BoxMinus(z.T_cam_robot, Inverse(T_world_cam.at(z.cam)) * Lift(robot)), z.covariance);
-  }
-  if (!prepared.measurements.empty()) r.measurement_nees = sum / prepared.measurements.size();
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? kNaN : s / v.size();
+void PrintRow(const std::string& name, const PooledNees& p) {
+  std::printf("%-12s %5d %10.3f %10.3f %10.3f  %s\n", name.c_str(), p.samples, p.average,
+              p.band.lower, p.band.upper, p.inside ? "yes" : "NO");
 }
 
 int RunNees(const NeesArgs& args) {
-  Scenario scenario = LoadScenario(args.scenario);
-  scenario.options.odometry_noise =
-      scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
+  NeesStudyOptions options;
+  options.scenario = LoadScenario(args.scenario);
+  options.scenario.options.odometry_noise =
+      options.scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
+  options.true_intrinsics = args.true_intrinsics;
+  MappingPipelineOptions& pipeline = options.config.pipeline;
+  pipeline.intrinsics_in_measurement_covariance = !args.no_intrinsics_covariance;
+  pipeline.delayed_camera_placement = !args.no_delayed_placement;
+  EkfOptions& ekf = options.config.ekf;
+  ekf.gate_chi2 = args.gate_chi2;
+  ekf.shared_error = SharedErrorModelNames().at(args.shared_error);  // CLI11 checked the name
+  ekf.first_estimate_jacobians = !args.plain_jacobians;
+  ekf.first_estimate_propagation = !args.plain_propagation;
 
-  const std::vector<SeedResult> results =
-      RunSeeds<SeedResult>(args.seeds, args.first_seed, args.threads,
-                           [&](int seed) { return RunSeed(scenario, args, seed); });
+  const std::vector<NeesSeedResult> results = RunSeeds<NeesSeedResult>(
+      args.seeds, args.first_seed, args.threads,
+      [&](int seed) { return RunNeesSeed(options, seed); },
+      [](int done, int total) {
+        std::fprintf(stderr, "\rseeds %d/%d%s", done, total, done == total ? "\n" : "");
+      });
+  const NeesStudySummary s = SummarizeNeesStudy(results);
 
-  nlohmann::json j;
-  j["scenario"] = args.scenario;
-  j["seeds"] = args.seeds;
-  j["first_seed"] = args.first_seed;
-  j["odometry_noise_scale"] = args.odometry_noise_scale;
-  j["true_intrinsics"] = args.true_intrinsics;
-  j["intrinsics_in_measurement_covariance"] = !args.no_intrinsics_covariance;
-  j["gate_chi2"] = args.gate_chi2;
-  j["shared_error"] = args.shared_error;
-  j["delayed_camera_placement"] = !args.no_delayed_placement;
-  j["first_estimate_jacobians"] = !args.plain_jacobians;
-  j["first_estimate_propagation"] = !args.plain_propagation;
   std::printf("%d seeds of %s, odometry noise x%g%s%s, gate %g, shared error %s, %s placement\n",
               args.seeds, args.scenario.c_str(), args.odometry_noise_scale,
               args.true_intrinsics ? ", true intrinsics" : "",
@@ -158,75 +68,22 @@ int RunNees(const NeesArgs& args) {
               args.shared_error.c_str(), args.no_delayed_placement ? "immediate" : "delayed");
   std::printf("%-12s %5s %10s %10s %10s  %s\n", "pose", "runs", "avg NEES", "band lo", "band hi",
               "inside");
-  std::map<int, std::vector<double>> per_camera;
-  std::vector<double> robot;
-  std::vector<double> pooled;
-  for (const SeedResult& r : results) {
-    for (const auto& [cam, nees] : r.camera_nees) {
-      if (std::isfinite(nees)) {
-        per_camera[cam].push_back(nees);
-        pooled.push_back(nees);
-      }
-    }
-    if (std::isfinite(r.robot_nees)) robot.push_back(r.robot_nees);
-  }
-  auto row = [&](const std::string& name, const std::vector<double>& v, int dof) {
-    const NeesBand band = AverageNeesBand(static_cast<int>(v.size()), dof);
-    const double avg = Mean(v);
-    std::printf("%-12s %5zu %10.3f %10.3f %10.3f  %s\n", name.c_str(), v.size(), avg, band.lower,
-                band.upper, band.Contains(avg) ? "yes" : "NO");
-    nlohmann::json o;
-    o["runs"] = v.size();
-    o["dof"] = dof;
-    o["average_nees"] = avg;
-    o["band"] = {band.lower, band.upper};
-    o["inside"] = band.Contains(avg);
-    return o;
-  };
-  for (const auto& [cam, v] : per_camera)
-    j["cameras"][std::to_string(cam)] = row("camera " + std::to_string(cam), v, 6);
-  j["cameras_pooled"] = row("all cameras", pooled, 6);
-  j["robot_final"] = row("final robot", robot, 3);
-
-  std::vector<double> cam_rmse, ate, dr_ate, dr_cam, z_nees, rejected_fraction, seconds;
-  int total_accepted = 0;
-  int total_rejected = 0;
-  int total_delayed = 0;
-  for (const SeedResult& r : results) {
-    total_accepted += r.accepted;
-    total_rejected += r.rejected;
-    total_delayed += r.delayed_placements;
-  }
-  for (const SeedResult& r : results) {
-    cam_rmse.push_back(r.camera_rmse_m);
-    ate.push_back(r.ate_m);
-    dr_ate.push_back(r.dr_ate_m);
-    dr_cam.push_back(r.dr_camera_rmse_m);
-    z_nees.push_back(r.measurement_nees);
-    rejected_fraction.push_back(static_cast<double>(r.rejected) /
-                                std::max(1, r.accepted + r.rejected));
-    seconds.push_back(r.seconds);
-  }
+  for (const auto& [cam, p] : s.cameras) PrintRow("camera " + std::to_string(cam), p);
+  PrintRow("all cameras", s.cameras_pooled);
+  PrintRow("final robot", s.robot_final);
   std::printf(
       "mean over seeds: camera position RMSE %.3f m (dead reckoning %.3f m), robot ATE %.3f m "
       "(odometry only %.3f m)\n"
       "measurement NEES (z vs truth with C_w, 6 expected) %.3f, gated out %.1f %%, %.1f s per "
       "seed\n",
-      Mean(cam_rmse), Mean(dr_cam), Mean(ate), Mean(dr_ate), Mean(z_nees),
-      100.0 * Mean(rejected_fraction), Mean(seconds));
+      s.camera_position_rmse_m, s.dead_reckoning_camera_position_rmse_m, s.robot_ate_m,
+      s.odometry_only_ate_m, s.measurement_nees, 100.0 * s.gated_out_fraction, s.seconds_per_seed);
   std::printf("gated out %d of %d detections in all; %d cameras placed from a cloned pose\n",
-              total_rejected, total_accepted + total_rejected, total_delayed);
-  j["gated_out"] = total_rejected;
-  j["observations"] = total_accepted + total_rejected;
-  j["delayed_placements"] = total_delayed;
-  j["camera_position_rmse_m"] = Mean(cam_rmse);
-  j["dead_reckoning_camera_position_rmse_m"] = Mean(dr_cam);
-  j["robot_ate_m"] = Mean(ate);
-  j["odometry_only_ate_m"] = Mean(dr_ate);
-  j["measurement_nees"] = Mean(z_nees);
-  j["gated_out_fraction"] = Mean(rejected_fraction);
-  j["seconds_per_seed"] = Mean(seconds);
-  if (!args.out.empty()) std::ofstream(args.out) << j.dump(2) << "\n";
+              s.gated_out, s.observations, s.delayed_placements);
+  if (!args.out.empty()) {
+    WriteFileAtomically(args.out, NeesStudyJson(args.scenario, args.seeds, args.first_seed,
+                                                args.odometry_noise_scale, options, s));
+  }
   return 0;
 }
 

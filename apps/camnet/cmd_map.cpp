@@ -10,21 +10,16 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "camnet/commands.h"
 #include "camnet/io/dataset.h"
-#include "camnet/io/g2o.h"
-#include "camnet/io/results.h"
 #include "camnet/pipeline/backend.h"
-#include "camnet/pipeline/mapping_pipeline.h"
-#include "camnet/pipeline/network_graph.h"
 #include "camnet/pipeline/pipeline_config.h"
-#include "camnet/pipeline/smoothing.h"
-#include "camnet/target/target_config.h"
+#include "camnet/pipeline/results_folder.h"
+#include "camnet/pipeline/run_mapping.h"
 
 namespace camnet::cli {
 namespace {
@@ -39,7 +34,7 @@ struct MapArgs {
   bool quiet = false;
 };
 
-void PrintSummary(const PreparedRun& prepared, const std::string& backend, const MappingRun& run) {
+void PrintSummary(const std::string& backend, const MappingRun& run) {
   const FilterStatistics& s = run.statistics;
   std::cout << "backend " << backend << ": " << s.num_cameras_added << " camera(s) mapped, "
             << s.num_observations << " detection(s) used (" << s.num_accepted << " accepted, "
@@ -54,7 +49,6 @@ void PrintSummary(const PreparedRun& prepared, const std::string& backend, const
   }
   const Pose2& p = run.results.estimate.final_robot.pose;
   std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
-  (void)prepared;
 }
 
 void PrintSmootherSummary(const SmoothingRun& smoothed) {
@@ -68,6 +62,7 @@ void PrintSmootherSummary(const SmoothingRun& smoothed) {
   if (!s.usable) std::cout << "  the solve did not finish: " << s.message << "\n";
   std::istringstream starts(DescribeStarts(smoothed));
   for (std::string line; std::getline(starts, line);) std::cout << "  " << line << "\n";
+  if (!s.initialization_warning.empty()) std::cout << "  " << s.initialization_warning << "\n";
   spdlog::debug("smoother, Ceres' report of the main solve:\n{}", s.ceres_report);
   const Pose2& p = smoothed.run.results.estimate.final_robot.pose;
   std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
@@ -77,10 +72,8 @@ int RunMap(const MapArgs& args) {
   const std::vector<Backend> backends = ParseBackendList(args.backend);
   const fs::path dataset_dir(args.dataset);
   const Dataset dataset = ReadDataset(dataset_dir);
-  const MappingConfig config =
-      args.config.empty() ? MappingConfig{} : LoadMappingConfig(args.config);
-  const TargetModel target = LoadTarget(dataset.target_config);
-  const MappingPipeline pipeline(config.pipeline);
+  SessionOptions options;
+  if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
   const PipelineProgress progress = [&](std::string_view stage, std::size_t done,
                                         std::size_t total) {
     if (args.quiet || total == 0) return;
@@ -90,12 +83,16 @@ int RunMap(const MapArgs& args) {
       if (done == total) std::fprintf(stderr, "\n");
     }
   };
-
-  const PreparedRun prepared = pipeline.Prepare(dataset, dataset_dir, target, progress);
+  // The smoother also starts from the filter's map (SmoothingOptions::alternative_starts), so
+  // the EKF always runs; it takes milliseconds.
+  const bool smooth =
+      std::find(backends.begin(), backends.end(), Backend::kSmoother) != backends.end();
+  const MappingOutcome outcome = RunMapping(dataset, dataset_dir, options, smooth, progress);
+  const PreparedRun& prepared = outcome.session.prepared;
   std::cout << "dataset '" << dataset.name << "': " << prepared.detections.size()
             << " image(s) with detections";
-  if (prepared.num_images_detected > 0) {
-    std::cout << " from " << prepared.num_images_detected << " detected image(s)";
+  if (outcome.num_images_detected > 0) {
+    std::cout << " from " << outcome.num_images_detected << " detected image(s)";
   }
   std::cout << "\n";
   for (const auto& [cam, c] : prepared.calibrations) {
@@ -105,40 +102,19 @@ int RunMap(const MapArgs& args) {
   std::cout << "  " << prepared.measurements.size() << " relative-pose measurement(s), "
             << prepared.num_pose_failures << " detection(s) without a pose, "
             << prepared.num_before_calibration << " before their camera's calibration ("
-            << prepared.detect_seconds + prepared.calibrate_seconds + prepared.measure_seconds
-            << " s)\n";
+            << outcome.detect_seconds + outcome.replay_seconds << " s)\n";
 
-  const BackendOptions backend_options{config.ekf};
-  // The smoother also starts from the filter's map (SmoothingOptions::alternative_starts); the
-  // filter pass takes milliseconds.
-  std::optional<MappingRun> filter_run;
-  if (std::find(backends.begin(), backends.end(), Backend::kSmoother) != backends.end()) {
-    std::unique_ptr<Estimator> filter = MakeEstimator(Backend::kEkf, dataset, backend_options);
-    filter_run = pipeline.Filter(dataset, prepared, *filter, "ekf");
-  }
+  WriteResultsFolder(args.out, backends, outcome.session);
   int exit_code = 0;
   for (Backend backend : backends) {
-    const std::string name = BackendName(backend);
-    const fs::path out = backends.size() == 1 ? fs::path(args.out) : fs::path(args.out) / name;
     if (backend == Backend::kSmoother) {
-      const SmoothingRun smoothed =
-          RunSmoothing(pipeline, dataset, prepared, target, config.smoothing,
-                       &filter_run->results.estimate, progress);
-      WriteMappingResults(out, smoothed.run.results);
-      WriteNetworkGraph(out / "graph.g2o", smoothed.run.results.estimate, dataset,
-                        smoothed.measurements);
-      PrintSmootherSummary(smoothed);
-      std::cout << "  results in " << out.string() << "\n";
-      if (!smoothed.summary.usable) exit_code = 2;
-      continue;
+      PrintSmootherSummary(*outcome.session.smoother);
+      if (!outcome.session.smoother->summary.usable) exit_code = 2;
+    } else {
+      PrintSummary(BackendName(backend), outcome.session.ekf);
     }
-    std::unique_ptr<Estimator> estimator = MakeEstimator(backend, dataset, backend_options);
-    const MappingRun run = pipeline.Filter(dataset, prepared, *estimator, name, progress);
-    WriteMappingResults(out, run.results);
-    WriteNetworkGraph(out / "graph.g2o", run.results.estimate, dataset, prepared.measurements);
-    PrintSummary(prepared, name, run);
-    std::cout << "  results in " << out.string() << "\n";
   }
+  std::cout << "results in " << args.out << "\n";
   return exit_code;
 }
 

@@ -9,14 +9,13 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include "camnet/commands.h"
 #include "camnet/config/config_node.h"
+#include "camnet/io/png.h"
 #include "camnet/target/panel_render.h"
 #include "camnet/target/target_config.h"
 
@@ -107,18 +106,10 @@ int Run(const TargetOptions& options) {
   PanelRenderOptions render_options;
   render_options.caption = !options.no_caption;
   const GrayImage image = RenderPanel(target, options.render_panel, options.dpi, render_options);
-  const cv::Mat mat(image.height, image.width, CV_8UC1,
-                    const_cast<std::uint8_t*>(image.pixels.data()));
-  bool written = false;
-  std::string why;
   try {
-    written = cv::imwrite(options.out, mat);
-  } catch (const cv::Exception& e) {
-    why = e.err;
-  }
-  if (!written) {
-    std::cerr << "error: cannot write " << options.out
-              << (why.empty() ? " (no permission?)" : ": " + why) << "\n";
+    WritePng(options.out, image);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
   const TargetPanel& panel = target.panels()[options.render_panel];

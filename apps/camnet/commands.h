@@ -20,6 +20,8 @@ void AddCalibrateCommand(CLI::App& app);
 void AddMapCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
+void AddOnlineCommand(CLI::App& app);
+void AddEventsCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "camnet/commands.h"
-#include "camnet/config/config_node.h"
+#include "camnet/config/config_error.h"
 
 namespace camnet::cli {
 namespace {
@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   camnet::cli::AddMapCommand(app);
   camnet::cli::AddEvalCommand(app);
   camnet::cli::AddCompareCommand(app);
+  camnet::cli::AddOnlineCommand(app);
+  camnet::cli::AddEventsCommand(app);
   camnet::cli::AddPosegraphCommand(app);
   camnet::cli::AddExperimentCommand(app);
   camnet::cli::AddExperimentCompareCommand(*app.get_subcommand("experiment"));

@@ -6,7 +6,14 @@
 #include <limits>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 namespace camnet {
+
+struct ConfigNode::Node {
+  YAML::Node yaml;
+};
+
 namespace {
 
 std::string FormatMark(const std::string& source, const YAML::Mark& mark) {
@@ -39,16 +46,21 @@ const char* TypeName<std::string>() {
   return "a string";
 }
 
+// YAML 1.2's core schema booleans plus the 1.1 spellings yaml-cpp accepts.
+bool ParseBool(const std::string& text, bool* value) {
+  YAML::Node scalar(text);
+  return YAML::convert<bool>::decode(scalar, *value);
+}
+
 template <typename T>
 T ConvertScalar(const ConfigNode& node) {
   if (!node.IsScalar()) node.Fail(std::string("expected ") + TypeName<T>());
-  const std::string text = node.Raw().Scalar();
+  const std::string text = node.Scalar();
   if constexpr (std::is_same_v<T, std::string>) {
     return text;
   } else if constexpr (std::is_same_v<T, bool>) {
     bool value = false;
-    if (!YAML::convert<bool>::decode(node.Raw(), value))
-      node.Fail("expected a boolean (true/false), got '" + text + "'");
+    if (!ParseBool(text, &value)) node.Fail("expected a boolean (true/false), got '" + text + "'");
     return value;
   } else if constexpr (std::is_floating_point_v<T>) {
     // yaml-cpp accepts things like "1.5abc" in some versions; parse strictly.
@@ -88,13 +100,25 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& so
     if (!root.IsDefined() || root.IsNull()) {
       throw ConfigError(source_name + ": empty document (expected a mapping)");
     }
-    return ConfigNode(root, source_name, "");
+    return ConfigNode(std::make_shared<const Node>(Node{root}), source_name, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(FormatMark(source_name, e.mark) + ": YAML syntax error: " + e.msg);
   }
 }
 
-std::string ConfigNode::Where() const { return FormatMark(source_, node_.Mark()); }
+ConfigNode::ConfigNode(std::shared_ptr<const Node> node, std::string source, std::string path)
+    : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {}
+
+bool ConfigNode::IsMap() const { return node_->yaml.IsMap(); }
+bool ConfigNode::IsSequence() const { return node_->yaml.IsSequence(); }
+bool ConfigNode::IsScalar() const { return node_->yaml.IsScalar(); }
+
+std::string ConfigNode::Scalar() const {
+  if (!IsScalar()) Fail("expected a scalar value");
+  return node_->yaml.Scalar();
+}
+
+std::string ConfigNode::Where() const { return FormatMark(source_, node_->yaml.Mark()); }
 
 std::string ConfigNode::Describe() const { return path_.empty() ? "document" : "'" + path_ + "'"; }
 
@@ -103,19 +127,20 @@ void ConfigNode::Fail(const std::string& message) const {
 }
 
 void ConfigNode::ExpectMap() const {
-  if (!node_.IsMap()) Fail("expected a mapping (key: value)");
+  if (!IsMap()) Fail("expected a mapping (key: value)");
 }
 
 bool ConfigNode::Has(const std::string& key) const {
-  if (!node_.IsMap()) return false;
-  return static_cast<bool>(node_[key]);
+  if (!IsMap()) return false;
+  return static_cast<bool>(node_->yaml[key]);
 }
 
 ConfigNode ConfigNode::operator[](const std::string& key) const {
   ExpectMap();
-  YAML::Node child = node_[key];
+  YAML::Node child = node_->yaml[key];
   if (!child) Fail("missing key '" + key + "'");
-  return ConfigNode(child, source_, path_.empty() ? key : path_ + "." + key);
+  return ConfigNode(std::make_shared<const Node>(Node{child}), source_,
+                    path_.empty() ? key : path_ + "." + key);
 }
 
 std::optional<ConfigNode> ConfigNode::Optional(const std::string& key) const {
@@ -127,14 +152,15 @@ std::optional<ConfigNode> ConfigNode::Optional(const std::string& key) const {
 }
 
 std::size_t ConfigNode::size() const {
-  if (!node_.IsSequence()) Fail("expected a sequence (list)");
-  return node_.size();
+  if (!IsSequence()) Fail("expected a sequence (list)");
+  return node_->yaml.size();
 }
 
 ConfigNode ConfigNode::at(std::size_t index) const {
-  if (!node_.IsSequence()) Fail("expected a sequence (list)");
-  if (index >= node_.size()) Fail("index " + std::to_string(index) + " out of range");
-  return ConfigNode(node_[index], source_, path_ + "[" + std::to_string(index) + "]");
+  if (!IsSequence()) Fail("expected a sequence (list)");
+  if (index >= node_->yaml.size()) Fail("index " + std::to_string(index) + " out of range");
+  return ConfigNode(std::make_shared<const Node>(Node{node_->yaml[index]}), source_,
+                    path_ + "[" + std::to_string(index) + "]");
 }
 
 std::vector<double> ConfigNode::GetNumbers(const std::string& key, std::size_t n) const {
@@ -148,7 +174,7 @@ std::vector<double> ConfigNode::GetNumbers(const std::string& key, std::size_t n
 
 void ConfigNode::ExpectKeys(const std::vector<std::string>& allowed) const {
   ExpectMap();
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  for (auto it = node_->yaml.begin(); it != node_->yaml.end(); ++it) {
     const std::string key = it->first.as<std::string>();
     bool known = false;
     for (const auto& a : allowed) known = known || a == key;

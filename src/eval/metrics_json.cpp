@@ -3,11 +3,12 @@
 #include "camnet/eval/metrics_json.h"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
 #include <system_error>
+
+#include "camnet/io/atomic_file.h"
 
 namespace camnet {
 namespace {
@@ -91,22 +92,7 @@ std::string EvaluationJson(const Evaluation& e) {
 }
 
 void WriteMetricsJson(const std::filesystem::path& path, const Evaluation& evaluation) {
-  const std::string text = EvaluationJson(evaluation);
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("error while writing '" + tmp.string() + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() + "'");
-  }
+  WriteFileAtomically(path, EvaluationJson(evaluation));
 }
 
 }  // namespace camnet

@@ -5,9 +5,6 @@
 
 #include "camnet/io/camera_yaml.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -21,6 +18,7 @@
 #include <vector>
 
 #include "camnet/config/config_node.h"
+#include "camnet/io/atomic_file.h"
 
 namespace camnet {
 namespace {
@@ -249,49 +247,6 @@ std::string FormatCameraYaml(const CameraCalibrationFile& file) {
   if (file.rms_px) storage << "avg_reprojection_error" << *file.rms_px;
   if (file.num_images) storage << "nframes" << *file.num_images;
   return storage.releaseAndGetString();
-}
-
-[[noreturn]] void ThrowIoError(const std::string& what, const fs::path& path, int err) {
-  throw std::runtime_error("WriteCameraYaml: " + what + " '" + path.string() +
-                           "': " + std::strerror(err));
-}
-
-// POSIX rather than iostreams: fsync before rename is what makes the replacement atomic on a
-// crash (otherwise the rename can reach the disk before the data does).
-void WriteFileAtomically(const fs::path& path, const std::string& text) {
-  fs::path tmp = path;
-  tmp += ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) ThrowIoError("cannot create", tmp, errno);
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      ThrowIoError("cannot write", tmp, err);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    ThrowIoError("cannot flush", tmp, err);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    ThrowIoError("cannot rename temporary file onto", path, err);
-  }
-  // Persist the directory entry too; failing here loses durability, not data, so it is not fatal.
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "camnet/io/atomic_file.h"
 #include "camnet/io/csv_format.h"
 #include "camnet/io/csv_reader.h"
 #include "camnet/io/dataset.h"
@@ -25,7 +26,7 @@ void WriteDetectionsCsv(const std::filesystem::path& file,
       }
     }
   }
-  dataset_files::WriteFileAtomically(file, text);
+  WriteFileAtomically(file, text);
 }
 
 std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& file) {

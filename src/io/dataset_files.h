@@ -22,14 +22,6 @@ inline constexpr const char* kDetectionsHeader = "#cam,t_ns,tag_id,corner,u,v";
 inline constexpr const char* kRobotCsvHeader = "#t_ns,x,y,theta";
 inline constexpr const char* kRobotTumHeader = "# t x y z qx qy qz qw";
 
-// "cam<i>".
-std::string CameraDirName(int cam);
-
-// Writes `contents` to `<path>.tmp` and renames it over `path`, so a reader
-// (or a crash) never sees a half-written file under the final name. Throws
-// std::runtime_error naming the file on failure.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& contents);
-
 // The whole file; throws ConfigError "file: cannot open file" if unreadable.
 std::string ReadFileBytes(const std::filesystem::path& path);
 

@@ -4,6 +4,7 @@
 #include "camnet/config/config_node.h"
 #include "camnet/io/csv_reader.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_layout.h"
 #include "camnet/target/target_config.h"
 #include "io/dataset_files.h"
 #include "io/dataset_parts.h"
@@ -119,8 +120,7 @@ Dataset ReadDataset(const fs::path& dir) {
   d.odometry = ReadOdometry(dir / dataset_files::kOdometryCsv, counts.odometry_records);
 
   for (int cam : d.cameras) {
-    std::vector<ImageRecord> records =
-        ReadImages(dir / dataset_files::CameraDirName(cam), counts.images[cam]);
+    std::vector<ImageRecord> records = ReadImages(dir / CameraFolderName(cam), counts.images[cam]);
     if (!records.empty()) d.images[cam] = std::move(records);
   }
 

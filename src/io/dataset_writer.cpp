@@ -4,8 +4,10 @@
 #include <string>
 #include <system_error>
 
+#include "camnet/io/atomic_file.h"
 #include "camnet/io/csv_format.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_layout.h"
 #include "io/dataset_files.h"
 #include "io/dataset_parts.h"
 
@@ -13,7 +15,6 @@ namespace camnet {
 namespace {
 
 namespace fs = std::filesystem;
-using dataset_files::WriteFileAtomically;
 
 [[noreturn]] void Invalid(const std::string& what) {
   throw std::invalid_argument("WriteDataset: " + what);
@@ -130,7 +131,7 @@ void WriteDataset(const fs::path& dir, const Dataset& d) {
   counts.odometry_records = d.odometry.size();
 
   for (int cam : d.cameras) {
-    const fs::path cam_dir = dir / dataset_files::CameraDirName(cam);
+    const fs::path cam_dir = dir / CameraFolderName(cam);
     CreateDirectories(cam_dir / "data");
     std::string text = std::string(dataset_files::kImagesHeader) + "\n";
     const auto it = d.images.find(cam);

@@ -1,13 +1,15 @@
 // g2o pose-graph writer. 17 significant digits (max_digits10) make write -> read exact, so a
 // graph exported after optimization is the optimizer's result, not a rounded copy.
 
-#include <fstream>
 #include <limits>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <variant>
 
 #include "camnet/io/g2o.h"
+
+#include "camnet/io/atomic_file.h"
 
 namespace camnet {
 namespace {
@@ -32,11 +34,9 @@ void WriteFixed(const std::set<int>& fixed, std::ostream& out) {
 
 template <typename Graph>
 void WriteFile(const Graph& graph, const std::filesystem::path& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  std::ostringstream out;
   WriteG2o(graph, out);
-  out.flush();
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  WriteFileAtomically(path, out.str());
 }
 
 }  // namespace

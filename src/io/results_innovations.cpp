@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "camnet/io/atomic_file.h"
 #include "camnet/io/csv_format.h"
 #include "camnet/io/csv_reader.h"
 #include "camnet/io/results.h"
@@ -55,7 +56,7 @@ void WriteInnovationsCsv(const std::filesystem::path& path,
     }
     text += "\n";
   }
-  dataset_files::WriteFileAtomically(path, text);
+  WriteFileAtomically(path, text);
 }
 
 std::vector<InnovationRecord> ReadInnovationsCsv(const std::filesystem::path& path) {

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "camnet/config/config_node.h"
+#include "camnet/io/atomic_file.h"
 #include "camnet/io/csv_format.h"
+#include "camnet/io/dataset_layout.h"
 #include "camnet/io/results.h"
 #include "io/dataset_files.h"
 #include "io/results_checks.h"
@@ -90,7 +92,7 @@ void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,
     y += "    num_rejected: " + FormatInt(c.num_rejected) + "\n";
     if (c.intrinsics) {
       const std::filesystem::path file =
-          std::filesystem::path(intrinsics_dir) / (dataset_files::CameraDirName(c.cam) + ".yaml");
+          std::filesystem::path(intrinsics_dir) / (CameraFolderName(c.cam) + ".yaml");
       y += "    intrinsics: \"" + file.generic_string() + "\"\n";
     }
   }
@@ -99,9 +101,9 @@ void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,
     if (!c.intrinsics) continue;
     const std::filesystem::path dir = path.parent_path() / intrinsics_dir;
     std::filesystem::create_directories(dir);
-    WriteCameraYaml(dir / (dataset_files::CameraDirName(c.cam) + ".yaml"), *c.intrinsics);
+    WriteCameraYaml(dir / (CameraFolderName(c.cam) + ".yaml"), *c.intrinsics);
   }
-  dataset_files::WriteFileAtomically(path, y);
+  WriteFileAtomically(path, y);
 }
 
 MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_name) {

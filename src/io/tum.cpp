@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "camnet/io/atomic_file.h"
 #include "camnet/io/csv_format.h"
 #include "camnet/io/csv_reader.h"
 #include "io/dataset_files.h"
@@ -121,7 +122,7 @@ void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<Sta
                                   std::to_string(poses[i - 1].t_ns));
     }
   }
-  dataset_files::WriteFileAtomically(path, TumText(poses));
+  WriteFileAtomically(path, TumText(poses));
 }
 
 void WriteTumTrajectory(const std::filesystem::path& path, const std::vector<StampedPose2>& poses) {

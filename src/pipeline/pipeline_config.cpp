@@ -8,6 +8,22 @@
 #include "camnet/detection/detector_config.h"
 
 namespace camnet {
+
+const std::map<std::string, SharedErrorModel>& SharedErrorModelNames() {
+  static const std::map<std::string, SharedErrorModel> kNames = {
+      {"per_measurement", SharedErrorModel::kPerMeasurement},
+      {"camera_bias", SharedErrorModel::kCameraBias},
+      {"camera_bias_in_state", SharedErrorModel::kCameraBiasInState}};
+  return kNames;
+}
+
+std::string SharedErrorModelName(SharedErrorModel model) {
+  for (const auto& [name, value] : SharedErrorModelNames()) {
+    if (value == model) return name;
+  }
+  return "unknown";
+}
+
 namespace {
 
 DetectionSource ParseDetectionSource(const ConfigNode& node) {
@@ -20,9 +36,8 @@ DetectionSource ParseDetectionSource(const ConfigNode& node) {
 
 SharedErrorModel ParseSharedErrorModel(const ConfigNode& node) {
   const std::string name = node.As<std::string>();
-  if (name == "per_measurement") return SharedErrorModel::kPerMeasurement;
-  if (name == "camera_bias") return SharedErrorModel::kCameraBias;
-  if (name == "camera_bias_in_state") return SharedErrorModel::kCameraBiasInState;
+  const auto it = SharedErrorModelNames().find(name);
+  if (it != SharedErrorModelNames().end()) return it->second;
   node.Fail(
       "shared_error must be one of per_measurement, camera_bias, camera_bias_in_state; got '" +
       name + "'");

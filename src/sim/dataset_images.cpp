@@ -1,8 +1,5 @@
 #include "camnet/sim/dataset_images.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,34 +9,21 @@
 #include <thread>
 
 #include "camnet/geometry/pose2.h"
+#include "camnet/io/dataset_layout.h"
+#include "camnet/io/png.h"
 
 namespace camnet {
-namespace {
-
-void WritePng(const std::filesystem::path& file, const GrayImage& image) {
-  // GrayImage rows are packed, so the buffer wraps without a copy.
-  const cv::Mat mat(image.height, image.width, CV_8U,
-                    const_cast<std::uint8_t*>(image.pixels.data()));
-  std::filesystem::path tmp = file;
-  tmp += ".tmp.png";
-  if (!cv::imwrite(tmp.string(), mat)) {
-    throw std::runtime_error("cannot write image '" + tmp.string() + "'");
-  }
-  std::filesystem::rename(tmp, file);
-}
-
-}  // namespace
 
 std::string ImageFileName(std::int64_t t_ns) { return std::to_string(t_ns) + ".png"; }
 
 std::map<int, std::vector<ImageRecord>> RenderDatasetImages(
     const std::filesystem::path& dataset_dir, const Renderer& renderer,
-    const std::vector<SimCamera>& cameras, const std::vector<ObservationRequest>& requests,
+    const std::vector<WorldCamera>& cameras, const std::vector<ObservationRequest>& requests,
     int threads, const std::function<void(double)>& progress) {
   std::map<int, std::vector<ImageRecord>> records;
   for (const ObservationRequest& r : requests) {
     FindCamera(cameras, r.cam);  // unknown cameras fail before any work
-    std::filesystem::create_directories(dataset_dir / ("cam" + std::to_string(r.cam)) / "data");
+    std::filesystem::create_directories(CameraImageFolder(dataset_dir, r.cam));
     records[r.cam].push_back({r.t_ns, ImageFileName(r.t_ns)});
   }
   for (auto& [cam, list] : records) {
@@ -59,12 +43,11 @@ std::map<int, std::vector<ImageRecord>> RenderDatasetImages(
       if (i >= requests.size()) return;
       try {
         const ObservationRequest& r = requests[i];
-        const SimCamera& camera = FindCamera(cameras, r.cam);
+        const WorldCamera& camera = FindCamera(cameras, r.cam);
         const Eigen::Isometry3d T_cam_robot =
             camera.T_world_cam.inverse(Eigen::Isometry) * Lift(r.T_world_robot);
         const GrayImage image = renderer.Render(camera.camera, T_cam_robot, r.seed);
-        WritePng(dataset_dir / ("cam" + std::to_string(r.cam)) / "data" / ImageFileName(r.t_ns),
-                 image);
+        WritePng(CameraImageFolder(dataset_dir, r.cam) / ImageFileName(r.t_ns), image);
         ++done;
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);

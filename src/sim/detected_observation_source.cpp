@@ -13,7 +13,7 @@
 
 namespace camnet {
 
-DetectedObservationSource::DetectedObservationSource(std::vector<SimCamera> cameras,
+DetectedObservationSource::DetectedObservationSource(std::vector<WorldCamera> cameras,
                                                      std::shared_ptr<const Renderer> renderer,
                                                      ImageDetector detect, int threads)
     : cameras_(std::move(cameras)),
@@ -23,7 +23,7 @@ DetectedObservationSource::DetectedObservationSource(std::vector<SimCamera> came
   if (!renderer_) throw std::invalid_argument("DetectedObservationSource: no renderer");
   if (!detect_) throw std::invalid_argument("DetectedObservationSource: no detector");
   std::set<int> ids;
-  for (const SimCamera& c : cameras_) {
+  for (const WorldCamera& c : cameras_) {
     if (!ids.insert(c.id).second) {
       throw std::invalid_argument("DetectedObservationSource: duplicate camera id " +
                                   std::to_string(c.id));
@@ -33,7 +33,7 @@ DetectedObservationSource::DetectedObservationSource(std::vector<SimCamera> came
 }
 
 GrayImage DetectedObservationSource::Render(const ObservationRequest& request) const {
-  const SimCamera& camera = FindCamera(cameras_, request.cam);
+  const WorldCamera& camera = FindCamera(cameras_, request.cam);
   const Eigen::Isometry3d T_cam_robot =
       camera.T_world_cam.inverse(Eigen::Isometry) * Lift(request.T_world_robot);
   return renderer_->Render(camera.camera, T_cam_robot, request.seed);

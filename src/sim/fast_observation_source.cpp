@@ -15,7 +15,7 @@ void FastObservationOptions::Validate() const {
   }
 }
 
-FastObservationSource::FastObservationSource(std::vector<SimCamera> cameras,
+FastObservationSource::FastObservationSource(std::vector<WorldCamera> cameras,
                                              const TargetModel& target,
                                              FastObservationOptions options,
                                              std::shared_ptr<const Occluder> occluder)
@@ -24,7 +24,7 @@ FastObservationSource::FastObservationSource(std::vector<SimCamera> cameras,
       visibility_(target, options.visibility, std::move(occluder)) {
   options_.Validate();
   std::set<int> ids;
-  for (const SimCamera& c : cameras_) {
+  for (const WorldCamera& c : cameras_) {
     if (!ids.insert(c.id).second) {
       throw std::invalid_argument("FastObservationSource: duplicate camera id " +
                                   std::to_string(c.id));
@@ -34,7 +34,7 @@ FastObservationSource::FastObservationSource(std::vector<SimCamera> cameras,
 }
 
 ImageObservation FastObservationSource::Observe(const ObservationRequest& request) const {
-  const SimCamera& camera = FindCamera(cameras_, request.cam);
+  const WorldCamera& camera = FindCamera(cameras_, request.cam);
   ImageObservation obs;
   obs.cam = request.cam;
   obs.t_ns = request.t_ns;

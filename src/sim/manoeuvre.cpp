@@ -19,7 +19,7 @@ struct ViewScore {
   int tags = 0;    // visible tags
 };
 
-ViewScore Score(const VisibilityModel& visibility, const SimCamera& camera, const Pose2& pose,
+ViewScore Score(const VisibilityModel& visibility, const WorldCamera& camera, const Pose2& pose,
                 int min_tags_per_panel) {
   const std::vector<ProjectedTag> visible = visibility.Visible(camera, Lift(pose));
   return ViewScore{CountPanelsSeen(visible, min_tags_per_panel), static_cast<int>(visible.size())};
@@ -44,7 +44,7 @@ double BestOffset(double range, double step,
   return best;
 }
 
-[[noreturn]] void NothingVisible(const SimCamera& camera, LocalPath path) {
+[[noreturn]] void NothingVisible(const WorldCamera& camera, LocalPath path) {
   throw std::runtime_error(std::string("PlanManoeuvre(") + LocalPathName(path) + "): camera " +
                            std::to_string(camera.id) +
                            " sees no panel of the target from the robot's position");
@@ -52,7 +52,7 @@ double BestOffset(double range, double step,
 
 // Rotation and square share the structure: 90 deg steps (with a translation
 // for the square), images where two panels are in view.
-Manoeuvre PlanQuarterTurns(LocalPath path, const Pose2& start, const SimCamera& camera,
+Manoeuvre PlanQuarterTurns(LocalPath path, const Pose2& start, const WorldCamera& camera,
                            const VisibilityModel& visibility, const ManoeuvreOptions& o) {
   const double side = path == LocalPath::kSquare ? o.square_side_m : 0.0;
   const int per_stop = path == LocalPath::kSquare ? 1 : o.images_per_stop;
@@ -109,7 +109,7 @@ Manoeuvre PlanQuarterTurns(LocalPath path, const Pose2& start, const SimCamera& 
   return m;
 }
 
-Manoeuvre PlanStationary(const Pose2& start, const SimCamera& camera,
+Manoeuvre PlanStationary(const Pose2& start, const WorldCamera& camera,
                          const VisibilityModel& visibility, const ManoeuvreOptions& o) {
   std::pair<int, int> best;
   const double offset = BestOffset(
@@ -128,7 +128,7 @@ Manoeuvre PlanStationary(const Pose2& start, const SimCamera& camera,
   return m;
 }
 
-Manoeuvre PlanTranslation(LocalPath path, const Pose2& start, const SimCamera& camera,
+Manoeuvre PlanTranslation(LocalPath path, const Pose2& start, const WorldCamera& camera,
                           const VisibilityModel& visibility, const ManoeuvreOptions& o) {
   const int n = o.num_images;
   const double half = o.translation_span_m / 2;
@@ -217,7 +217,7 @@ void ManoeuvreOptions::Validate() const {
   }
 }
 
-Manoeuvre PlanManoeuvre(LocalPath path, const Pose2& T_world_start, const SimCamera& camera,
+Manoeuvre PlanManoeuvre(LocalPath path, const Pose2& T_world_start, const WorldCamera& camera,
                         const VisibilityModel& visibility, const ManoeuvreOptions& options) {
   options.Validate();
   switch (path) {

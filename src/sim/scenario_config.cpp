@@ -89,7 +89,7 @@ void ParseListedCameras(const ConfigNode& list, const CameraModel& lens, Scenari
     node.ExpectMap();
     node.ExpectKeys(
         {"id", "position", "look_at", "roll_deg", "resolution", "intrinsics", "distortion"});
-    SimCamera cam;
+    WorldCamera cam;
     cam.id = node.Get<int>("id");
     node["id"].Check(cam.id >= 0, "camera ids must be >= 0");
     node["id"].Check(ids.insert(cam.id).second, "duplicate camera id " + std::to_string(cam.id));
@@ -102,7 +102,7 @@ void ParseListedCameras(const ConfigNode& list, const CameraModel& lens, Scenari
     s->cameras.push_back(cam);
   }
   std::sort(s->cameras.begin(), s->cameras.end(),
-            [](const SimCamera& a, const SimCamera& b) { return a.id < b.id; });
+            [](const WorldCamera& a, const WorldCamera& b) { return a.id < b.id; });
 }
 
 void ParseWaypointRoute(const ConfigNode& root, Scenario* s) {

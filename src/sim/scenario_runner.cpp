@@ -5,13 +5,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "camnet/sim/motion.h"
-#include "camnet/sim/visibility.h"
 #include "camnet/target/target_config.h"
+#include "camnet/world/motion.h"
+#include "camnet/world/visibility.h"
 
 namespace camnet {
 
-int CalibrationStation(const SimCamera& camera, const std::vector<Pose2>& lap_poses,
+int CalibrationStation(const WorldCamera& camera, const std::vector<Pose2>& lap_poses,
                        double target_centre_height) {
   const Eigen::Isometry3d T_cam_world = camera.T_world_cam.inverse(Eigen::Isometry);
   const Eigen::Vector2d principal(camera.camera.cx(), camera.camera.cy());
@@ -56,7 +56,7 @@ ScenarioRun RunScenario(const Scenario& scenario, std::uint64_t seed,
     poses.push_back(pose);
   }
   std::map<int, std::vector<int>> cameras_at_step;
-  for (const SimCamera& camera : scenario.cameras) {
+  for (const WorldCamera& camera : scenario.cameras) {
     const int station = CalibrationStation(camera, poses, centre_height);
     if (station < 0) {
       throw std::runtime_error("scenario '" + scenario.name + "': camera " +

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <set>
 
-#include "camnet/sim/camera_placement.h"
-#include "camnet/sim/grid_planner.h"
+#include "camnet/world/camera_placement.h"
+#include "camnet/world/grid_planner.h"
 #include "sim/scenario_parts.h"
 
 namespace camnet::scenario_parts {

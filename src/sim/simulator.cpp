@@ -23,7 +23,7 @@ void SimulatorOptions::Validate() const {
   observation.Validate();
 }
 
-Simulator::Simulator(std::vector<SimCamera> cameras, const TargetModel& target,
+Simulator::Simulator(std::vector<WorldCamera> cameras, const TargetModel& target,
                      SimulatorOptions options, const Pose2& start, std::uint64_t seed,
                      std::shared_ptr<const Occluder> occluder,
                      std::shared_ptr<const ObservationSource> source)
@@ -39,7 +39,7 @@ Simulator::Simulator(std::vector<SimCamera> cameras, const TargetModel& target,
       start_(start),
       pose_(start) {
   options_.Validate();
-  for (const SimCamera& c : cameras_) state_[c.id] = CameraState{};
+  for (const WorldCamera& c : cameras_) state_[c.id] = CameraState{};
   pose_.theta = WrapAngle(pose_.theta);
   start_ = pose_;
   odometry_.push_back({t_ns_, Pose2{}});
@@ -74,7 +74,7 @@ void Simulator::DriveThrough(const std::vector<Eigen::Vector2d>& waypoints) {
 
 void Simulator::ApplyPolicy() {
   const ObservationPolicy& policy = options_.observe;
-  for (const SimCamera& camera : cameras_) {
+  for (const WorldCamera& camera : cameras_) {
     CameraState& s = state_[camera.id];
     if (!s.calibrated || camera.id == calibrating_) continue;
     const bool visible =
@@ -110,7 +110,7 @@ bool Simulator::TakeImage(int cam) {
 }
 
 int Simulator::Calibrate(int cam) {
-  const SimCamera& camera = FindCamera(cameras_, cam);
+  const WorldCamera& camera = FindCamera(cameras_, cam);
   const Manoeuvre m =
       PlanManoeuvre(options_.calibration_path, pose_, camera, visibility(), options_.calibration);
   CalibrationSegment segment;
@@ -151,13 +151,16 @@ Dataset Simulator::MakeDataset(const std::string& name,
   d.initial_pose = start_;
   d.odometry_noise = options_.odometry_noise;
   d.pixel_sigma = options_.observation.pixel_sigma;
-  for (const SimCamera& c : cameras_) d.cameras.push_back(c.id);
+  for (const WorldCamera& c : cameras_) d.cameras.push_back(c.id);
   std::sort(d.cameras.begin(), d.cameras.end());
   d.odometry = odometry_;
   d.detections = observations_;
   GroundTruth gt;
   gt.robot = truth_;
-  for (int id : d.cameras) gt.cameras.push_back(ToCameraTruth(FindCamera(cameras_, id)));
+  for (int id : d.cameras) {
+    const WorldCamera& camera = FindCamera(cameras_, id);
+    gt.cameras.push_back(CameraTruth{camera.id, camera.T_world_cam, camera.camera});
+  }
   d.groundtruth = std::move(gt);
   d.calibration = calibration_;
   return d;

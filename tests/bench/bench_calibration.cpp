@@ -72,7 +72,8 @@ void BM_CalibrateOpenCv(benchmark::State& state) {
 BENCHMARK(BM_CalibrateOpenCv)->Arg(30)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_LocalPaths(benchmark::State& state) {
-  const SimCamera camera = state.range(0) == 0 ? testing::TestCamera() : testing::NearTestCamera();
+  const WorldCamera camera =
+      state.range(0) == 0 ? testing::TestCamera() : testing::NearTestCamera();
   constexpr int kTrials = 10;
   const LocalPath paths[] = {LocalPath::kStationary, LocalPath::kOnePanelTranslation,
                              LocalPath::kMultiPanelTranslation, LocalPath::kRotationOnly,

@@ -1,4 +1,4 @@
-// Render time of one 640x480 image of the paper target (issue 3: <= 30 ms single-threaded).
+// Render time of one 640x480 image of the paper target (target: <= 30 ms single-threaded).
 //
 //   cmake --build build/<dir> --target bench_render && build/<dir>/bench/bench_render
 //

@@ -28,7 +28,7 @@ const Scenario& Office() {
 // (two panels) face the lens.
 struct View {
   TargetModel target = LoadTarget(Office().target_config);
-  SimCamera camera = Office().cameras[0];
+  WorldCamera camera = Office().cameras[0];
   Pose2 robot{6.0, 8.0, 0.0};
   View() {
     const VisibilityModel model(target, Office().options.observation.visibility);
@@ -75,7 +75,7 @@ void BM_VisibilityAllCameras(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const Eigen::Isometry3d T = Lift(poses[i++ % poses.size()]);
-    for (const SimCamera& c : Office().cameras)
+    for (const WorldCamera& c : Office().cameras)
       benchmark::DoNotOptimize(model.Visible(c, T).size());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *

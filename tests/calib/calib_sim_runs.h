@@ -13,14 +13,14 @@
 #include <vector>
 
 #include "camnet/calib/calibration_data.h"
+#include "camnet/core/image_observation.h"
 #include "camnet/geometry/pose2.h"
-#include "camnet/io/observations.h"
-#include "camnet/sim/camera_placement.h"
 #include "camnet/sim/manoeuvre.h"
-#include "camnet/sim/sim_camera.h"
 #include "camnet/sim/simulator.h"
 #include "camnet/target/target_config.h"
 #include "camnet/target/target_model.h"
+#include "camnet/world/camera_placement.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet::testing {
 
@@ -31,7 +31,7 @@ inline std::filesystem::path PaperTargetFile() {
 }
 inline TargetModel PaperTarget() { return LoadTarget(PaperTargetFile()); }
 
-// A webcam of the DESIGN §6 kind, off-centre and with mild distortion so that nothing is
+// A webcam of the office scenario's kind, off-centre and with mild distortion so that nothing is
 // recovered by accident from a default.
 inline CameraModel TestLens() {
   CameraModel camera;
@@ -44,8 +44,8 @@ inline CameraModel TestLens() {
 // The camera 2.15 m up and 1.45 m (horizontally) from the robot's start at the origin, looking
 // at the target's centre height: the middle of the simulator's placement ranges (2.2 m from the
 // target, ~17 px tags).
-inline SimCamera TestCamera(const CameraModel& lens = TestLens()) {
-  SimCamera camera;
+inline WorldCamera TestCamera(const CameraModel& lens = TestLens()) {
+  WorldCamera camera;
   camera.id = 0;
   camera.T_world_cam = LookAtPose({-1.45, 0.0, 2.15}, {0.0, 0.0, 0.49});
   camera.camera = lens;
@@ -55,30 +55,30 @@ inline SimCamera TestCamera(const CameraModel& lens = TestLens()) {
 // The same camera hung lower and nearer (1.7 m up, 1.0 m standoff: 1.55 m from the target,
 // ~22 px tags, three panels in view at some headings), where the paper's manoeuvres determine
 // the intrinsics to a few tenths of a percent.
-inline SimCamera NearTestCamera(const CameraModel& lens = TestLens()) {
-  SimCamera camera = TestCamera(lens);
+inline WorldCamera NearTestCamera(const CameraModel& lens = TestLens()) {
+  WorldCamera camera = TestCamera(lens);
   camera.T_world_cam = LookAtPose({-1.0, 0.0, 1.7}, {0.0, 0.0, 0.49});
   return camera;
 }
 
 // A camera placed by the simulator's own generator (random height, standoff, azimuth and
 // intrinsics jitter), for experiments over many seeds.
-inline SimCamera RandomCamera(std::uint64_t seed) {
+inline WorldCamera RandomCamera(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   CameraPlacement placement;
   return PlaceCamera(0, Eigen::Vector2d::Zero(), placement, rng);
 }
 
 struct ManoeuvreRun {
-  SimCamera camera;
+  WorldCamera camera;
   std::vector<ImageObservation> observations;  // images with at least one tag, time order
   std::vector<Eigen::Isometry3d> T_cam_robot;  // truth, one per observation
 };
 
 // The robot starts at the origin facing the camera's side and performs `path`.
-inline ManoeuvreRun RunManoeuvre(const TargetModel& target, LocalPath path, const SimCamera& camera,
-                                 std::uint64_t seed, double pixel_sigma = 0.3,
-                                 int num_images = 30) {
+inline ManoeuvreRun RunManoeuvre(const TargetModel& target, LocalPath path,
+                                 const WorldCamera& camera, std::uint64_t seed,
+                                 double pixel_sigma = 0.3, int num_images = 30) {
   SimulatorOptions options;
   options.calibration_path = path;
   options.calibration.num_images = num_images;

@@ -28,7 +28,7 @@ double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 
 TEST(CalibratorSimTest, RotationOnlyRecoversIntrinsicsAndRobotPoses) {
   const TargetModel target = testing::PaperTarget();
-  const SimCamera camera = testing::NearTestCamera();
+  const WorldCamera camera = testing::NearTestCamera();
   const testing::ManoeuvreRun run =
       RunManoeuvre(target, LocalPath::kRotationOnly, camera, 1, kSigmaPx);
   const CalibrationData data = ToCalibrationData(target, run);
@@ -66,7 +66,7 @@ TEST(CalibratorSimTest, OnePanelTranslationIsRefusedAsDegenerate) {
   const TargetModel target = testing::PaperTarget();
   // Ten noise draws per camera: the refusal must not depend on the draw (seed 502 in front of
   // the near camera once got a focal std of 9 %, under the covariance test's 10 %).
-  for (const SimCamera& camera : {testing::TestCamera(), testing::NearTestCamera()}) {
+  for (const WorldCamera& camera : {testing::TestCamera(), testing::NearTestCamera()}) {
     for (std::uint64_t seed = 500; seed < 510; ++seed) {
       const testing::ManoeuvreRun run =
           RunManoeuvre(target, LocalPath::kOnePanelTranslation, camera, seed, kSigmaPx);
@@ -95,7 +95,7 @@ CalibrationData KeepTwoLargestPatches(CalibrationData data) {
 
 TEST(CalibratorSimTest, StationaryIsAcceptedWithMuchLargerStandardDeviations) {
   const TargetModel target = testing::PaperTarget();
-  const SimCamera camera = testing::NearTestCamera();
+  const WorldCamera camera = testing::NearTestCamera();
   const testing::ManoeuvreRun stationary =
       RunManoeuvre(target, LocalPath::kStationary, camera, 3, kSigmaPx);
   const CalibrationData data = KeepTwoLargestPatches(ToCalibrationData(target, stationary));
@@ -185,7 +185,7 @@ TEST(CalibratorSimTest, ReportedStandardDeviationsMatchTheErrorsOverSeeds) {
   // Over independent noise draws the normalized errors (estimate - truth) / std must have unit
   // spread: the covariance is neither optimistic nor pessimistic.
   const TargetModel target = testing::PaperTarget();
-  const SimCamera camera = testing::TestCamera();
+  const WorldCamera camera = testing::TestCamera();
   constexpr int kSeeds = 20;
   Eigen::Vector4d sum_z2 = Eigen::Vector4d::Zero();
   for (int seed = 0; seed < kSeeds; ++seed) {

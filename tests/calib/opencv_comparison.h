@@ -32,7 +32,7 @@ struct SeedComparison {
 };
 
 // Ours and OpenCV on one manoeuvre run in front of `camera` (noise drawn from `noise_seed`).
-inline SeedComparison CompareOnCamera(const TargetModel& target, const SimCamera& camera,
+inline SeedComparison CompareOnCamera(const TargetModel& target, const WorldCamera& camera,
                                       std::uint64_t noise_seed, const CalibrationOptions& options,
                                       int opencv_iterations = 30) {
   const ManoeuvreRun run = RunManoeuvre(target, LocalPath::kRotationOnly, camera, noise_seed);

@@ -22,7 +22,7 @@ namespace {
 
 TEST(OpenCvComparisonTest, RigidMultiPanelCalibrationIsAtLeastAsAccurate) {
   const TargetModel target = testing::PaperTarget();
-  const SimCamera camera = testing::NearTestCamera();
+  const WorldCamera camera = testing::NearTestCamera();
   const CalibrationOptions options;
   constexpr int kSeeds = 3;
   Eigen::Vector4d ours_error = Eigen::Vector4d::Zero();

@@ -16,7 +16,7 @@ namespace {
 
 struct Scene {
   TargetModel target = testing::PaperTarget();
-  SimCamera camera = testing::TestCamera();
+  WorldCamera camera = testing::TestCamera();
   testing::ManoeuvreRun run;  // noise-free Stationary images
   Scene() { run = testing::RunManoeuvre(target, LocalPath::kStationary, camera, 9, 0.0, 1); }
   const ImageObservation& exact() const { return run.observations.at(0); }

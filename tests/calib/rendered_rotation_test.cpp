@@ -41,13 +41,13 @@ double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 // renderer and the real detector behind the ObservationSource seam.
 struct RenderedRun {
   TargetModel target = testing::PaperTarget();
-  SimCamera camera;
+  WorldCamera camera;
   std::shared_ptr<const DetectedObservationSource> source;
   std::vector<ObservationRequest> requests;    // every image taken, time order
   std::vector<ImageObservation> observations;  // images with at least one tag, time order
   std::map<std::int64_t, Eigen::Isometry3d> T_cam_robot;  // truth by image time
 
-  RenderedRun(const SimCamera& sim_camera, std::uint64_t seed) : camera(sim_camera) {
+  RenderedRun(const WorldCamera& sim_camera, std::uint64_t seed) : camera(sim_camera) {
     const TargetModel* t = &target;
     ImageDetector detect = [t](const GrayImage& image, int cam, std::int64_t t_ns) {
       DetectorOptions options;
@@ -56,8 +56,8 @@ struct RenderedRun {
       return detector.Detect(ViewOf(image), cam, t_ns, t).observation;
     };
     source = std::make_shared<DetectedObservationSource>(
-        std::vector<SimCamera>{camera}, std::make_shared<Renderer>(target, RenderOptions{}), detect,
-        1);
+        std::vector<WorldCamera>{camera}, std::make_shared<Renderer>(target, RenderOptions{}),
+        detect, 1);
     SimulatorOptions options;
     options.calibration_path = LocalPath::kRotationOnly;
     options.calibration.num_images = 30;
@@ -77,11 +77,11 @@ struct Tolerances {
   double translation_m = 0.0;  // T_cam_robot
   double angle_deg = 0.0;
 };
-constexpr Tolerances kAcceptance = {0.01, 0.3, 0.01, 0.5};  // issue 4
+constexpr Tolerances kAcceptance = {0.01, 0.3, 0.01, 0.5};  // docs/calibration.md
 // Today's accuracy with a margin: the mid-range camera's cy is 1.4 % off, its poses 1.15 cm.
 constexpr Tolerances kRegressionGuard = {0.02, 0.3, 0.015, 0.5};
 
-void ExpectRotationOnlyCalibration(const SimCamera& camera, std::uint64_t seed,
+void ExpectRotationOnlyCalibration(const WorldCamera& camera, std::uint64_t seed,
                                    const Tolerances& tolerance) {
   const RenderedRun run(camera, seed);
   ASSERT_EQ(run.requests.size(), 30u);

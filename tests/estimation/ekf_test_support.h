@@ -11,7 +11,7 @@
 #include <numbers>
 #include <random>
 
-#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/geometry/pose2.h"
 #include "camnet/geometry/pose3.h"
 #include "camnet/geometry/rpy.h"

@@ -84,7 +84,7 @@ Eigen::VectorXd StateVector(const EkfState& state) {
 
 // The filter's linearization point for one camera's measurement Jacobian.
 RelativePoseJacobians FilterJacobians(const Ekf& ekf, const EkfCamera& camera) {
-  return ekf.Options().first_estimate_jacobians
+  return ekf.options().first_estimate_jacobians
              ? PredictRelativePoseJacobians(ekf.State().RobotFirstEstimate(),
                                             camera.xyz_rpy_first_estimate)
              : PredictRelativePoseJacobians(ekf.State().Robot(), camera.xyz_rpy);
@@ -230,7 +230,7 @@ TEST(EkfUpdateTest, GatingRejectsOutlierAndAcceptsTrueDetection) {
   const Pose2 robot_before = ekf.RobotPose();
   const ObservationResult rejected = ekf.Update(outlier);
   EXPECT_FALSE(rejected.accepted);
-  EXPECT_GT(rejected.chi2, ekf.Options().gate_chi2);
+  EXPECT_GT(rejected.chi2, ekf.options().gate_chi2);
   EXPECT_NEAR(rejected.whitened_innovation.squaredNorm(), rejected.chi2, 1e-9 * rejected.chi2);
   EXPECT_EQ(ekf.NumRejected(), 1);
   EXPECT_EQ(ekf.NumAccepted(), 0);
@@ -240,10 +240,10 @@ TEST(EkfUpdateTest, GatingRejectsOutlierAndAcceptsTrueDetection) {
   const ObservationResult accepted =
       ekf.Update(NoisyMeasurement(4, FromXyzRpy(camera_true), robot_now, C, rng));
   EXPECT_TRUE(accepted.accepted);
-  EXPECT_LT(accepted.chi2, ekf.Options().gate_chi2);
+  EXPECT_LT(accepted.chi2, ekf.options().gate_chi2);
   EXPECT_EQ(ekf.NumAccepted(), 1);
   std::cout << "gating: outlier chi2 " << rejected.chi2 << " (rejected), true detection chi2 "
-            << accepted.chi2 << " (accepted), gate " << ekf.Options().gate_chi2 << "\n";
+            << accepted.chi2 << " (accepted), gate " << ekf.options().gate_chi2 << "\n";
 }
 
 // A camera whose true pitch is within 1e-4 deg of vertical: its estimated pitch crosses

@@ -28,7 +28,7 @@ std::string Bytes(const fs::path& file) {
 TEST(DatasetImages, SameFilesForAnyThreadCountAndTheyReadBack) {
   const fs::path target_file = testing::SourceDir() / "config" / "target_paper.yaml";
   const TargetModel target = LoadTarget(target_file);
-  SimCamera cam;
+  WorldCamera cam;
   cam.id = 0;
   cam.camera = DefaultWebcam();
   cam.T_world_cam = LookAtPose(Eigen::Vector3d(2.0, 1.5, 2.1), Eigen::Vector3d(2.0, 0.0, 0.49));

@@ -19,9 +19,9 @@ namespace {
 
 struct Seam {
   TargetModel target = LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
-  std::vector<SimCamera> cameras;
+  std::vector<WorldCamera> cameras;
   Seam() {
-    SimCamera c;
+    WorldCamera c;
     c.id = 1;
     c.camera = DefaultWebcam();
     c.camera.params[kIndexK1] = -0.05;

@@ -15,7 +15,7 @@ namespace {
 
 struct ViewSetup {
   TargetModel target = LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
-  SimCamera camera;
+  WorldCamera camera;
   Pose2 robot{2.0, 1.0, 0.3};
   ViewSetup() {
     camera.id = 3;

@@ -22,7 +22,7 @@ constexpr double kPi = std::numbers::pi;
 struct Fixture {
   TargetModel target = LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
   VisibilityModel visibility{target, VisibilityOptions{}};
-  SimCamera camera;
+  WorldCamera camera;
   Pose2 start{3.0, 1.0, 0.4};
   Fixture() {
     camera.id = 4;

@@ -1,4 +1,4 @@
-// The default office scenario (config/office.yaml, DESIGN §6): its geometry,
+// The default office scenario (config/office.yaml, docs/design.md): its geometry,
 // its calibration sets, re-observation on later laps, and determinism.
 
 #include <gtest/gtest.h>
@@ -11,10 +11,10 @@
 #include <set>
 #include <sstream>
 
-#include "camnet/sim/grid_planner.h"
 #include "camnet/sim/scenario.h"
 #include "camnet/sim/scenario_runner.h"
 #include "camnet/target/target_config.h"
+#include "camnet/world/grid_planner.h"
 #include "test_support.h"
 
 namespace camnet {
@@ -47,7 +47,7 @@ TEST(OfficeScenario, GeometryFollowsTheDesign) {
   lap.insert(lap.end(), s.lap.begin(), s.lap.end());
   EXPECT_NEAR(PolylineLength(lap), 120.0, 0.1);
   EXPECT_NEAR((lap.back() - lap.front()).norm(), 0.0, 1e-9) << "a lap is closed";
-  for (const SimCamera& c : s.cameras) {
+  for (const WorldCamera& c : s.cameras) {
     const double z = c.T_world_cam.translation().z();
     EXPECT_GE(z, 2.0) << "camera " << c.id;
     EXPECT_LE(z, 2.5) << "camera " << c.id;
@@ -70,7 +70,7 @@ TEST(OfficeScenario, TargetPassesOneAndAHalfToTwoAndAHalfMetresFromEveryLens) {
     pose = Compose(pose, step);
     poses.push_back(pose);
   }
-  for (const SimCamera& c : s.cameras) {
+  for (const WorldCamera& c : s.cameras) {
     const int station = CalibrationStation(c, poses, centre_height);
     ASSERT_GE(station, 0) << "camera " << c.id;
     const Eigen::Vector3d centre(poses[station].x, poses[station].y, centre_height);
@@ -106,7 +106,7 @@ TEST(OfficeScenario, EveryCameraGetsThirtyTwoPanelCalibrationImages) {
 TEST(OfficeScenario, EveryCameraIsReobservedOnLaterLaps) {
   const ScenarioRun& run = OfficeRun();
   ASSERT_EQ(run.lap_end_ns.size(), 3u);
-  for (const SimCamera& c : Office().cameras) {
+  for (const WorldCamera& c : Office().cameras) {
     for (int lap = 1; lap < 3; ++lap) {
       int images = 0;
       for (const ImageObservation& o : *run.dataset.detections) {

@@ -22,8 +22,8 @@
 
 #include "camnet/detection/tag_detector.h"
 #include "camnet/sim/renderer.h"
-#include "camnet/sim/sim_camera.h"
 #include "camnet/target/target_config.h"
+#include "camnet/world/world_camera.h"
 #include "test_support.h"
 
 namespace camnet {

@@ -108,7 +108,7 @@ TEST(ScenarioConfig, RandomGraphWorldRunsAndCalibratesEveryCamera) {
   EXPECT_EQ(s.graph->nodes.size(), 6u);
   EXPECT_TRUE(s.graph->IsConnected());
   ASSERT_EQ(s.cameras.size(), 6u);
-  for (const SimCamera& c : s.cameras) {
+  for (const WorldCamera& c : s.cameras) {
     const double height = c.T_world_cam.translation().z();
     EXPECT_GE(height, 2.0);
     EXPECT_LE(height, 2.5);
@@ -151,7 +151,7 @@ TEST(ScenarioConfig, FloorPlanWorldKeepsWallsBetweenRooms) {
   const TargetModel target = LoadTarget(s.target_config);
   const VisibilityModel with_walls(target, s.options.observation.visibility, s.floor_plan);
   const VisibilityModel without_walls(target, s.options.observation.visibility);
-  SimCamera across;
+  WorldCamera across;
   across.camera = DefaultWebcam();
   across.T_world_cam = LookAtPose(Eigen::Vector3d(5.4, 6.0, 2.0), Eigen::Vector3d(6.9, 6.0, 0.49));
   const Eigen::Isometry3d robot = Lift(Pose2{6.9, 6.0, 0.0});

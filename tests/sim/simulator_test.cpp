@@ -21,8 +21,8 @@ TargetModel PaperTarget() {
 
 // One camera on the north side of a straight east-west corridor at y = 0,
 // looking at (5, 0).
-std::vector<SimCamera> CorridorCamera() {
-  SimCamera c;
+std::vector<WorldCamera> CorridorCamera() {
+  WorldCamera c;
   c.id = 2;
   c.camera = DefaultWebcam();
   c.T_world_cam = LookAtPose(Eigen::Vector3d(5.0, 1.5, 2.1), Eigen::Vector3d(5.0, 0.0, 0.49));

@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "camnet/core/image_observation.h"
 #include "camnet/io/dataset.h"
-#include "camnet/io/observations.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "camnet/calib/calibration_options.h"
-#include "camnet/calib/relative_pose_measurement.h"
 #include "camnet/camera/camera_model.h"
-#include "camnet/io/observations.h"
+#include "camnet/core/image_observation.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {

@@ -4,23 +4,16 @@
 // with Get/As (which check the type) and finish each mapping with ExpectKeys
 // (which rejects keys nobody asked for, so a typo is an error, not a default).
 
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
 #include <initializer_list>
+#include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace camnet {
+#include "camnet/config/config_error.h"
 
-// Thrown for any configuration or input-file problem. what() is
-// "file:line:column: message" (1-based line and column) when the place is known.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace camnet {
 
 class ConfigNode {
  public:
@@ -39,9 +32,11 @@ class ConfigNode {
   std::size_t size() const;
   ConfigNode at(std::size_t index) const;
 
-  bool IsMap() const { return node_.IsMap(); }
-  bool IsSequence() const { return node_.IsSequence(); }
-  bool IsScalar() const { return node_.IsScalar(); }
+  bool IsMap() const;
+  bool IsSequence() const;
+  bool IsScalar() const;
+  // The scalar's text as written; throws "expected a scalar value" otherwise.
+  std::string Scalar() const;
 
   // The value converted to T (bool, int, int64_t, double, std::string, or
   // std::vector of those); throws "expected <type>" at this node otherwise.
@@ -77,14 +72,15 @@ class ConfigNode {
   // The dotted key path from the document root, e.g. "panels[2].tags".
   const std::string& Path() const { return path_; }
   const std::string& SourceName() const { return source_; }
-  const YAML::Node& Raw() const { return node_; }
 
  private:
-  ConfigNode(YAML::Node node, std::string source, std::string path)
-      : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {}
+  // The parsed YAML node (yaml-cpp stays out of this header). Shared: copies of a ConfigNode
+  // refer to the same node, as yaml-cpp's own handles do.
+  struct Node;
+  ConfigNode(std::shared_ptr<const Node> node, std::string source, std::string path);
   std::string Describe() const;
 
-  YAML::Node node_;
+  std::shared_ptr<const Node> node_;
   std::string source_;
   std::string path_;
 };

@@ -11,9 +11,9 @@
 #include <functional>
 #include <vector>
 
+#include "camnet/core/image_observation.h"
 #include "camnet/detection/detector_options.h"
 #include "camnet/detection/tag_detector.h"
-#include "camnet/io/observations.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "camnet/target/panel_render.h"
+#include "camnet/core/gray_image.h"
 
 namespace camnet {
 

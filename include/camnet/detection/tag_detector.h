@@ -2,7 +2,7 @@
 // AprilTag 3 detection of the target's tags in one grey image.
 //
 // Pixel convention: every coordinate camnet::TagDetector returns is in OpenCV
-// pixels (pixel centres on integers, DESIGN §2). libapriltag puts pixel
+// pixels (pixel centres on integers, docs/conventions.md). libapriltag puts pixel
 // centres at +0.5 (its (0, 0) is the top-left corner of the first pixel); the
 // conversion happens in exactly one place, inside tag_detector.cpp.
 // Corner order is libapriltag's p0..p3 (camnet/target/target_model.h).
@@ -17,9 +17,9 @@
 #include <memory>
 #include <vector>
 
+#include "camnet/core/image_observation.h"
 #include "camnet/detection/detector_options.h"
 #include "camnet/detection/gray_image_view.h"
-#include "camnet/io/observations.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {

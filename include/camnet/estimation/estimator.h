@@ -1,6 +1,7 @@
 #pragma once
-// The seam between the pipeline / explorer and a back-end (DESIGN §4): the online EKF and the
-// Ceres smoother both implement Estimator, and callers never know which one they talk to.
+// The seam between the pipeline / explorer and a back-end (docs/design.md, The seams): the online
+// EKF and the Ceres smoother both implement Estimator, and callers never know which one they talk
+// to.
 //
 // Conventions shared by every implementation:
 //   - the robot pose is SE(2) (x, y, theta) on the floor; its covariance is 3x3 in (x, y, theta);
@@ -16,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/geometry/pose2.h"
 #include "camnet/geometry/types.h"
 

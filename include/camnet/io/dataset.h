@@ -1,5 +1,5 @@
 #pragma once
-// A recorded (or simulated) run on disk, EuRoC/ASL-like (DESIGN §5), format
+// A recorded (or simulated) run on disk, EuRoC/ASL-like (docs/design.md, Data), format
 // version 1:
 //
 //   <dir>/dataset.yaml          version, name, contents, target, initial pose, noise
@@ -33,20 +33,15 @@
 #include <vector>
 
 #include "camnet/camera/camera_model.h"
+#include "camnet/core/image_observation.h"
+#include "camnet/core/odometry_record.h"
+#include "camnet/core/stamped_pose.h"
 #include "camnet/geometry/pose2.h"
-#include "camnet/io/observations.h"
 #include "camnet/odometry/odometry_model.h"
 
 namespace camnet {
 
 inline constexpr int kDatasetFormatVersion = 1;
-
-// One odometry reading: the increment measured since the previous record's
-// time (the first record's increment is from initial_pose's time, i.e. zero).
-struct OdometryRecord {
-  std::int64_t t_ns = 0;
-  Pose2 increment;
-};
 
 struct ImageRecord {
   std::int64_t t_ns = 0;
@@ -57,11 +52,6 @@ struct CameraTruth {
   int cam = 0;
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
   CameraModel camera;
-};
-
-struct StampedPose2 {
-  std::int64_t t_ns = 0;
-  Pose2 pose;  // T_world_robot on the floor
 };
 
 struct GroundTruth {

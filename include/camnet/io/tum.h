@@ -19,15 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "camnet/core/stamped_pose.h"
 #include "camnet/geometry/types.h"
-#include "camnet/io/dataset.h"
 
 namespace camnet {
-
-struct StampedPose3 {
-  std::int64_t t_ns = 0;
-  Pose3 T_world_body = Pose3::Identity();
-};
 
 // The file's text (header line included). Throws std::invalid_argument for a non-finite pose.
 std::string TumText(const std::vector<StampedPose3>& poses);

@@ -1,6 +1,6 @@
 #pragma once
 // Wheel odometry of a robot that moves by "rotate, then translate" steps
-// (DESIGN §3). One step turns by dtheta and then drives d along the new
+// (docs/design.md, Models). One step turns by dtheta and then drives d along the new
 // heading; the increment is stored as the SE(2) pose (dx, dy, dtheta) of the
 // new robot frame in the previous one: dx = d cos(dtheta), dy = d sin(dtheta).
 //

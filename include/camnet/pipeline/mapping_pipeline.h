@@ -1,22 +1,23 @@
 #pragma once
-// The mapping pipeline of the paper (DESIGN §1, issue 5), as library code that `camnet map`, the
-// experiments and the tests share:
+// The mapping pipeline of the paper (docs/pipeline.md) in its batch form, over a whole recorded
+// run, for studies and tests that want the stages apart (the commands replay a run through the
+// online session instead: camnet/pipeline/run_mapping.h, which gives the same results):
 //
 //   1. Prepare: the dataset's detections (detections.csv, or its images run through the
 //      detector); per camera, intrinsics from its first N usable images (CalibrateCamera); and
 //      for every later detection of a calibrated camera, z = T_cam_robot with its covariance C_w
 //      (EstimateTargetPose). The calibration-finish time of a camera is the time of the last
-//      image its calibration used.
-//   2. Filter: odometry and measurements in time order through an Estimator (the EKF, later the
-//      smoother): Propagate with OdometryModel::IncrementCovariance of the dataset's noise model
-//      at every odometry record; a camera's first measurement after its calibration finished
-//      puts it in the map (AddCamera), every later one is an Observe. With delayed placement
-//      a back-end that can hold the robot pose of a camera's first detection (HoldRobotPose)
-//      places the camera from that detection instead, and the first one after calibration is
-//      an Observe. The robot pose is
-//      recorded at every odometry time (after the detections of that time), every Observe's
-//      result is logged, and an odometry-only estimate runs alongside: the same propagation and
-//      the same camera placements, never updated (dead reckoning).
+//      image its calibration used. This is the session's camera tracker fed every detection.
+//   2. Filter: odometry and measurements in time order through an Estimator (the EKF, or the
+//      smoother recording the run): Propagate with OdometryModel::IncrementCovariance of the
+//      dataset's noise model at every odometry record; a camera's first measurement after its
+//      calibration finished puts it in the map (AddCamera), every later one is an Observe. With
+//      delayed placement a back-end that can hold the robot pose of a camera's first detection
+//      (HoldRobotPose) places the camera from that detection instead, and the first one after
+//      calibration is an Observe. The robot pose is recorded at every odometry time (after the
+//      detections of that time), every Observe's result is logged, and an odometry-only
+//      estimate runs alongside: the same propagation and the same camera placements, never
+//      updated (dead reckoning). The session feeds its estimators through the same loop.
 //
 // Prepare is independent of the back-end, so several back-ends can filter one preparation.
 
@@ -30,10 +31,10 @@
 #include <vector>
 
 #include "camnet/calib/camera_calibrator.h"
-#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/core/image_observation.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/estimation/estimator.h"
 #include "camnet/io/dataset.h"
-#include "camnet/io/observations.h"
 #include "camnet/io/results.h"
 #include "camnet/pipeline/pipeline_options.h"
 #include "camnet/target/target_model.h"
@@ -136,6 +137,14 @@ class MappingPipeline {
  private:
   MappingPipelineOptions options_;
 };
+
+// The dataset's detections, time-ordered (then by camera): its detections.csv, or its images run
+// through the detector on options.detection_workers threads (per options.detection_source).
+// *num_detected counts the images detected (0 with detections.csv). Throws ConfigError when the
+// dataset lacks what the options ask for, std::runtime_error for unreadable images.
+std::vector<ImageObservation> DatasetDetections(
+    const Dataset& dataset, const std::filesystem::path& dataset_dir, const TargetModel& target,
+    const MappingPipelineOptions& options, const PipelineProgress& progress, int* num_detected);
 
 // The time of the dataset's initial pose: its first odometry record's (whose increment is
 // zero by the format's definition). Throws std::invalid_argument for a dataset without odometry.

@@ -1,6 +1,6 @@
 #pragma once
-// The camera-network graph of a run, exported as a g2o SE(3) pose graph (DESIGN §5) so that
-// other tools (g2o, SE-Sync, Ceres' pose_graph_3d example, `camnet posegraph`) can read it:
+// The camera-network graph of a run, exported as a g2o SE(3) pose graph (docs/design.md, Data) so
+// that other tools (g2o, SE-Sync, Ceres' pose_graph_3d example, `camnet posegraph`) can read it:
 //
 //   vertices 0 .. N-1   the robot poses of the results' trajectory, in time order, lifted to
 //                       SE(3) on the floor (z = 0, roll = pitch = 0)
@@ -21,7 +21,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/g2o.h"
 #include "camnet/io/results.h"

@@ -53,7 +53,10 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node,
 EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions base = {});
 SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions base = {});
 
-// The names the YAML and the command line use for the smoother's choices.
+// The names the YAML and the command line use for the EKF's shared-error models and the
+// smoother's choices.
+const std::map<std::string, SharedErrorModel>& SharedErrorModelNames();
+std::string SharedErrorModelName(SharedErrorModel model);
 const std::map<std::string, SmootherMeasurements>& SmootherMeasurementNames();
 const std::map<std::string, SmootherRobotPoses>& SmootherRobotPoseNames();
 const std::map<std::string, SmootherIntrinsics>& SmootherIntrinsicsNames();

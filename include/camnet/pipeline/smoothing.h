@@ -1,5 +1,5 @@
 #pragma once
-// The offline refinement of a recorded run (DESIGN §4, issue 6): the mapping pipeline's
+// The offline refinement of a recorded run (docs/smoother_network.md): the mapping pipeline's
 // preparation fed to the camera-network smoother, one Solve over the whole history, and the
 // answer in the same results layout as the filter's, so `camnet map --backend smoother`,
 // `camnet compare` and the experiments share one code path.

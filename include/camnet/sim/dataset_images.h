@@ -12,7 +12,7 @@
 #include "camnet/io/dataset.h"
 #include "camnet/sim/observation_source.h"
 #include "camnet/sim/renderer.h"
-#include "camnet/sim/sim_camera.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet {
 
@@ -24,7 +24,7 @@ namespace camnet {
 // a request of an unknown camera.
 std::map<int, std::vector<ImageRecord>> RenderDatasetImages(
     const std::filesystem::path& dataset_dir, const Renderer& renderer,
-    const std::vector<SimCamera>& cameras, const std::vector<ObservationRequest>& requests,
+    const std::vector<WorldCamera>& cameras, const std::vector<ObservationRequest>& requests,
     int threads, const std::function<void(double)>& progress = {});
 
 // The file name of an image taken at t_ns: "<t_ns>.png".

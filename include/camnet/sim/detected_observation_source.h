@@ -10,7 +10,7 @@
 
 #include "camnet/sim/observation_source.h"
 #include "camnet/sim/renderer.h"
-#include "camnet/sim/sim_camera.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet {
 
@@ -25,7 +25,7 @@ class DetectedObservationSource : public ObservationSource {
   // `threads` < 1 means one per hardware thread (ObserveAll only). Throws
   // std::invalid_argument for a null renderer or detector, or duplicate
   // camera ids.
-  DetectedObservationSource(std::vector<SimCamera> cameras,
+  DetectedObservationSource(std::vector<WorldCamera> cameras,
                             std::shared_ptr<const Renderer> renderer, ImageDetector detect,
                             int threads = 0);
 
@@ -40,7 +40,7 @@ class DetectedObservationSource : public ObservationSource {
   GrayImage Render(const ObservationRequest& request) const;
 
  private:
-  std::vector<SimCamera> cameras_;
+  std::vector<WorldCamera> cameras_;
   std::shared_ptr<const Renderer> renderer_;
   ImageDetector detect_;
   int threads_;

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "camnet/sim/observation_source.h"
-#include "camnet/sim/sim_camera.h"
-#include "camnet/sim/visibility.h"
+#include "camnet/world/visibility.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet {
 
@@ -23,7 +23,7 @@ struct FastObservationOptions {
 class FastObservationSource : public ObservationSource {
  public:
   // Throws std::invalid_argument for invalid options or duplicate camera ids.
-  FastObservationSource(std::vector<SimCamera> cameras, const TargetModel& target,
+  FastObservationSource(std::vector<WorldCamera> cameras, const TargetModel& target,
                         FastObservationOptions options,
                         std::shared_ptr<const Occluder> occluder = nullptr);
 
@@ -32,10 +32,10 @@ class FastObservationSource : public ObservationSource {
   ImageObservation Observe(const ObservationRequest& request) const override;
 
   const VisibilityModel& visibility() const { return visibility_; }
-  const std::vector<SimCamera>& cameras() const { return cameras_; }
+  const std::vector<WorldCamera>& cameras() const { return cameras_; }
 
  private:
-  std::vector<SimCamera> cameras_;
+  std::vector<WorldCamera> cameras_;
   FastObservationOptions options_;
   VisibilityModel visibility_;
 };

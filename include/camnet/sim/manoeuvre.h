@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "camnet/geometry/pose2.h"
-#include "camnet/sim/sim_camera.h"
-#include "camnet/sim/visibility.h"
+#include "camnet/world/visibility.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet {
 
@@ -65,7 +65,7 @@ struct Manoeuvre {
 // Plans `path` for `camera` with the robot at `T_world_start`. Throws
 // std::runtime_error naming the camera when no heading shows the target
 // (with at least min_tags_per_panel tags of some panel) from this pose.
-Manoeuvre PlanManoeuvre(LocalPath path, const Pose2& T_world_start, const SimCamera& camera,
+Manoeuvre PlanManoeuvre(LocalPath path, const Pose2& T_world_start, const WorldCamera& camera,
                         const VisibilityModel& visibility, const ManoeuvreOptions& options);
 
 }  // namespace camnet

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "camnet/core/image_observation.h"
 #include "camnet/geometry/pose2.h"
-#include "camnet/io/observations.h"
 
 namespace camnet {
 

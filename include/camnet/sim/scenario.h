@@ -38,11 +38,11 @@
 #include <string>
 #include <vector>
 
-#include "camnet/sim/camera_graph.h"
-#include "camnet/sim/floor_plan.h"
 #include "camnet/sim/render_options.h"
-#include "camnet/sim/sim_camera.h"
 #include "camnet/sim/simulator.h"
+#include "camnet/world/camera_graph.h"
+#include "camnet/world/floor_plan.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet {
 
@@ -52,7 +52,7 @@ struct Scenario {
   std::filesystem::path target_config;  // resolved target YAML
   std::uint64_t seed = 0;
   SimulatorOptions options;
-  std::vector<SimCamera> cameras;  // ascending ids
+  std::vector<WorldCamera> cameras;  // ascending ids
   Pose2 start;
   std::vector<Eigen::Vector2d> lap;  // waypoints of one lap, driven `laps` times from `start`
   int laps = 1;

@@ -29,7 +29,7 @@ ScenarioRun RunScenario(const Scenario& scenario, std::uint64_t seed,
 // The index into `lap_poses` (poses after each step of the first lap) where
 // camera `camera` calibrates, or -1 if the target never projects into its
 // image from the route.
-int CalibrationStation(const SimCamera& camera, const std::vector<Pose2>& lap_poses,
+int CalibrationStation(const WorldCamera& camera, const std::vector<Pose2>& lap_poses,
                        double target_centre_height);
 
 }  // namespace camnet

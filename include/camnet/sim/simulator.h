@@ -32,8 +32,8 @@
 #include "camnet/odometry/odometry_model.h"
 #include "camnet/sim/fast_observation_source.h"
 #include "camnet/sim/manoeuvre.h"
-#include "camnet/sim/motion.h"
 #include "camnet/sim/observation_source.h"
+#include "camnet/world/motion.h"
 
 namespace camnet {
 
@@ -72,7 +72,7 @@ class Simulator {
   // `source` makes the observations (default: the fast path with
   // options.observation). Throws std::invalid_argument for invalid options,
   // duplicate camera ids or an invalid camera.
-  Simulator(std::vector<SimCamera> cameras, const TargetModel& target, SimulatorOptions options,
+  Simulator(std::vector<WorldCamera> cameras, const TargetModel& target, SimulatorOptions options,
             const Pose2& start, std::uint64_t seed,
             std::shared_ptr<const Occluder> occluder = nullptr,
             std::shared_ptr<const ObservationSource> source = nullptr);
@@ -91,7 +91,7 @@ class Simulator {
   const Pose2& pose() const { return pose_; }
   std::int64_t time_ns() const { return t_ns_; }
   double distance_m() const { return distance_m_; }
-  const std::vector<SimCamera>& cameras() const { return cameras_; }
+  const std::vector<WorldCamera>& cameras() const { return cameras_; }
   const VisibilityModel& visibility() const { return fast_->visibility(); }
   const SimulatorOptions& options() const { return options_; }
 
@@ -116,7 +116,7 @@ class Simulator {
   void ApplyPolicy();
   bool TakeImage(int cam);
 
-  std::vector<SimCamera> cameras_;
+  std::vector<WorldCamera> cameras_;
   SimulatorOptions options_;
   std::uint64_t seed_;
   std::shared_ptr<const FastObservationSource> fast_;

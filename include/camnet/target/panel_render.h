@@ -2,21 +2,10 @@
 // Printable panel images at true scale: print at the given dpi with "actual
 // size" (no fit-to-page) and the tags have their configured size.
 
-#include <cstdint>
-#include <vector>
-
+#include "camnet/core/gray_image.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {
-
-// 8-bit gray image, row-major, pixels.size() == width * height, 0 = black.
-struct GrayImage {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> pixels;
-  std::uint8_t at(int row, int col) const {
-    return pixels[static_cast<std::size_t>(row) * width + col];
-  }
-};
 
 struct PanelRenderOptions {
   // A one-line caption (panel name, tag ids, tag size) in the margin below the

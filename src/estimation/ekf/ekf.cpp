@@ -84,14 +84,14 @@ void Ekf::CheckMeasurementCovariance(const RelativePoseMeasurement& z, const cha
 }
 
 Mat6 Ekf::IndependentCovariance(const RelativePoseMeasurement& z, const Mat6& shared_covariance,
-                                const char* where) const {
+                                SharedPartUse use, const char* where) const {
   if (options_.shared_error == SharedErrorModel::kPerMeasurement) return z.covariance;
   const std::string what =
       std::string(where) + ": camera " + std::to_string(z.cam) + "'s measurement covariance";
   // At a placement the shared part becomes the bias's covariance and must be one; in an update
   // only what is left for the detection must be a covariance (the shared part may be the
   // difference of the calibration's term and its image-to-image varying part).
-  if (std::string(where) == "Ekf::AugmentCamera") {
+  if (use == SharedPartUse::kCameraBias) {
     CheckCovariance(shared_covariance, what + " (shared part)", options_.symmetry_tolerance);
   }
   const Mat6 independent = z.covariance - shared_covariance;
@@ -126,7 +126,8 @@ void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_cov
                                 " is already in the map");
   }
   CheckMeasurementCovariance(z, "Ekf::AugmentCamera");
-  const Mat6 C_independent = IndependentCovariance(z, shared_covariance, "Ekf::AugmentCamera");
+  const Mat6 C_independent =
+      IndependentCovariance(z, shared_covariance, SharedPartUse::kCameraBias, "Ekf::AugmentCamera");
 
   // Placed from the robot, or from the clone taken for this camera at z's time.
   const EkfRobotClone* clone = state_.FindClone(z.cam);

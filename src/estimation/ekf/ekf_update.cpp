@@ -52,7 +52,7 @@ ObservationResult Ekf::Observe(const Observation& observation) {
 ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shared_covariance) {
   const EkfCamera& camera = state_.Camera(z.cam);
   CheckMeasurementCovariance(z, "Ekf::Update");
-  const Mat6 C = IndependentCovariance(z, shared_covariance, "Ekf::Update");
+  const Mat6 C = IndependentCovariance(z, shared_covariance, SharedPartUse::kUpdate, "Ekf::Update");
   const int o = camera.offset;
   const auto P = state_.Covariance();
 

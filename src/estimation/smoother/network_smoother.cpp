@@ -11,9 +11,9 @@
 #include <string>
 #include <unordered_map>
 
+#include "camnet/core/image_observation.h"
 #include "camnet/estimation/smoother/sqrt_information.h"
 #include "camnet/geometry/pose3.h"
-#include "camnet/io/observations.h"
 #include "estimation/smoother/smoother_impl.h"
 
 namespace camnet {

@@ -86,6 +86,6 @@ std::vector<StampedPose2> NetworkSmoother::Trajectory() const {
 
 int NetworkSmoother::NumRobotPoses() const { return static_cast<int>(impl_->graph.nodes.size()); }
 
-const SmootherOptions& NetworkSmoother::Options() const { return impl_->options; }
+const SmootherOptions& NetworkSmoother::options() const { return impl_->options; }
 
 }  // namespace camnet

@@ -55,6 +55,7 @@ SmootherSummary NetworkSmoother::Solve() {
   summary.usable = solver_summary.IsSolutionUsable();
   summary.message = solver_summary.message;
   summary.ceres_report = solver_summary.FullReport();
+  summary.initialization_warning = s.filter_dropped;
   summary.iterations += static_cast<int>(solver_summary.iterations.size());
   summary.initial_cost = solver_summary.initial_cost;
   summary.final_cost = solver_summary.final_cost;

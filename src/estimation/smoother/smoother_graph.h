@@ -9,8 +9,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "camnet/calib/relative_pose_measurement.h"
 #include "camnet/camera/camera_model.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/estimation/smoother/network_smoother.h"
 #include "camnet/estimation/smoother/parameter_blocks.h"
 #include "camnet/geometry/pose2.h"

@@ -29,8 +29,10 @@ struct NetworkSmoother::Impl {
   std::vector<IntrinsicsCovariance> intrinsics_covariance;
 
   // kFilter: the paper's EKF on the same inputs, for initial values. Dropped (nullptr) if it
-  // ever refuses an input, after which new variables start from odometry.
+  // ever refuses an input, after which new variables start from odometry; why is kept in
+  // filter_dropped (reported by every later Solve's summary).
   std::unique_ptr<Ekf> filter;
+  std::string filter_dropped;
 
   // The robot pose now: the latest node with the pending odometry composed on.
   Pose2 CurrentPose() const;
@@ -46,13 +48,18 @@ struct NetworkSmoother::Impl {
                                                             const char* where) const;
   void RecordObservation(int camera, int node, const Observation& observation,
                          const Mat6& sqrt_information, const char* where);
-  // Runs f on the filter, dropping the filter if it throws.
+  // Runs f on the filter, dropping the filter (and saying why in filter_dropped) if it throws.
   template <typename F>
   void WithFilter(F&& f) {
     if (!filter) return;
     try {
       f(*filter);
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
+      filter_dropped = std::string(
+                           "the EKF that initializes new variables (init: ekf) refused an "
+                           "input and was dropped; later variables start from "
+                           "odometry: ") +
+                       e.what();
       filter.reset();
     }
   }

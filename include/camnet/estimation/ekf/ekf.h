@@ -1,5 +1,5 @@
 #pragma once
-// The paper's 6-DOF EKF (Rekleitis, Meger & Dudek 2006, DESIGN §1 and §4) behind the Estimator
+// The paper's 6-DOF EKF (Rekleitis, Meger & Dudek 2006; docs/design.md) behind the Estimator
 // seam: odometry propagation, camera augmentation with full cross-covariances, and the
 // relative-pose update with an SO(3) innovation, Mahalanobis gating and a Joseph-form
 // covariance update that costs one pass over P. Math and cost argument: docs/ekf.md.
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "camnet/calib/relative_pose_measurement.h"
+#include "camnet/core/relative_pose_measurement.h"
 #include "camnet/estimation/ekf/ekf_options.h"
 #include "camnet/estimation/ekf/ekf_state.h"
 #include "camnet/estimation/estimator.h"
@@ -71,7 +71,7 @@ class Ekf final : public Estimator {
   void ReserveCameras(int num_cameras) { state_.ReserveCameras(num_cameras); }
 
   const EkfState& State() const { return state_; }
-  const EkfOptions& Options() const { return options_; }
+  const EkfOptions& options() const { return options_; }
   int NumAccepted() const { return num_accepted_; }
   int NumRejected() const { return num_rejected_; }
 
@@ -84,9 +84,13 @@ class Ekf final : public Estimator {
   // pitch in [-pi/2, pi/2] (flipping the sign of the pitch row / column of P when needed).
   void ApplyCorrection(const Eigen::VectorXd& dx);
   void CheckMeasurementCovariance(const RelativePoseMeasurement& z, const char* where) const;
+  // What the shared part of a measurement's covariance becomes: at a placement the camera's
+  // bias covariance (so it must be one itself), in an update only a part to take out.
+  enum class SharedPartUse { kCameraBias, kUpdate };
   // The measurement covariance an update or augmentation uses, per options_.shared_error.
+  // `where` names the caller in error messages only.
   Mat6 IndependentCovariance(const RelativePoseMeasurement& z, const Mat6& shared_covariance,
-                             const char* where) const;
+                             SharedPartUse use, const char* where) const;
   // The camera's bias covariance mapped to the box-plus tangent of its current T_world_cam.
   Mat6 BiasTangentCovariance(const EkfCamera& camera) const;
 

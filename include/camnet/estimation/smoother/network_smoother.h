@@ -1,8 +1,8 @@
 #pragma once
-// The camera-network smoother (DESIGN §4): robot SE(2) poses, camera SE(3) poses and (optionally)
-// camera intrinsics as one sparse Ceres problem with every corner's reprojection (or the 6-DOF
-// T_cam_robot factors), the odometry between consecutive poses, and a prior on the first pose
-// that fixes the world frame. Behind the same Estimator seam as the EKF.
+// The camera-network smoother (docs/design.md, The seams): robot SE(2) poses, camera SE(3) poses
+// and (optionally) camera intrinsics as one sparse Ceres problem with every corner's reprojection
+// (or the 6-DOF T_cam_robot factors), the odometry between consecutive poses, and a prior on the
+// first pose that fixes the world frame. Behind the same Estimator seam as the EKF.
 //
 // Use: the Estimator calls record the run (Propagate per odometry step, AddCamera when a camera
 // is calibrated, Observe per later detection); Solve() optimizes the whole history and recovers
@@ -23,11 +23,11 @@
 #include <Eigen/Core>
 
 #include "camnet/camera/camera_model.h"
+#include "camnet/core/stamped_pose.h"
 #include "camnet/estimation/estimator.h"
 #include "camnet/estimation/smoother/smoother_options.h"
 #include "camnet/geometry/pose2.h"
 #include "camnet/geometry/types.h"
-#include "camnet/io/dataset.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {
@@ -52,6 +52,9 @@ struct SmootherSummary {
   // Ceres' Summary::FullReport() of the main stage: where the time went (Jacobian evaluation,
   // linear solver), the ordering, the termination. `camnet map|compare -v` prints it.
   std::string ceres_report;
+  // Set when SmootherInitialization::kFilter's inner EKF refused an input and was dropped:
+  // what it refused and when. The variables created after that started from odometry.
+  std::string initialization_warning;
 };
 
 class NetworkSmoother final : public Estimator {
@@ -139,7 +142,7 @@ class NetworkSmoother final : public Estimator {
 
   // Number of robot pose variables (and odometry factors + 1) so far.
   int NumRobotPoses() const;
-  const SmootherOptions& Options() const;
+  const SmootherOptions& options() const;
 
  private:
   struct Impl;

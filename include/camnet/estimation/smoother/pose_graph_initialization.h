@@ -8,8 +8,8 @@
 // std::invalid_argument when the graph has no vertex or is not connected (naming a vertex the
 // anchor cannot reach), or when an edge names a missing vertex.
 
+#include "camnet/core/pose_graph.h"
 #include "camnet/estimation/smoother/pose_graph_options.h"
-#include "camnet/io/g2o.h"
 
 namespace camnet {
 

@@ -11,9 +11,9 @@
 // with I the information exactly as the file gives it. For small errors ‖ΔR‖²_F ≈ 2θ², so in
 // 2-D f weights rotation twice as much as χ², and in 3-D f ≈ χ² under kAsGiven.
 
+#include "camnet/core/pose_graph.h"
 #include "camnet/estimation/smoother/pose_graph_options.h"
 #include "camnet/geometry/types.h"
-#include "camnet/io/g2o.h"
 
 namespace camnet {
 

@@ -10,8 +10,8 @@
 #include <limits>
 #include <string>
 
+#include "camnet/core/pose_graph.h"
 #include "camnet/estimation/smoother/pose_graph_options.h"
-#include "camnet/io/g2o.h"
 
 namespace camnet {
 

@@ -1,0 +1,140 @@
+#include "camnet/experiment/nees_study.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "camnet/eval/metrics.h"
+#include "camnet/eval/nees.h"
+#include "camnet/geometry/pose3.h"
+#include "camnet/pipeline/run_mapping.h"
+#include "camnet/sim/scenario_runner.h"
+
+namespace camnet {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json PooledJson(const PooledNees& p) {
+  Json o;
+  o["runs"] = p.samples;
+  o["dof"] = p.dof;
+  o["average_nees"] = p.average;
+  o["band"] = {p.band.lower, p.band.upper};
+  o["inside"] = p.inside;
+  return o;
+}
+
+}  // namespace
+
+NeesSeedResult RunNeesSeed(const NeesStudyOptions& study, int seed) {
+  const auto start = std::chrono::steady_clock::now();
+  const Dataset dataset = RunScenario(study.scenario, seed).dataset;
+  const GroundTruth& truth = *dataset.groundtruth;
+  SessionOptions options;
+  options.config = study.config;
+  if (study.true_intrinsics) {
+    for (const CameraTruth& camera : truth.cameras) {
+      options.known_intrinsics[camera.cam] = camera.camera;
+    }
+  }
+  const MappingOutcome outcome = RunMapping(dataset, {}, options, false);
+  const MappingRun& run = outcome.session.ekf;
+  const Evaluation e = Evaluate(dataset, run.results);
+
+  NeesSeedResult r;
+  r.seed = seed;
+  for (const CameraMetrics& c : e.estimate.cameras) r.camera_nees[c.cam] = c.nees;
+  r.robot_nees = e.estimate.robot.final_nees;
+  r.camera_rmse_m = e.estimate.camera_position_rmse_m;
+  r.ate_m = e.estimate.robot.ate_rmse_m;
+  r.dr_ate_m = e.dead_reckoning->robot.ate_rmse_m;
+  r.dr_camera_rmse_m = e.dead_reckoning->camera_position_rmse_m;
+  r.accepted = run.statistics.num_accepted;
+  r.rejected = run.statistics.num_rejected;
+  r.delayed_placements = run.statistics.num_delayed_placements;
+  double sum = 0.0;
+  const std::vector<RelativePoseMeasurement>& measurements = outcome.session.prepared.measurements;
+  for (const RelativePoseMeasurement& z : measurements) {
+    const Pose2 robot = *TruthAt(truth.robot, z.t_ns);
+    const Pose3 T_world_cam = truth.FindCamera(z.cam)->T_world_cam;
+    sum += Nees(BoxMinus(z.T_cam_robot, Inverse(T_world_cam) * Lift(robot)), z.covariance);
+  }
+  r.measurement_nees = measurements.empty() ? std::nan("") : sum / measurements.size();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+NeesStudySummary SummarizeNeesStudy(const std::vector<NeesSeedResult>& results) {
+  NeesStudySummary s;
+  std::map<int, std::vector<double>> per_camera;
+  std::vector<double> pooled, robot;
+  std::vector<double> cam_rmse, ate, dr_ate, dr_cam, z_nees, rejected_fraction, seconds;
+  for (const NeesSeedResult& r : results) {
+    for (const auto& [cam, nees] : r.camera_nees) {
+      per_camera[cam].push_back(nees);
+      pooled.push_back(nees);
+    }
+    robot.push_back(r.robot_nees);
+    s.gated_out += r.rejected;
+    s.observations += r.accepted + r.rejected;
+    s.delayed_placements += r.delayed_placements;
+    cam_rmse.push_back(r.camera_rmse_m);
+    ate.push_back(r.ate_m);
+    dr_ate.push_back(r.dr_ate_m);
+    dr_cam.push_back(r.dr_camera_rmse_m);
+    z_nees.push_back(r.measurement_nees);
+    rejected_fraction.push_back(static_cast<double>(r.rejected) /
+                                std::max(1, r.accepted + r.rejected));
+    seconds.push_back(r.seconds);
+  }
+  for (const auto& [cam, v] : per_camera) s.cameras[cam] = PoolNees(v, 6);
+  s.cameras_pooled = PoolNees(pooled, 6);
+  s.robot_final = PoolNees(robot, 3);
+  s.camera_position_rmse_m = FiniteMean(cam_rmse);
+  s.dead_reckoning_camera_position_rmse_m = FiniteMean(dr_cam);
+  s.robot_ate_m = FiniteMean(ate);
+  s.odometry_only_ate_m = FiniteMean(dr_ate);
+  s.measurement_nees = FiniteMean(z_nees);
+  s.gated_out_fraction = FiniteMean(rejected_fraction);
+  s.seconds_per_seed = FiniteMean(seconds);
+  return s;
+}
+
+std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first_seed,
+                          double odometry_noise_scale, const NeesStudyOptions& options,
+                          const NeesStudySummary& s) {
+  const MappingPipelineOptions& pipeline = options.config.pipeline;
+  const EkfOptions& ekf = options.config.ekf;
+  Json j;
+  j["scenario"] = scenario_file;
+  j["seeds"] = seeds;
+  j["first_seed"] = first_seed;
+  j["odometry_noise_scale"] = odometry_noise_scale;
+  j["true_intrinsics"] = options.true_intrinsics;
+  j["intrinsics_in_measurement_covariance"] = pipeline.intrinsics_in_measurement_covariance;
+  j["gate_chi2"] = ekf.gate_chi2;
+  j["shared_error"] = SharedErrorModelName(ekf.shared_error);
+  j["delayed_camera_placement"] = pipeline.delayed_camera_placement;
+  j["first_estimate_jacobians"] = ekf.first_estimate_jacobians;
+  j["first_estimate_propagation"] = ekf.first_estimate_propagation;
+  for (const auto& [cam, pooled] : s.cameras)
+    j["cameras"][std::to_string(cam)] = PooledJson(pooled);
+  j["cameras_pooled"] = PooledJson(s.cameras_pooled);
+  j["robot_final"] = PooledJson(s.robot_final);
+  j["gated_out"] = s.gated_out;
+  j["observations"] = s.observations;
+  j["delayed_placements"] = s.delayed_placements;
+  j["camera_position_rmse_m"] = s.camera_position_rmse_m;
+  j["dead_reckoning_camera_position_rmse_m"] = s.dead_reckoning_camera_position_rmse_m;
+  j["robot_ate_m"] = s.robot_ate_m;
+  j["odometry_only_ate_m"] = s.odometry_only_ate_m;
+  j["measurement_nees"] = s.measurement_nees;
+  j["gated_out_fraction"] = s.gated_out_fraction;
+  j["seconds_per_seed"] = s.seconds_per_seed;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace camnet

@@ -1,0 +1,307 @@
+#include "camnet/pipeline/mapping_session.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "camnet/detection/gray_image_view.h"
+#include "camnet/detection/tag_detector.h"
+#include "camnet/estimation/ekf/ekf.h"
+#include "camnet/estimation/smoother/network_smoother.h"
+#include "camnet/io/dataset_layout.h"
+#include "camnet/target/target_config.h"
+#include "pipeline/camera_tracker.h"
+#include "pipeline/estimator_feed.h"
+
+namespace camnet {
+
+using pipeline_internal::CameraTracker;
+using pipeline_internal::EstimatorFeed;
+
+SessionSetup SessionSetupOf(const Dataset& dataset, const std::filesystem::path& dataset_dir) {
+  SessionSetup setup;
+  setup.name = dataset.name;
+  setup.target = std::make_shared<const TargetModel>(LoadTarget(dataset.target_config));
+  setup.initial_pose = dataset.initial_pose;
+  setup.odometry_noise = dataset.odometry_noise;
+  setup.pixel_sigma = dataset.pixel_sigma;
+  // The lookup keeps what it needs of the dataset, not the dataset itself.
+  Dataset sizes;
+  sizes.images = dataset.images;
+  sizes.groundtruth = dataset.groundtruth;
+  setup.image_size = [sizes = std::move(sizes), dataset_dir](int cam) {
+    return CameraImageSize(sizes, dataset_dir, cam);
+  };
+  return setup;
+}
+
+void SessionOptions::Validate() const {
+  config.pipeline.Validate();
+  config.ekf.Validate();
+  config.smoothing.Validate();
+  if (!(resolve_every_s >= 0.0) || !std::isfinite(resolve_every_s)) {
+    throw std::invalid_argument("SessionOptions: resolve_every_s must be finite and >= 0, got " +
+                                std::to_string(resolve_every_s));
+  }
+  for (const auto& [cam, model] : known_intrinsics) model.Validate();
+}
+
+namespace {
+
+const TargetModel& Target(const SessionSetup& setup) {
+  if (!setup.target) throw std::invalid_argument("MappingSession: the setup has no target");
+  return *setup.target;
+}
+
+}  // namespace
+
+struct MappingSession::Impl {
+  Impl(SessionSetup s, SessionOptions o)
+      : setup(std::move(s)),
+        options((o.Validate(), std::move(o))),
+        pipeline(options.config.pipeline),
+        odometry_model(setup.odometry_noise),
+        tracker(
+            Target(setup), options.config.pipeline,
+            [this](int cam) {
+              // A camera's own images tell its size; else the setup does.
+              const auto it = image_sizes.find(cam);
+              return it != image_sizes.end() ? it->second : setup.image_size(cam);
+            },
+            options.known_intrinsics) {
+    if (!setup.image_size) {
+      throw std::invalid_argument("MappingSession: the setup has no image size lookup");
+    }
+  }
+
+  void CheckTime(std::int64_t t_ns, const char* what) {
+    if (any_event && t_ns < t_latest_ns) {
+      throw std::invalid_argument(std::string(what) + " at " + std::to_string(t_ns) +
+                                  " ns: time goes backwards (latest event at " +
+                                  std::to_string(t_latest_ns) + " ns)");
+    }
+    any_event = true;
+    t_latest_ns = t_ns;
+  }
+
+  void Start(std::int64_t t0_ns) {
+    ekf = std::make_unique<Ekf>(setup.initial_pose, Mat3::Zero(), t0_ns, options.config.ekf);
+    feed = std::make_unique<EstimatorFeed>(*ekf, "ekf", setup.initial_pose, t0_ns, odometry_model,
+                                           options.config.pipeline, /*dead_reckoning=*/true);
+    if (options.live_smoother) {
+      SmootherOptions smoother_options = options.config.smoothing.smoother;
+      if (setup.pixel_sigma > 0.0) smoother_options.pixel_sigma_px = setup.pixel_sigma;
+      smoother = std::make_unique<NetworkSmoother>(setup.initial_pose, Mat3::Zero(), t0_ns,
+                                                   setup.target.get(), smoother_options);
+      smoother_feed =
+          std::make_unique<EstimatorFeed>(*smoother, "smoother", setup.initial_pose, t0_ns,
+                                          odometry_model, options.config.pipeline, false);
+    }
+    t_last_resolve_ns = t0_ns;
+  }
+
+  void Resolve() {
+    if (!smoother || smoother->Cameras().empty()) return;
+    try {
+      last_resolve = smoother->Solve();
+    } catch (const std::exception& e) {  // Ceres rejected the problem: keep the last answer
+      last_resolve = SmootherSummary{};
+      last_resolve->message = e.what();
+    }
+    ++num_resolves;
+    t_last_resolve_ns = t_latest_ns;
+  }
+
+  void Measure(const CameraTracker::Step& step) {
+    const ImageObservation& image = tracker.Log().detections[step.detection];
+    const int cam = image.cam;
+    const Observation observation{step.measurement->z, &image, step.measurement->shared_covariance};
+    const CameraModel* intrinsics = &tracker.Outcome(cam).result.camera;
+    if (!feed) {
+      ++dropped_before_start;
+      return;
+    }
+    std::optional<Observation> placement;
+    if (const auto it = placements.find(cam); it != placements.end()) {
+      placement = Observation{it->second.z, &tracker.Log().detections[placement_detection.at(cam)],
+                              it->second.shared_covariance};
+    }
+    feed->Measure(observation, intrinsics, placement ? &*placement : nullptr);
+    if (smoother_feed) {
+      const bool was_mapped = smoother->HasCamera(cam);
+      smoother_feed->Measure(observation, intrinsics, nullptr);
+      if (!was_mapped && smoother->HasCamera(cam) && options.resolve_on_new_camera) Resolve();
+    }
+  }
+
+  SessionSetup setup;
+  SessionOptions options;
+  MappingPipeline pipeline;
+  OdometryModel odometry_model;
+  CameraTracker tracker;
+  std::unique_ptr<TagDetector> detector;  // built at the first image
+  std::map<int, ImageSize> image_sizes;   // of each camera's first image
+  std::unique_ptr<Ekf> ekf;
+  std::unique_ptr<EstimatorFeed> feed;
+  std::unique_ptr<NetworkSmoother> smoother;
+  std::unique_ptr<EstimatorFeed> smoother_feed;
+  std::vector<OdometryRecord> odometry;
+  // Delayed placement: the detection whose robot pose the EKF holds, per camera, and the
+  // placement measurement once the camera is calibrated.
+  std::map<int, std::size_t> held_detection;
+  std::map<int, pipeline_internal::CameraMeasurement> placements;
+  std::map<int, std::size_t> placement_detection;
+  int dropped_before_start = 0;
+  bool any_event = false;
+  std::int64_t t_latest_ns = 0;
+  std::int64_t t_last_resolve_ns = 0;
+  int num_resolves = 0;
+  std::optional<SmootherSummary> last_resolve;
+  mutable FilterStatistics stats_view;
+};
+
+MappingSession::MappingSession(SessionSetup setup, SessionOptions options)
+    : impl_(std::make_unique<Impl>(std::move(setup), std::move(options))) {}
+
+MappingSession::~MappingSession() = default;
+
+void MappingSession::AddOdometry(const OdometryRecord& record) {
+  Impl& s = *impl_;
+  s.CheckTime(record.t_ns, "odometry");
+  if (!std::isfinite(record.increment.x) || !std::isfinite(record.increment.y) ||
+      !std::isfinite(record.increment.theta)) {
+    throw std::invalid_argument("odometry at " + std::to_string(record.t_ns) +
+                                " ns: the increment is not finite");
+  }
+  OdometryRecord r = record;
+  if (!s.feed) {
+    r.increment = Pose2{};  // the first record marks the initial pose's time
+    s.Start(r.t_ns);
+  }
+  s.odometry.push_back(r);
+  s.feed->Propagate(r);
+  if (s.smoother_feed) {
+    s.smoother_feed->Propagate(r);
+    const double since_s = 1e-9 * static_cast<double>(r.t_ns - s.t_last_resolve_ns);
+    if (s.options.resolve_every_s > 0.0 && since_s >= s.options.resolve_every_s) s.Resolve();
+  }
+}
+
+void MappingSession::AddImage(int cam, std::int64_t t_ns, const GrayImage& image) {
+  Impl& s = *impl_;
+  if (s.any_event && t_ns < s.t_latest_ns) s.CheckTime(t_ns, "image");  // throws
+  if (!s.detector) s.detector = std::make_unique<TagDetector>(s.options.config.pipeline.detector);
+  s.image_sizes.try_emplace(cam, ImageSize{image.width, image.height});
+  const DetectionResult result = s.detector->Detect(ViewOf(image), cam, t_ns, s.setup.target.get());
+  AddDetections(result.observation);
+}
+
+void MappingSession::AddDetections(const ImageObservation& observation) {
+  Impl& s = *impl_;
+  s.CheckTime(observation.t_ns, "detections");
+  const int cam = observation.cam;
+  const CameraTracker::Step step = s.tracker.Add(observation);
+  const bool delayed = s.options.config.pipeline.delayed_camera_placement;
+  if (step.first_pose_sighting && delayed && s.feed) {
+    s.feed->Hold(cam, observation.t_ns);
+    if (s.feed->Holds(cam)) s.held_detection[cam] = step.detection;
+  }
+  if (step.calibrated_now && step.placement) {
+    s.placements[cam] = *step.placement;
+    s.placement_detection[cam] = step.placement_detection;
+  }
+  if (s.feed && s.feed->Holds(cam)) {
+    // The held pose places the camera only if the sighting it was taken at is the placement's;
+    // a refused camera will not be placed at all.
+    const bool refused = s.tracker.Status(cam).state == CameraState::kRefused;
+    const bool mismatch = step.calibrated_now &&
+                          (!step.placement || step.placement_detection != s.held_detection.at(cam));
+    if (refused || mismatch) s.feed->Release(cam);
+  }
+  if (step.measurement) s.Measure(step);
+}
+
+void MappingSession::RequestSolve() { impl_->Resolve(); }
+
+bool MappingSession::Started() const { return impl_->feed != nullptr; }
+
+std::int64_t MappingSession::TimeNs() const { return impl_->t_latest_ns; }
+
+const Estimator& MappingSession::Filter() const {
+  if (!impl_->ekf) throw std::logic_error("MappingSession: no odometry yet");
+  return *impl_->ekf;
+}
+
+const Estimator* MappingSession::LiveSmoother() const { return impl_->smoother.get(); }
+
+const Estimator& MappingSession::Belief(bool smoother) const {
+  if (!smoother) return Filter();
+  if (!impl_->smoother) {
+    throw std::logic_error("MappingSession: no live smoother (SessionOptions::live_smoother)");
+  }
+  return *impl_->smoother;
+}
+
+CameraStatus MappingSession::Camera(int cam) const {
+  const Impl& s = *impl_;
+  CameraStatus status = s.tracker.Status(cam);
+  if (!s.feed) return status;
+  const auto failed = s.feed->statistics().failed_cameras.find(cam);
+  if (failed != s.feed->statistics().failed_cameras.end()) {
+    status.state = CameraState::kRefused;
+    status.message = "the filter would not place it: " + failed->second;
+  } else if (s.ekf->HasCamera(cam)) {
+    status.state = CameraState::kMapped;
+  }
+  return status;
+}
+
+std::vector<CameraStatus> MappingSession::Cameras() const {
+  std::vector<CameraStatus> out;
+  for (int cam : impl_->tracker.Cameras()) out.push_back(Camera(cam));
+  return out;
+}
+
+const FilterStatistics& MappingSession::FilterStats() const {
+  const Impl& s = *impl_;
+  s.stats_view = s.feed ? s.feed->statistics() : FilterStatistics{};
+  s.stats_view.num_dropped_for_gap += s.dropped_before_start;
+  return s.stats_view;
+}
+
+int MappingSession::NumResolves() const { return impl_->num_resolves; }
+
+const SmootherSummary* MappingSession::LastResolve() const {
+  return impl_->last_resolve ? &*impl_->last_resolve : nullptr;
+}
+
+SessionResults MappingSession::Finish(bool smooth, const PipelineProgress& progress) const {
+  const Impl& s = *impl_;
+  if (!s.feed) throw std::invalid_argument("MappingSession::Finish: no odometry recorded");
+  SessionResults out;
+  out.run.name = s.setup.name;
+  out.run.initial_pose = s.setup.initial_pose;
+  out.run.odometry_noise = s.setup.odometry_noise;
+  out.run.pixel_sigma = s.setup.pixel_sigma;
+  out.run.odometry = s.odometry;
+  out.prepared = s.tracker.FinishedLog();
+  out.run.detections = out.prepared.detections;
+  for (const auto& [cam, outcome] : out.prepared.calibrations) out.run.cameras.push_back(cam);
+  out.ekf = s.feed->Result(s.setup.name, out.prepared.calibrations);
+  out.ekf.statistics.num_dropped_for_gap += s.dropped_before_start;
+  if (s.options.ekf_joint_camera_covariance) {
+    std::vector<int> cams;
+    for (const CameraPoseEstimate& camera : out.ekf.results.estimate.cameras) {
+      cams.push_back(camera.cam);
+    }
+    out.ekf_camera_joint_covariance = s.ekf->CamerasCovariance(cams);
+  }
+  if (smooth) {
+    out.smoother = RunSmoothing(s.pipeline, out.run, out.prepared, *s.setup.target,
+                                s.options.config.smoothing, &out.ekf.results.estimate, progress);
+  }
+  return out;
+}
+
+}  // namespace camnet

@@ -1,0 +1,44 @@
+#include "camnet/pipeline/run_mapping.h"
+
+#include <chrono>
+
+namespace camnet {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+MappingOutcome RunMapping(const Dataset& dataset, const std::filesystem::path& dataset_dir,
+                          const SessionOptions& options, bool smooth,
+                          const PipelineProgress& progress) {
+  MappingOutcome out;
+  SessionSetup setup = SessionSetupOf(dataset, dataset_dir);
+  auto start = std::chrono::steady_clock::now();
+  const std::vector<ImageObservation> detections =
+      DatasetDetections(dataset, dataset_dir, *setup.target, options.config.pipeline, progress,
+                        &out.num_images_detected);
+  out.detect_seconds = SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  MappingSession session(std::move(setup), options);
+  std::size_t next = 0;
+  const std::size_t n = dataset.odometry.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const OdometryRecord& record = dataset.odometry[k];
+    // Detections before this record's time belong to the previous one.
+    for (; next < detections.size() && detections[next].t_ns < record.t_ns; ++next) {
+      session.AddDetections(detections[next]);
+    }
+    session.AddOdometry(record);
+    if (progress && (k + 1 == n || k % 1024 == 0)) progress("filter", k + 1, n);
+  }
+  for (; next < detections.size(); ++next) session.AddDetections(detections[next]);
+  out.replay_seconds = SecondsSince(start);
+  out.session = session.Finish(smooth, progress);
+  return out;
+}
+
+}  // namespace camnet

@@ -1,0 +1,176 @@
+// The online mapping session on the small simulated loop: fed the dataset's events one at a
+// time it gives the batch pipeline's preparation and the batch filter's run, bit for bit; its
+// camera states follow the run (collecting, then mapped once calibrated); it answers at any
+// moment; it refuses time going backwards; and a live smoother re-solves when a camera is
+// added and lands near the simulator's truth.
+
+#include "camnet/pipeline/mapping_session.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "camnet/eval/metrics.h"
+#include "camnet/pipeline/backend.h"
+#include "camnet/pipeline/run_mapping.h"
+#include "camnet/target/target_config.h"
+#include "pipeline_scenario.h"
+
+namespace camnet {
+namespace {
+
+// The dataset's events, odometry first at equal times (detections of one time by camera, as
+// the pipeline orders them), fed up to (not including) time t_end.
+void Replay(const Dataset& dataset, MappingSession* session,
+            std::int64_t t_end = std::numeric_limits<std::int64_t>::max()) {
+  std::vector<ImageObservation> detections = *dataset.detections;
+  std::stable_sort(detections.begin(), detections.end(),
+                   [](const ImageObservation& a, const ImageObservation& b) {
+                     return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.cam < b.cam;
+                   });
+  std::size_t next = 0;
+  for (const OdometryRecord& record : dataset.odometry) {
+    if (record.t_ns >= t_end) break;
+    for (; next < detections.size() && detections[next].t_ns < record.t_ns; ++next) {
+      session->AddDetections(detections[next]);
+    }
+    session->AddOdometry(record);
+  }
+  for (; next < detections.size() && detections[next].t_ns < t_end; ++next) {
+    session->AddDetections(detections[next]);
+  }
+}
+
+void ExpectSameMap(const MapEstimate& a, const MapEstimate& b) {
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_EQ(a.trajectory[k].t_ns, b.trajectory[k].t_ns);
+    EXPECT_EQ(a.trajectory[k].pose.x, b.trajectory[k].pose.x) << "pose " << k;
+    EXPECT_EQ(a.trajectory[k].pose.y, b.trajectory[k].pose.y) << "pose " << k;
+    EXPECT_EQ(a.trajectory[k].pose.theta, b.trajectory[k].pose.theta) << "pose " << k;
+  }
+  ASSERT_EQ(a.cameras.size(), b.cameras.size());
+  for (std::size_t i = 0; i < a.cameras.size(); ++i) {
+    EXPECT_EQ(a.cameras[i].cam, b.cameras[i].cam);
+    EXPECT_EQ(a.cameras[i].t_added_ns, b.cameras[i].t_added_ns);
+    EXPECT_TRUE(a.cameras[i].T_world_cam.matrix() == b.cameras[i].T_world_cam.matrix());
+    EXPECT_TRUE(a.cameras[i].covariance == b.cameras[i].covariance);
+  }
+}
+
+TEST(MappingSession, ReplayGivesTheBatchPipelinesRunBitForBit) {
+  const Dataset& dataset = testing::SmallLoopDataset(1);
+  const MappingPipeline pipeline{MappingPipelineOptions{}};
+  const TargetModel target = LoadTarget(dataset.target_config);
+  const PreparedRun batch = pipeline.Prepare(dataset, {}, target);
+  std::unique_ptr<Estimator> ekf = MakeEstimator(Backend::kEkf, dataset, BackendOptions{});
+  const MappingRun batch_run = pipeline.Filter(dataset, batch, *ekf, "ekf");
+
+  MappingSession session(SessionSetupOf(dataset, {}), SessionOptions{});
+  Replay(dataset, &session);
+  const SessionResults online = session.Finish(false);
+
+  ASSERT_EQ(online.prepared.detections.size(), batch.detections.size());
+  ASSERT_EQ(online.prepared.measurements.size(), batch.measurements.size());
+  for (std::size_t i = 0; i < batch.measurements.size(); ++i) {
+    EXPECT_EQ(online.prepared.measurement_detection[i], batch.measurement_detection[i]);
+    EXPECT_TRUE(online.prepared.measurements[i].T_cam_robot.matrix() ==
+                batch.measurements[i].T_cam_robot.matrix());
+    EXPECT_TRUE(online.prepared.measurements[i].covariance == batch.measurements[i].covariance);
+    EXPECT_TRUE(online.prepared.measurement_shared_covariance[i] ==
+                batch.measurement_shared_covariance[i]);
+  }
+  EXPECT_EQ(online.prepared.num_before_calibration, batch.num_before_calibration);
+  EXPECT_EQ(online.prepared.num_pose_failures, batch.num_pose_failures);
+  ASSERT_EQ(online.prepared.calibrations.size(), batch.calibrations.size());
+  for (const auto& [cam, c] : batch.calibrations) {
+    const CameraCalibrationOutcome& o = online.prepared.calibrations.at(cam);
+    EXPECT_EQ(o.calibrated, c.calibrated);
+    EXPECT_EQ(o.t_calibrated_ns, c.t_calibrated_ns);
+    EXPECT_EQ(o.num_usable_images, c.num_usable_images);
+    EXPECT_TRUE(o.result.camera.params == c.result.camera.params);
+  }
+  EXPECT_EQ(online.ekf.statistics.num_observations, batch_run.statistics.num_observations);
+  EXPECT_EQ(online.ekf.statistics.num_delayed_placements,
+            batch_run.statistics.num_delayed_placements);
+  ExpectSameMap(online.ekf.results.estimate, batch_run.results.estimate);
+  ExpectSameMap(*online.ekf.results.dead_reckoning, *batch_run.results.dead_reckoning);
+}
+
+TEST(MappingSession, CameraStatesFollowTheRun) {
+  const Dataset& dataset = testing::SmallLoopDataset(2);
+  MappingSession session(SessionSetupOf(dataset, {}), SessionOptions{});
+  EXPECT_FALSE(session.Started());
+  EXPECT_THROW(session.Filter(), std::logic_error);
+  // Halfway through the first camera's calibration images it is collecting, not mapped.
+  const std::vector<ImageObservation>& detections = *dataset.detections;
+  const int first_cam = detections.front().cam;
+  int seen = 0;
+  std::int64_t t_half = 0;
+  for (const ImageObservation& d : detections) {
+    if (d.cam == first_cam && ++seen == 15) t_half = d.t_ns + 1;
+  }
+  Replay(dataset, &session, t_half);
+  ASSERT_TRUE(session.Started());
+  CameraStatus status = session.Camera(first_cam);
+  EXPECT_EQ(status.state, CameraState::kCollecting) << status.message;
+  EXPECT_EQ(status.num_detections, 15);
+  EXPECT_FALSE(session.Filter().HasCamera(first_cam));
+  EXPECT_EQ(session.Camera(999).state, CameraState::kUnseen);
+
+  MappingSession full(SessionSetupOf(dataset, {}), SessionOptions{});
+  Replay(dataset, &full);
+  for (const CameraStatus& c : full.Cameras()) {
+    EXPECT_EQ(c.state, CameraState::kMapped) << "camera " << c.cam << ": " << c.message;
+    EXPECT_GT(c.t_calibrated_ns, c.t_first_seen_ns);
+    EXPECT_TRUE(full.Filter().HasCamera(c.cam));
+  }
+  // At any moment the seam answers, here the joint covariance of every camera.
+  const std::vector<int> cams = full.Filter().Cameras();
+  const Eigen::MatrixXd P = full.Filter().CamerasCovariance(cams);
+  EXPECT_EQ(P.rows(), 6 * static_cast<int>(cams.size()));
+  EXPECT_GT(P.diagonal().minCoeff(), 0.0);
+}
+
+TEST(MappingSession, RefusesTimeGoingBackwards) {
+  const Dataset& dataset = testing::SmallLoopDataset(1);
+  MappingSession session(SessionSetupOf(dataset, {}), SessionOptions{});
+  session.AddOdometry(dataset.odometry[0]);
+  session.AddOdometry(dataset.odometry[1]);
+  EXPECT_THROW(session.AddOdometry(dataset.odometry[0]), std::invalid_argument);
+  ImageObservation old;
+  old.cam = 0;
+  old.t_ns = dataset.odometry[0].t_ns;
+  EXPECT_THROW(session.AddDetections(old), std::invalid_argument);
+  // What was there stays: the next record in order is still taken.
+  EXPECT_NO_THROW(session.AddOdometry(dataset.odometry[2]));
+  EXPECT_EQ(session.TimeNs(), dataset.odometry[2].t_ns);
+}
+
+TEST(MappingSession, LiveSmootherResolvesOnNewCamerasAndMapsNearTheTruth) {
+  const Dataset& dataset = testing::SmallLoopDataset(1);
+  SessionOptions options;
+  options.live_smoother = true;  // corners, intrinsics free: the offline refinement's settings
+  MappingSession session(SessionSetupOf(dataset, {}), options);
+  Replay(dataset, &session);
+  const Estimator* smoother = session.LiveSmoother();
+  ASSERT_NE(smoother, nullptr);
+  const std::vector<int> cams = smoother->Cameras();
+  ASSERT_EQ(cams.size(), dataset.groundtruth->cameras.size());
+  EXPECT_EQ(session.NumResolves(), static_cast<int>(cams.size()));  // one per new camera
+  ASSERT_NE(session.LastResolve(), nullptr);
+  EXPECT_TRUE(session.LastResolve()->usable) << session.LastResolve()->message;
+  // The last re-solve saw every camera: each is within 5 sigma of the truth in position.
+  session.RequestSolve();
+  for (int cam : cams) {
+    const Vec3 error = smoother->CameraPose(cam).translation() -
+                       dataset.groundtruth->FindCamera(cam)->T_world_cam.translation();
+    const Mat3 P = smoother->CameraCovariance(cam).topLeftCorner<3, 3>();
+    EXPECT_LT(std::sqrt(error.dot(P.ldlt().solve(error))), 5.0) << "camera " << cam;
+  }
+}
+
+}  // namespace
+}  // namespace camnet
