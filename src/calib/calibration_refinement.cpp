@@ -74,9 +74,11 @@ bool CalibrationRefinement::IntrinsicsCovariance(
     Eigen::Matrix<double, kNumIntrinsics, kNumIntrinsics>* unit) const {
   ceres::Covariance::Options options;
   options.algorithm_type = ceres::SPARSE_QR;
-  options.sparse_linear_algebra_library_type =
-      ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
-                                                                            : ceres::EIGEN_SPARSE;
+  // Eigen's sparse QR, not SuiteSparse's: SuiteSparse's goes through the system BLAS (ATLAS on
+  // Debian), whose last bits depend on where its buffers happen to lie, so two calibrations of
+  // the same images in one process could differ at 1e-16 (and so every measurement after).
+  // The problem is small (9 intrinsics and 6 per image); Eigen's QR is as fast here.
+  options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   options.num_threads = 1;
   ceres::Covariance covariance(options);
   const std::vector<std::pair<const double*, const double*>> blocks = {

@@ -172,5 +172,29 @@ TEST(MappingSession, LiveSmootherResolvesOnNewCamerasAndMapsNearTheTruth) {
   }
 }
 
+// RunMapping is the replay, and two mappings in one process give the same bits: nothing may
+// depend on what the first left on the heap (the calibration's covariance once did, through
+// SuiteSparse and the system BLAS).
+TEST(MappingSession, RunMappingIsTheReplay) {
+  const Dataset& dataset = testing::SmallLoopDataset(3);
+  const MappingOutcome outcome = RunMapping(dataset, {}, SessionOptions{}, false);
+  MappingSession session(SessionSetupOf(dataset, {}), SessionOptions{});
+  Replay(dataset, &session);
+  const SessionResults replayed = session.Finish(false);
+  for (const auto& [cam, c] : outcome.session.prepared.calibrations) {
+    EXPECT_TRUE(c.result.intrinsics_covariance ==
+                replayed.prepared.calibrations.at(cam).result.intrinsics_covariance)
+        << "camera " << cam;
+  }
+  ASSERT_EQ(outcome.session.prepared.measurements.size(), replayed.prepared.measurements.size());
+  for (std::size_t i = 0; i < replayed.prepared.measurements.size(); ++i) {
+    EXPECT_TRUE(outcome.session.prepared.measurements[i].covariance ==
+                replayed.prepared.measurements[i].covariance)
+        << "measurement " << i;
+  }
+  ExpectSameMap(outcome.session.ekf.results.estimate, replayed.ekf.results.estimate);
+  EXPECT_FALSE(outcome.session.smoother.has_value());
+}
+
 }  // namespace
 }  // namespace camnet
