@@ -142,7 +142,7 @@ TEST_P(CovarianceVsDenseHessian, MarginalsAreBlocksOfTheInverseHessian) {
         const auto corners = scene.target.CornersInRobot(tag.tag_id);
         for (int c = 0; c < 4; ++c) {
           problem.AddResidualBlock(
-              CornerReprojectionFactor::Create(corners[c], tag.corners[c], U_px), nullptr,
+              CornerReprojectionFactor::CreateAutoDiff(corners[c], tag.corners[c], U_px), nullptr,
               cameras[image.cam].data(), nodes[k + 1].data(), intrinsics[image.cam].data());
         }
       }

@@ -14,6 +14,12 @@
 // same factor serves least squares and robust refinement.
 // A corner that ends up behind the camera (z <= 0) makes the evaluation fail, which Ceres
 // treats as an invalid step and retries with a smaller trust region.
+//
+// Two cost functions compute the same residual: Create() with the closed-form Jacobian of
+// EvaluateWithJacobians (what the smoother solves with, about 10x cheaper than automatic
+// differentiation of 19 parameters), and CreateAutoDiff(), the automatic differentiation of
+// operator(), kept as the reference the closed form is tested against. The derivation of the
+// closed form is in docs/smoother.md ("The corner Jacobian").
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -62,10 +68,22 @@ class CornerReprojectionFactor {
     return true;
   }
 
-  // An autodiff cost function with blocks (camera: 7, robot: 3, intrinsics: 9); the caller
-  // owns it.
+  // The whitened residual and, for each non-null pointer, its Jacobian with respect to the
+  // ambient block (row-major 2x7, 2x3, 2x9), in closed form. The Jacobian of the quaternion is
+  // that of the very formula operator() evaluates (Eigen's rotation by the conjugate), so it
+  // matches automatic differentiation in all four components, not only along the unit sphere.
+  // False (outputs untouched) when the corner is not in front of the camera.
+  bool EvaluateWithJacobians(const double* camera, const double* robot, const double* intrinsics,
+                             double* residual, double* J_camera, double* J_robot,
+                             double* J_intrinsics) const;
+
+  // A cost function with blocks (camera: 7, robot: 3, intrinsics: 9) and the closed-form
+  // Jacobian; the caller owns it.
   static ceres::CostFunction* Create(const Vec3& p_robot, const Vec2& uv_observed,
                                      const Mat2& sqrt_information);
+  // The same residual with Ceres' automatic differentiation: the reference for tests.
+  static ceres::CostFunction* CreateAutoDiff(const Vec3& p_robot, const Vec2& uv_observed,
+                                             const Mat2& sqrt_information);
 
  private:
   const Vec3 p_robot_;
