@@ -62,7 +62,8 @@ camnet_module(calib PUBLIC_DEPS camnet_io PRIVATE_DEPS Ceres::ceres ${OpenCV_LIB
 # that filters on the robot links no Ceres, OpenCV or AprilTag (tests/link checks it).
 camnet_module(ekf DIR estimation/ekf PUBLIC_DEPS camnet_core camnet_geometry)
 camnet_module(smoother DIR estimation/smoother
-              PUBLIC_DEPS camnet_ekf camnet_camera camnet_target PRIVATE_DEPS Ceres::ceres)
+              PUBLIC_DEPS camnet_ekf camnet_camera camnet_target
+              PRIVATE_DEPS Ceres::ceres SuiteSparse::CHOLMOD SuiteSparse::CAMD)
 camnet_module(pipeline PUBLIC_DEPS camnet_ekf camnet_smoother camnet_calib camnet_detection
               PRIVATE_DEPS camnet_config Threads::Threads)
 camnet_module(eval PUBLIC_DEPS camnet_io PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -395,6 +395,22 @@ TEST(EkfUpdateTest, EstimatorInterfaceReportsTangentCovariances) {
   }
   EXPECT_GT((all.block<6, 6>(0, 6).norm()), 1e-6 * all.norm());  // cross terms present
   EXPECT_THROW(estimator.CamerasCovariance({0, 4}), std::invalid_argument);
+
+  // The robot and several cameras at once (the seam's default assembly): the robot rows are
+  // P's robot rows, the camera rows T P Tᵀ as above.
+  const Eigen::MatrixXd robot_cams = estimator.RobotCamerasCovariance(order);
+  ASSERT_EQ(robot_cams.rows(), 21);
+  EXPECT_LT((robot_cams.topLeftCorner<3, 3>() - P.topLeftCorner<3, 3>()).norm(), 1e-12);
+  EXPECT_LT((robot_cams.bottomRightCorner(18, 18) - all).norm(), 1e-12 * all.norm());
+  for (int a = 0; a < 3; ++a) {
+    const EkfCamera& ca = ekf.State().Camera(order[a]);
+    const Eigen::Matrix<double, 3, 6> expected =
+        P.block<3, 6>(0, ca.offset) * XyzRpyToTangent(ca.xyz_rpy).transpose();
+    EXPECT_LT((robot_cams.block<3, 6>(0, 3 + 6 * a) - expected).norm(), 1e-12 * all.norm());
+    EXPECT_LT((robot_cams.block<6, 3>(3 + 6 * a, 0) - expected.transpose()).norm(),
+              1e-12 * all.norm());
+  }
+  EXPECT_THROW(estimator.RobotCamerasCovariance({0, 4}), std::invalid_argument);
 }
 
 TEST(EkfUpdateTest, ObserveAndAddCameraGoThroughTheSeam) {

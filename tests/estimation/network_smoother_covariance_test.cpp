@@ -209,7 +209,22 @@ TEST_P(CovarianceVsDenseHessian, MarginalsAreBlocksOfTheInverseHessian) {
   // The cross terms are not negligible here: the cameras share the robot's drift.
   EXPECT_GT(Sigma.block(camera_offset, camera_offset + 6, 6, 6).norm(),
             1e-2 * Sigma.block(camera_offset, camera_offset, 6, 6).norm());
+  // The robot (the last pose) with the cameras, one joint matrix, cross terms included.
+  const Eigen::MatrixXd robot_cams = smoother.RobotCamerasCovariance(reversed);
+  ASSERT_EQ(robot_cams.rows(), 3 + 6 * n_cams);
+  EXPECT_TRUE(close(robot_cams.topLeftCorner<3, 3>(), Sigma.block(last, last, 3, 3)));
+  for (int a = 0; a < n_cams; ++a) {
+    const int oa = camera_offset + 6 * (n_cams - 1 - a);
+    EXPECT_TRUE(close(robot_cams.block(0, 3 + 6 * a, 3, 6), Sigma.block(last, oa, 3, 6)))
+        << "robot, camera " << reversed[a];
+    for (int b = 0; b < n_cams; ++b) {
+      const int ob = camera_offset + 6 * (n_cams - 1 - b);
+      EXPECT_TRUE(close(robot_cams.block(3 + 6 * a, 3 + 6 * b, 6, 6), Sigma.block(oa, ob, 6, 6)))
+          << "cameras " << reversed[a] << ", " << reversed[b];
+    }
+  }
   EXPECT_THROW(smoother.CamerasCovariance({reversed[0], reversed[0]}), std::invalid_argument);
+  EXPECT_THROW(smoother.RobotCamerasCovariance({reversed[0], reversed[0]}), std::invalid_argument);
   EXPECT_THROW(smoother.CamerasCovariance({12345}), std::invalid_argument);
   // A robot pose in the middle of the run, on demand.
   const int middle = n_nodes / 2;
@@ -220,6 +235,42 @@ TEST_P(CovarianceVsDenseHessian, MarginalsAreBlocksOfTheInverseHessian) {
 INSTANTIATE_TEST_SUITE_P(Intrinsics, CovarianceVsDenseHessian,
                          ::testing::Values(SmootherIntrinsics::kFixed, SmootherIntrinsics::kFree,
                                            SmootherIntrinsics::kFreeWithPrior));
+
+TEST(NetworkSmootherCovarianceTest, SparseCholeskyAgreesWithCeresSparseQr) {
+  // The default (one Cholesky factorization with the blocks asked for last) against
+  // ceres::Covariance's SuiteSparseQR on the same solved corner problem, intrinsics free and
+  // the Huber loss on (both weigh the corners by the loss the same way).
+  SceneOptions scene_options;
+  scene_options.laps = 2;
+  scene_options.num_cameras = 4;
+  scene_options.seed = 8;
+  const Scene scene = MakeScene(scene_options);
+  SmootherOptions cholesky;
+  cholesky.intrinsics = SmootherIntrinsics::kFreeWithPrior;
+  SmootherOptions qr = cholesky;
+  qr.covariance_algorithm = SmootherCovarianceAlgorithm::kSparseQrSuiteSparse;
+  NetworkSmoother a(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, cholesky);
+  NetworkSmoother b(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, qr);
+  FeedScene(scene, a);
+  FeedScene(scene, b);
+  ASSERT_TRUE(a.Solve().covariance_ok);
+  ASSERT_TRUE(b.Solve().covariance_ok);
+  auto close = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+    return (x - y).norm() <= 1e-6 * y.norm();
+  };
+  EXPECT_TRUE(close(a.RobotCovariance(), b.RobotCovariance()));
+  for (int cam : a.Cameras()) {
+    EXPECT_TRUE(close(a.CameraCovariance(cam), b.CameraCovariance(cam))) << "camera " << cam;
+    EXPECT_TRUE(close(a.RobotCameraCovariance(cam), b.RobotCameraCovariance(cam)))
+        << "camera " << cam;
+    EXPECT_TRUE(close(a.IntrinsicsCovarianceOf(cam), b.IntrinsicsCovarianceOf(cam)))
+        << "camera " << cam;
+  }
+  EXPECT_TRUE(close(a.CamerasCovariance(a.Cameras()), b.CamerasCovariance(b.Cameras())));
+  EXPECT_TRUE(close(a.RobotCamerasCovariance({2, 0}), b.RobotCamerasCovariance({2, 0})));
+  const std::int64_t t = scene.steps[scene.steps.size() / 3].t_ns;
+  EXPECT_TRUE(close(a.RobotCovariances({t}).front(), b.RobotCovariances({t}).front()));
+}
 
 TEST(NetworkSmootherCovarianceTest, DenseSvdAgreesWithSparseQr) {
   SceneOptions scene_options;

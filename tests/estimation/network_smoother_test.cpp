@@ -248,10 +248,14 @@ TEST(NetworkSmootherTest, SetInitialEstimateStartsWhereItIsToldAndKeepsTheGauge)
         1e-12);
   }
   // Started at the truth, the solve is already near its optimum: few iterations, and the
-  // same answer as the default start (odometry relocalized at the cameras).
+  // same answer as a start from odometry relocalized at the cameras (the chordal start, the
+  // default, starts at a lower cost than the truth does: the truth is not the optimum of
+  // noisy data).
   const SmootherSummary from_truth = smoother.Solve();
   ASSERT_TRUE(from_truth.usable) << from_truth.message;
-  NetworkSmoother reference(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
+  SmootherOptions relocalized = options;
+  relocalized.chordal_start = false;
+  NetworkSmoother reference(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, relocalized);
   FeedScene(scene, reference);
   const SmootherSummary from_default = reference.Solve();
   ASSERT_TRUE(from_default.usable) << from_default.message;

@@ -114,6 +114,27 @@ class Estimator {
   // placed them; a consistency check of the whole map needs these cross terms. Throws
   // std::invalid_argument for an unknown camera.
   virtual Eigen::MatrixXd CamerasCovariance(const std::vector<int>& cams) const = 0;
+
+  // Joint covariance of the current robot pose and several cameras, (3 + 6n) x (3 + 6n): rows
+  // 0-2 the robot (x, y, theta), rows 3 + 6i .. 8 + 6i cams[i] in the box-plus tangent, every
+  // cross term included. What a planner needs to score a path past several cameras at once.
+  // The default assembles it from RobotCovariance, RobotCameraCovariance and
+  // CamerasCovariance (exact for a back-end whose three answers come from one joint
+  // covariance, as the EKF's do); a back-end that can recover just these blocks more cheaply
+  // overrides it. Throws std::invalid_argument for an unknown camera or one asked for twice.
+  virtual Eigen::MatrixXd RobotCamerasCovariance(const std::vector<int>& cams) const {
+    const int n = static_cast<int>(cams.size());
+    Eigen::MatrixXd joint(3 + 6 * n, 3 + 6 * n);
+    joint.topLeftCorner<3, 3>() = RobotCovariance();
+    joint.bottomRightCorner(6 * n, 6 * n) = CamerasCovariance(cams);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Matrix<double, 3, 6> P_rc =
+          RobotCameraCovariance(cams[i]).topRightCorner<3, 6>();
+      joint.block<3, 6>(0, 3 + 6 * i) = P_rc;
+      joint.block<6, 3>(3 + 6 * i, 0) = P_rc.transpose();
+    }
+    return joint;
+  }
 };
 
 }  // namespace camnet

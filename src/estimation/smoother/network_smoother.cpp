@@ -100,6 +100,7 @@ void NetworkSmoother::Impl::CreateNode() {
   node.distance_m = graph.pending_distance_m;
   node.turn_rad = graph.pending_turn_rad;
   graph.nodes.push_back(node);
+  ++generation;
   graph.pending = Pose2{};
   graph.pending_covariance.setZero();
   graph.pending_distance_m = 0.0;
@@ -233,6 +234,7 @@ void NetworkSmoother::Impl::RecordObservation(int camera, int node, const Observ
     record.corners = Corners(observation, where);
   }
   graph.observations.push_back(std::move(record));
+  ++generation;
 }
 
 void NetworkSmoother::AddCamera(const Observation& observation, const CameraModel* intrinsics) {
@@ -319,8 +321,11 @@ void NetworkSmoother::SetIntrinsicsPrior(int cam, const IntrinsicsCovariance& co
   const IntrinsicsCovariance symmetric = 0.5 * (covariance + covariance.transpose());
   s.graph.intrinsics_priors[cam] = symmetric;
   const auto it = s.graph.camera_index.find(cam);
-  if (it != s.graph.camera_index.end() && !s.graph.cameras[it->second].solved) {
-    s.intrinsics_covariance[it->second] = symmetric;
+  if (it != s.graph.camera_index.end()) {
+    // The camera's prior factor is already in the kept problem: build it anew.
+    s.problem.reset();
+    ++s.generation;
+    if (!s.graph.cameras[it->second].solved) s.intrinsics_covariance[it->second] = symmetric;
   }
 }
 
@@ -329,6 +334,8 @@ void NetworkSmoother::SetInitialEstimate(const std::vector<StampedPose2>& trajec
                                          const std::map<int, CameraModel>& intrinsics) {
   static constexpr char kWhere[] = "NetworkSmoother::SetInitialEstimate";
   Impl& s = *impl_;
+  ++s.generation;
+  s.initial_estimate_given = true;
   for (const auto& [cam, T_world_cam] : cameras) {
     const int index = s.CameraIndex(cam, kWhere);
     if (!T_world_cam.matrix().allFinite()) {

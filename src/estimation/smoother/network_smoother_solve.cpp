@@ -6,6 +6,8 @@
 #include <string>
 
 #include "camnet/estimation/smoother/network_smoother.h"
+#include "camnet/geometry/pose2.h"
+#include "estimation/smoother/smoother_chordal.h"
 #include "estimation/smoother/smoother_covariance.h"
 #include "estimation/smoother/smoother_impl.h"
 #include "estimation/smoother/smoother_problem.h"
@@ -13,6 +15,7 @@
 namespace camnet {
 
 using smoother_internal::ProblemKind;
+using smoother_internal::ProblemScope;
 using smoother_internal::SmootherMarginals;
 using smoother_internal::SmootherProblem;
 
@@ -29,6 +32,15 @@ ProblemKind MainKind(const SmootherOptions& options) {
 
 }  // namespace
 
+SmootherProblem& NetworkSmoother::Impl::Problem() {
+  if (!problem) {
+    problem = std::make_unique<SmootherProblem>(graph, options, MainKind(options));
+  } else {
+    problem->Extend();
+  }
+  return *problem;
+}
+
 SmootherSummary NetworkSmoother::Solve() {
   Impl& s = *impl_;
   // The latest pose becomes a variable, so that the robot covariance now is a marginal.
@@ -38,13 +50,20 @@ SmootherSummary NetworkSmoother::Solve() {
 
   const bool new_camera = std::any_of(s.graph.cameras.begin(), s.graph.cameras.end(),
                                       [](const auto& camera) { return !camera.solved; });
+  const bool first_solve = !s.graph.nodes.front().solved;
+  if (first_solve && s.options.chordal_start && !s.initial_estimate_given &&
+      s.options.initialization != SmootherInitialization::kFilter) {
+    // Where it fails (a camera the graph cannot reach), the recorded start stays.
+    smoother_internal::InitializeChordal(&s.graph, s.options);
+  }
   if (MainKind(s.options) == ProblemKind::kCorners && s.options.pose_graph_warm_start &&
       new_camera) {
-    SmootherProblem warm(s.graph, s.options, ProblemKind::kRelativePoses);
+    // What is new, placed against what is solved (everything, on the first solve).
+    SmootherProblem warm(s.graph, s.options, ProblemKind::kRelativePoses, ProblemScope::kUnsolved);
     const ceres::Solver::Summary warm_summary = warm.Solve();
     summary.iterations += static_cast<int>(warm_summary.iterations.size());
   }
-  SmootherProblem problem(s.graph, s.options, MainKind(s.options));
+  SmootherProblem& problem = s.Problem();
   const ceres::Solver::Summary solver_summary = problem.Solve();
   summary.solve_seconds = SecondsSince(start);
   if (solver_summary.termination_type == ceres::FAILURE &&
@@ -66,16 +85,21 @@ SmootherSummary NetworkSmoother::Solve() {
   summary.num_odometry_residuals = problem.num_odometry_residuals();
   for (auto& node : s.graph.nodes) node.solved = true;
   for (auto& camera : s.graph.cameras) camera.solved = true;
+  // The estimate moved: an earlier factorization is stale.
+  ++s.generation;
+  s.factored = smoother_internal::BlockMarginals();
 
   if (s.options.compute_covariance) {
     const auto covariance_start = std::chrono::steady_clock::now();
     SmootherMarginals marginals;
     std::string message;
-    summary.covariance_ok =
-        ComputeMarginals(problem, s.graph, static_cast<int>(s.graph.nodes.size()) - 1, s.options,
-                         &marginals, &message);
+    const int robot_node = static_cast<int>(s.graph.nodes.size()) - 1;
+    summary.covariance_ok = ComputeMarginals(problem, s.graph, robot_node, s.options, &marginals,
+                                             &s.factored, &message);
     summary.covariance_seconds = SecondsSince(covariance_start);
     if (summary.covariance_ok) {
+      s.factored_generation = s.generation;
+      s.factored_node = robot_node;
       s.robot_covariance = marginals.robot;
       s.camera_covariance = marginals.cameras;
       s.robot_camera_covariance = marginals.robot_camera;
@@ -86,6 +110,7 @@ SmootherSummary NetworkSmoother::Solve() {
                                          : IntrinsicsCovariance::Zero();
       }
     } else {
+      s.factored = smoother_internal::BlockMarginals();
       summary.message += "; " + message + ": covariances are the previous prediction";
     }
   }
@@ -95,29 +120,67 @@ SmootherSummary NetworkSmoother::Solve() {
 
 const SmootherSummary& NetworkSmoother::LastSummary() const { return impl_->summary; }
 
-Eigen::MatrixXd NetworkSmoother::CamerasCovariance(const std::vector<int>& cams) const {
-  Impl& s = *impl_;
+std::vector<int> NetworkSmoother::Impl::SolvedCameraIndices(const std::vector<int>& cams,
+                                                            const char* where) const {
   std::vector<int> indices;
   for (int cam : cams) {
-    const int c = s.CameraIndex(cam, "NetworkSmoother::CamerasCovariance");
-    if (!s.graph.cameras[c].solved) {
-      throw std::invalid_argument("NetworkSmoother::CamerasCovariance: camera " +
-                                  std::to_string(cam) + " has not been through a solve");
+    const int c = CameraIndex(cam, where);
+    if (!graph.cameras[c].solved) {
+      throw std::invalid_argument(std::string(where) + ": camera " + std::to_string(cam) +
+                                  " has not been through a solve");
     }
     if (std::find(indices.begin(), indices.end(), c) != indices.end()) {
-      // ceres::Covariance takes each pair of blocks once.
-      throw std::invalid_argument("NetworkSmoother::CamerasCovariance: camera " +
-                                  std::to_string(cam) + " is asked for twice");
+      throw std::invalid_argument(std::string(where) + ": camera " + std::to_string(cam) +
+                                  " is asked for twice");
     }
     indices.push_back(c);
   }
-  SmootherProblem problem(s.graph, s.options, MainKind(s.options));
+  return indices;
+}
+
+Eigen::MatrixXd NetworkSmoother::Impl::JointCovariance(const std::vector<int>& nodes,
+                                                       const std::vector<int>& cameras,
+                                                       const char* where) {
+  const bool nodes_factored =
+      std::all_of(nodes.begin(), nodes.end(), [&](int n) { return n == factored_node; });
+  if (FactoredIsCurrent() && nodes_factored) {
+    return smoother_internal::JointCovarianceFrom(factored, graph, nodes, cameras);
+  }
   Eigen::MatrixXd joint;
   std::string message;
-  if (!ComputeCamerasCovariance(problem, s.graph, indices, s.options, &joint, &message)) {
-    throw std::runtime_error("NetworkSmoother::CamerasCovariance: " + message);
+  if (!smoother_internal::ComputeJointCovariance(Problem(), graph, nodes, cameras, options, &joint,
+                                                 &message)) {
+    throw std::runtime_error(std::string(where) + ": " + message);
   }
   return joint;
+}
+
+Eigen::MatrixXd NetworkSmoother::CamerasCovariance(const std::vector<int>& cams) const {
+  static constexpr char kWhere[] = "NetworkSmoother::CamerasCovariance";
+  Impl& s = *impl_;
+  return s.JointCovariance({}, s.SolvedCameraIndices(cams, kWhere), kWhere);
+}
+
+Eigen::MatrixXd NetworkSmoother::RobotCamerasCovariance(const std::vector<int>& cams) const {
+  static constexpr char kWhere[] = "NetworkSmoother::RobotCamerasCovariance";
+  Impl& s = *impl_;
+  const std::vector<int> cameras = s.SolvedCameraIndices(cams, kWhere);
+  const int node = static_cast<int>(s.graph.nodes.size()) - 1;
+  Eigen::MatrixXd joint = s.JointCovariance({node}, cameras, kWhere);
+  if (s.graph.pending_motion) {
+    // The robot has moved on from the latest node by odometry that no factor constrains yet:
+    // r = node ∘ pending, so its rows go through the composition's Jacobians (exact to first
+    // order, as the EKF's prediction) and the pending odometry adds its own covariance.
+    const Pose2 node_pose = Pose2FromBlock(s.graph.nodes.back().pose.data());
+    const Mat3 F = ComposeJacobianLeft(node_pose, s.graph.pending);
+    const Mat3 G = ComposeJacobianRight(node_pose, s.graph.pending);
+    const int n = static_cast<int>(joint.rows());
+    Eigen::MatrixXd T = Eigen::MatrixXd::Identity(n, n);
+    T.topLeftCorner<3, 3>() = F;
+    joint = (T * joint * T.transpose()).eval();
+    joint.topLeftCorner<3, 3>() += G * s.graph.pending_covariance * G.transpose();
+  }
+  return 0.5 * (joint + joint.transpose());
 }
 
 std::vector<Mat3> NetworkSmoother::RobotCovariances(const std::vector<std::int64_t>& times_ns) {
@@ -144,16 +207,11 @@ std::vector<Mat3> NetworkSmoother::RobotCovariances(const std::vector<std::int64
   std::vector<int> nodes = node_of_time;
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-  SmootherProblem problem(s.graph, s.options, MainKind(s.options));
-  std::vector<Mat3> marginals;
-  std::string message;
-  if (!ComputeRobotMarginals(problem, s.graph, nodes, s.options, &marginals, &message)) {
-    throw std::runtime_error("NetworkSmoother::RobotCovariances: " + message);
-  }
+  const Eigen::MatrixXd joint = s.JointCovariance(nodes, {}, "NetworkSmoother::RobotCovariances");
   std::vector<Mat3> result;
   for (int node : node_of_time) {
     const auto pos = std::lower_bound(nodes.begin(), nodes.end(), node) - nodes.begin();
-    result.push_back(marginals[pos]);
+    result.push_back(joint.block<3, 3>(3 * pos, 3 * pos));
   }
   return result;
 }

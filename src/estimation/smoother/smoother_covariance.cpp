@@ -1,5 +1,8 @@
 #include "estimation/smoother/smoother_covariance.h"
 
+#include <ceres/manifold.h>
+
+#include <memory>
 #include <utility>
 
 namespace camnet::smoother_internal {
@@ -8,6 +11,7 @@ namespace {
 ceres::Covariance::Options CovarianceOptions(const SmootherOptions& options) {
   ceres::Covariance::Options covariance;
   switch (options.covariance_algorithm) {
+    case SmootherCovarianceAlgorithm::kSparseCholesky:  // not a ceres::Covariance algorithm
     case SmootherCovarianceAlgorithm::kSparseQrSuiteSparse:
       covariance.algorithm_type = ceres::SPARSE_QR;
       covariance.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -27,106 +31,206 @@ ceres::Covariance::Options CovarianceOptions(const SmootherOptions& options) {
   return covariance;
 }
 
+bool UseCholesky(const SmootherOptions& options) {
+  return options.covariance_algorithm == SmootherCovarianceAlgorithm::kSparseCholesky;
+}
+
+bool IsVariable(ceres::Problem& problem, const double* block) {
+  return problem.HasParameterBlock(block) &&
+         !problem.IsParameterBlockConstant(const_cast<double*>(block));
+}
+
+// The covariance of one pair of blocks as the callers want it: tangent, or (ambient) lifted
+// through the manifold's PlusJacobian, which puts zeros at a subset manifold's fixed entries.
+// Either backend; zero when a block is constant.
+class Reader {
+ public:
+  Reader(ceres::Problem& problem, const BlockMarginals* cholesky, const ceres::Covariance* qr)
+      : problem_(problem), cholesky_(cholesky), qr_(qr) {}
+
+  Eigen::MatrixXd Tangent(const double* a, const double* b) const {
+    const int na = problem_.ParameterBlockTangentSize(a);
+    const int nb = problem_.ParameterBlockTangentSize(b);
+    if (!IsVariable(problem_, a) || !IsVariable(problem_, b)) {
+      return Eigen::MatrixXd::Zero(na, nb);
+    }
+    if (cholesky_ != nullptr) return cholesky_->TangentBlock(a, b);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(na, nb);
+    qr_->GetCovarianceBlockInTangentSpace(a, b, block.data());
+    return block;
+  }
+
+  Eigen::MatrixXd Ambient(const double* a) const {
+    const Eigen::MatrixXd tangent = Tangent(a, a);
+    const ceres::Manifold* manifold = problem_.GetManifold(a);
+    if (manifold == nullptr) return tangent;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(
+        manifold->AmbientSize(), manifold->TangentSize());
+    manifold->PlusJacobian(a, plus.data());
+    return plus * tangent * plus.transpose();
+  }
+
+ private:
+  ceres::Problem& problem_;
+  const BlockMarginals* cholesky_;
+  const ceres::Covariance* qr_;
+};
+
+const double* NodeBlock(SmootherGraph& graph, int node) { return graph.nodes.at(node).pose.data(); }
+const double* CameraBlock(SmootherGraph& graph, int camera) {
+  return graph.cameras.at(camera).pose.data();
+}
+
+Eigen::MatrixXd AssembleJoint(const Reader& reader, const std::vector<const double*>& blocks,
+                              const std::vector<int>& sizes) {
+  int n = 0;
+  std::vector<int> offsets;
+  for (int size : sizes) {
+    offsets.push_back(n);
+    n += size;
+  }
+  Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = i; j < blocks.size(); ++j) {
+      const Eigen::MatrixXd block = reader.Tangent(blocks[i], blocks[j]);
+      joint.block(offsets[i], offsets[j], sizes[i], sizes[j]) = block;
+      joint.block(offsets[j], offsets[i], sizes[j], sizes[i]) = block.transpose();
+    }
+  }
+  return joint;
+}
+
 }  // namespace
 
 bool ComputeMarginals(SmootherProblem& problem, SmootherGraph& graph, int robot_node,
                       const SmootherOptions& options, SmootherMarginals* marginals,
-                      std::string* message) {
-  double* robot = graph.nodes.at(robot_node).pose.data();
-  std::vector<std::pair<const double*, const double*>> blocks;
-  blocks.emplace_back(robot, robot);
-  for (std::size_t c = 0; c < graph.cameras.size(); ++c) {
-    const double* pose = graph.cameras[c].pose.data();
-    blocks.emplace_back(pose, pose);
-    blocks.emplace_back(robot, pose);
-    if (problem.IntrinsicsInProblem(static_cast<int>(c))) {
-      const double* k = graph.cameras[c].model.params.data();
-      blocks.emplace_back(k, k);
+                      BlockMarginals* factored, std::string* message) {
+  ceres::Problem& p = problem.problem();
+  const double* robot = NodeBlock(graph, robot_node);
+  std::unique_ptr<BlockMarginals> own_factor;
+  std::unique_ptr<ceres::Covariance> qr;
+  const BlockMarginals* cholesky = nullptr;
+  if (UseCholesky(options)) {
+    std::vector<const double*> blocks;
+    for (std::size_t c = 0; c < graph.cameras.size(); ++c) {
+      blocks.push_back(CameraBlock(graph, static_cast<int>(c)));
+      if (problem.IntrinsicsInProblem(static_cast<int>(c))) {
+        blocks.push_back(graph.cameras[c].model.params.data());
+      }
+    }
+    if (IsVariable(p, robot)) blocks.push_back(robot);
+    BlockMarginals* target = factored;
+    if (target == nullptr) {
+      own_factor = std::make_unique<BlockMarginals>();
+      target = own_factor.get();
+    }
+    if (!target->Compute(p, blocks, message)) return false;
+    cholesky = target;
+  } else {
+    std::vector<std::pair<const double*, const double*>> blocks;
+    blocks.emplace_back(robot, robot);
+    for (std::size_t c = 0; c < graph.cameras.size(); ++c) {
+      const double* pose = CameraBlock(graph, static_cast<int>(c));
+      blocks.emplace_back(pose, pose);
+      blocks.emplace_back(robot, pose);
+      if (problem.IntrinsicsInProblem(static_cast<int>(c))) {
+        const double* k = graph.cameras[c].model.params.data();
+        blocks.emplace_back(k, k);
+      }
+    }
+    qr = std::make_unique<ceres::Covariance>(CovarianceOptions(options));
+    if (!qr->Compute(blocks, &p)) {
+      *message = "ceres::Covariance failed (rank-deficient Jacobian?)";
+      return false;
     }
   }
-  ceres::Covariance covariance(CovarianceOptions(options));
-  if (!covariance.Compute(blocks, &problem.problem())) {
-    *message = "ceres::Covariance failed (rank-deficient Jacobian?)";
-    return false;
-  }
-  // Ceres fills row-major arrays.
-  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-  using RowMat6 = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
-  using RowMat36 = Eigen::Matrix<double, 3, 6, Eigen::RowMajor>;
-  using RowMat9 = Eigen::Matrix<double, kNumIntrinsics, kNumIntrinsics, Eigen::RowMajor>;
-  RowMat3 rr;
-  covariance.GetCovarianceBlockInTangentSpace(robot, robot, rr.data());
-  marginals->robot = rr;
+  const Reader reader(p, cholesky, qr.get());
+  marginals->robot = reader.Tangent(robot, robot);
   marginals->cameras.assign(graph.cameras.size(), Mat6::Zero());
   marginals->robot_camera.assign(graph.cameras.size(), Eigen::Matrix<double, 3, 6>::Zero());
   marginals->intrinsics.assign(graph.cameras.size(), IntrinsicsCovariance::Zero());
   for (std::size_t c = 0; c < graph.cameras.size(); ++c) {
-    const double* pose = graph.cameras[c].pose.data();
-    RowMat6 cc;
-    covariance.GetCovarianceBlockInTangentSpace(pose, pose, cc.data());
-    marginals->cameras[c] = cc;
-    RowMat36 rc;
-    covariance.GetCovarianceBlockInTangentSpace(robot, pose, rc.data());
-    marginals->robot_camera[c] = rc;
+    const double* pose = CameraBlock(graph, static_cast<int>(c));
+    marginals->cameras[c] = reader.Tangent(pose, pose);
+    marginals->robot_camera[c] = reader.Tangent(robot, pose);
     if (problem.IntrinsicsInProblem(static_cast<int>(c))) {
-      // The ambient 9x9: the subset manifold's lift puts zeros at the fixed entries.
-      const double* k = graph.cameras[c].model.params.data();
-      RowMat9 kk;
-      covariance.GetCovarianceBlock(k, k, kk.data());
-      marginals->intrinsics[c] = kk;
+      marginals->intrinsics[c] = reader.Ambient(graph.cameras[c].model.params.data());
     }
   }
   return true;
 }
 
-bool ComputeCamerasCovariance(SmootherProblem& problem, SmootherGraph& graph,
-                              const std::vector<int>& cameras, const SmootherOptions& options,
-                              Eigen::MatrixXd* joint, std::string* message) {
-  const int n = static_cast<int>(cameras.size());
-  std::vector<const double*> poses;
-  for (int c : cameras) poses.push_back(graph.cameras.at(c).pose.data());
-  std::vector<std::pair<const double*, const double*>> blocks;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i; j < n; ++j) blocks.emplace_back(poses[i], poses[j]);
+bool ComputeJointCovariance(SmootherProblem& problem, SmootherGraph& graph,
+                            const std::vector<int>& nodes, const std::vector<int>& cameras,
+                            const SmootherOptions& options, Eigen::MatrixXd* joint,
+                            std::string* message) {
+  ceres::Problem& p = problem.problem();
+  std::vector<const double*> blocks;
+  std::vector<int> sizes;
+  for (int n : nodes) {
+    blocks.push_back(NodeBlock(graph, n));
+    sizes.push_back(3);
   }
-  ceres::Covariance covariance(CovarianceOptions(options));
-  if (!covariance.Compute(blocks, &problem.problem())) {
+  for (int c : cameras) {
+    blocks.push_back(CameraBlock(graph, c));
+    sizes.push_back(6);
+  }
+  std::vector<const double*> variables;
+  for (const double* b : blocks) {
+    if (IsVariable(p, b)) variables.push_back(b);
+  }
+  if (UseCholesky(options)) {
+    BlockMarginals factored;
+    if (!factored.Compute(p, variables, message)) return false;
+    *joint = AssembleJoint(Reader(p, &factored, nullptr), blocks, sizes);
+    return true;
+  }
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    for (std::size_t j = i; j < variables.size(); ++j) {
+      pairs.emplace_back(variables[i], variables[j]);
+    }
+  }
+  ceres::Covariance qr(CovarianceOptions(options));
+  if (!qr.Compute(pairs, &p)) {
     *message = "ceres::Covariance failed (rank-deficient Jacobian?)";
     return false;
   }
-  joint->setZero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i; j < n; ++j) {
-      Eigen::Matrix<double, 6, 6, Eigen::RowMajor> block;
-      covariance.GetCovarianceBlockInTangentSpace(poses[i], poses[j], block.data());
-      joint->block<6, 6>(6 * i, 6 * j) = block;
-      joint->block<6, 6>(6 * j, 6 * i) = block.transpose();
-    }
-  }
+  *joint = AssembleJoint(Reader(p, nullptr, &qr), blocks, sizes);
   return true;
 }
 
-bool ComputeRobotMarginals(SmootherProblem& problem, SmootherGraph& graph,
-                           const std::vector<int>& nodes, const SmootherOptions& options,
-                           std::vector<Mat3>* marginals, std::string* message) {
-  std::vector<std::pair<const double*, const double*>> blocks;
+Eigen::MatrixXd JointCovarianceFrom(const BlockMarginals& factored, SmootherGraph& graph,
+                                    const std::vector<int>& nodes,
+                                    const std::vector<int>& cameras) {
+  // A block that is not in the factorization is a constant one (the gauge node): zero rows.
+  std::vector<const double*> blocks;
+  std::vector<int> sizes;
   for (int n : nodes) {
-    const double* pose = graph.nodes.at(n).pose.data();
-    blocks.emplace_back(pose, pose);
+    blocks.push_back(NodeBlock(graph, n));
+    sizes.push_back(3);
   }
-  ceres::Covariance covariance(CovarianceOptions(options));
-  if (!covariance.Compute(blocks, &problem.problem())) {
-    *message = "ceres::Covariance failed (rank-deficient Jacobian?)";
-    return false;
+  for (int c : cameras) {
+    blocks.push_back(CameraBlock(graph, c));
+    sizes.push_back(6);
   }
-  marginals->clear();
-  for (int n : nodes) {
-    const double* pose = graph.nodes.at(n).pose.data();
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> rr;
-    covariance.GetCovarianceBlockInTangentSpace(pose, pose, rr.data());
-    marginals->push_back(rr);
+  int n = 0;
+  std::vector<int> offsets;
+  for (int size : sizes) {
+    offsets.push_back(n);
+    n += size;
   }
-  return true;
+  Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (!factored.Has(blocks[i])) continue;
+    for (std::size_t j = i; j < blocks.size(); ++j) {
+      if (!factored.Has(blocks[j])) continue;
+      const Eigen::MatrixXd block = factored.TangentBlock(blocks[i], blocks[j]);
+      joint.block(offsets[i], offsets[j], sizes[i], sizes[j]) = block;
+      joint.block(offsets[j], offsets[i], sizes[j], sizes[i]) = block.transpose();
+    }
+  }
+  return joint;
 }
 
 }  // namespace camnet::smoother_internal

@@ -1,8 +1,11 @@
 #pragma once
-// Marginal covariances of a solved SmootherProblem through ceres::Covariance, in camnet's
-// tangents: robot (x, y, theta), camera poses in the ⊞ tangent (dt, dphi) — the smoother's
-// Pose3 manifold has exactly that tangent, so no factor-2 conversion of Ceres' quaternion
-// tangent is involved — and intrinsics in IntrinsicsVector order (zero for fixed entries).
+// Marginal covariances of a solved SmootherProblem in camnet's tangents: robot (x, y, theta),
+// camera poses in the ⊞ tangent (dt, dphi) — the smoother's Pose3 manifold has exactly that
+// tangent, so no factor-2 conversion of Ceres' quaternion tangent is involved — and intrinsics
+// in IntrinsicsVector order (zero for fixed entries). Either from one sparse Cholesky
+// factorization with the blocks asked for ordered last (block_marginals.h, the default) or
+// from ceres::Covariance (SPARSE_QR or DENSE_SVD), as SmootherOptions::covariance_algorithm
+// says.
 
 #include <string>
 #include <vector>
@@ -10,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "camnet/estimation/smoother/network_smoother.h"
+#include "estimation/smoother/block_marginals.h"
 #include "estimation/smoother/smoother_problem.h"
 
 namespace camnet::smoother_internal {
@@ -22,19 +26,22 @@ struct SmootherMarginals {
 };
 
 // The marginals of node `robot_node` and of every camera. Returns false (and says why in
-// *message) when Ceres finds the Jacobian rank deficient or fails otherwise.
+// *message) when the Jacobian is rank deficient or the computation fails otherwise. With
+// kSparseCholesky, *factored (if not null) keeps the factorization: the joint covariance of
+// every camera pose, intrinsics block and the robot node, cross terms included.
 bool ComputeMarginals(SmootherProblem& problem, SmootherGraph& graph, int robot_node,
                       const SmootherOptions& options, SmootherMarginals* marginals,
-                      std::string* message);
+                      BlockMarginals* factored, std::string* message);
 
-// The 6n x 6n joint covariance of the given cameras (graph indices), cross terms included.
-bool ComputeCamerasCovariance(SmootherProblem& problem, SmootherGraph& graph,
-                              const std::vector<int>& cameras, const SmootherOptions& options,
-                              Eigen::MatrixXd* joint, std::string* message);
+// The joint covariance of the given robot nodes (rows first, 3 each) and cameras' poses (6
+// each, graph indices), cross terms included. A constant node (the gauge) has zero rows.
+bool ComputeJointCovariance(SmootherProblem& problem, SmootherGraph& graph,
+                            const std::vector<int>& nodes, const std::vector<int>& cameras,
+                            const SmootherOptions& options, Eigen::MatrixXd* joint,
+                            std::string* message);
 
-// The 3x3 marginals of the given robot nodes.
-bool ComputeRobotMarginals(SmootherProblem& problem, SmootherGraph& graph,
-                           const std::vector<int>& nodes, const SmootherOptions& options,
-                           std::vector<Mat3>* marginals, std::string* message);
+// The same, read from a factorization that holds every block asked for (ComputeMarginals').
+Eigen::MatrixXd JointCovarianceFrom(const BlockMarginals& factored, SmootherGraph& graph,
+                                    const std::vector<int>& nodes, const std::vector<int>& cameras);
 
 }  // namespace camnet::smoother_internal

@@ -1,10 +1,13 @@
 #pragma once
 // The smoother's record of a run: the variables (robot pose nodes, cameras with their
 // intrinsics) and the measurements between them (odometry between consecutive nodes, camera
-// observations at a node). The Ceres problem is built from it at every solve
-// (smoother_problem.h) and writes its answer back into the blocks stored here.
+// observations at a node). The Ceres problem is built from it (smoother_problem.h), kept
+// between solves and extended by what was recorded since, and works in place on the blocks
+// stored here: nodes and cameras live in deques, whose elements never move when new ones are
+// appended, so the problem's pointers into them stay valid.
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -62,8 +65,8 @@ struct StepRecord {
 };
 
 struct SmootherGraph {
-  std::vector<RobotNode> nodes;
-  std::vector<CameraRecord> cameras;
+  std::deque<RobotNode> nodes;
+  std::deque<CameraRecord> cameras;
   std::unordered_map<int, int> camera_index;  // camera id -> index into cameras
   std::vector<ObservationRecord> observations;
   std::vector<StepRecord> steps;

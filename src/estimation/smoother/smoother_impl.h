@@ -10,7 +10,9 @@
 
 #include "camnet/estimation/ekf/ekf.h"
 #include "camnet/estimation/smoother/network_smoother.h"
+#include "estimation/smoother/block_marginals.h"
 #include "estimation/smoother/smoother_graph.h"
+#include "estimation/smoother/smoother_problem.h"
 
 namespace camnet {
 
@@ -27,6 +29,26 @@ struct NetworkSmoother::Impl {
   std::vector<Mat6> camera_covariance;
   std::vector<Eigen::Matrix<double, 3, 6>> robot_camera_covariance;
   std::vector<IntrinsicsCovariance> intrinsics_covariance;
+
+  // The corner (or pose) problem, kept between solves and extended by what is recorded since
+  // (SmootherProblem::Extend), so a re-solve adds only the new residual blocks. Dropped
+  // (rebuilt at the next use) when something already in it changes: an intrinsics prior.
+  std::unique_ptr<smoother_internal::SmootherProblem> problem;
+  // The problem, extended to everything recorded so far.
+  smoother_internal::SmootherProblem& Problem();
+
+  // Bumped by every change of the graph (a node, an observation, a camera, new start values
+  // or priors): a factorization is the current estimate's only while it has not moved.
+  std::uint64_t generation = 0;
+  // SetInitialEstimate was called: the first solve starts where it was told.
+  bool initial_estimate_given = false;
+  // The latest solve's factorization (kSparseCholesky): the joint covariance of every camera
+  // pose and intrinsics and the latest node at that solve, valid for the graph of
+  // `factored_generation`.
+  smoother_internal::BlockMarginals factored;
+  std::uint64_t factored_generation = 0;
+  int factored_node = -1;
+  bool FactoredIsCurrent() const { return !factored.Empty() && factored_generation == generation; }
 
   // kFilter: the paper's EKF on the same inputs, for initial values. Dropped (nullptr) if it
   // ever refuses an input, after which new variables start from odometry; why is kept in
@@ -64,6 +86,14 @@ struct NetworkSmoother::Impl {
     }
   }
   int CameraIndex(int cam, const char* where) const;
+  // Graph indices of mapped cameras that have been through a solve, each once
+  // (std::invalid_argument otherwise).
+  std::vector<int> SolvedCameraIndices(const std::vector<int>& cams, const char* where) const;
+  // The joint covariance of these nodes and cameras (graph indices) at the current estimate:
+  // read from the latest solve's factorization while it is current, factored anew otherwise
+  // (std::runtime_error when the Jacobian is rank deficient).
+  Eigen::MatrixXd JointCovariance(const std::vector<int>& nodes, const std::vector<int>& cameras,
+                                  const char* where);
 };
 
 }  // namespace camnet

@@ -1,5 +1,6 @@
 #include "estimation/smoother/smoother_problem.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -8,6 +9,8 @@
 #include "camnet/estimation/smoother/pose2_between_factor.h"
 #include "camnet/estimation/smoother/pose2_prior_factor.h"
 #include "camnet/estimation/smoother/sqrt_information.h"
+#include "camnet/geometry/pose2.h"
+#include "camnet/geometry/pose3.h"
 #include "estimation/smoother/smoother_intrinsics_prior.h"
 
 namespace camnet::smoother_internal {
@@ -28,10 +31,11 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(SmootherLoss loss, double scale) {
 }  // namespace
 
 SmootherProblem::SmootherProblem(SmootherGraph& graph, const SmootherOptions& options,
-                                 ProblemKind kind)
+                                 ProblemKind kind, ProblemScope scope)
     : graph_(graph),
       options_(options),
       kind_(kind),
+      scope_(scope),
       pose2_manifold_(NewPose2Manifold()),
       pose3_manifold_(NewPose3Manifold()),
       // The loss acts on the whitened residual (e / σ), so a pixel scale becomes scale / σ.
@@ -42,39 +46,81 @@ SmootherProblem::SmootherProblem(SmootherGraph& graph, const SmootherOptions& op
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(problem_options);
-  intrinsics_free_.assign(graph_.cameras.size(), false);
-  AddRobotNodes();
-  AddCameras();
-  AddObservations();
+  if (scope_ == ProblemScope::kUnsolved) {
+    AddUnsolved();
+  } else {
+    Extend();
+  }
 }
 
 SmootherProblem::~SmootherProblem() = default;
 
-void SmootherProblem::AddRobotNodes() {
-  const Vec3 floor_variance(options_.odometry_min_sigma_m * options_.odometry_min_sigma_m,
-                            options_.odometry_min_sigma_m * options_.odometry_min_sigma_m,
-                            options_.odometry_min_sigma_rad * options_.odometry_min_sigma_rad);
-  for (std::size_t i = 0; i < graph_.nodes.size(); ++i) {
-    RobotNode& node = graph_.nodes[i];
-    problem_->AddParameterBlock(node.pose.data(), kPose2BlockSize, pose2_manifold_.get());
-    if (i == 0) continue;
-    const Mat3 covariance = node.increment_covariance + Mat3(floor_variance.asDiagonal());
-    problem_->AddResidualBlock(
-        Pose2BetweenFactor::Create(node.increment, SqrtInformationFromCovariance<3>(covariance)),
-        nullptr, graph_.nodes[i - 1].pose.data(), node.pose.data());
-    ++num_odometry_residuals_;
+void SmootherProblem::Extend() {
+  if (scope_ != ProblemScope::kAll) {
+    throw std::logic_error("SmootherProblem::Extend: only a whole-graph problem grows");
   }
-  // The gauge: the world frame is the first pose. Held constant when it is known exactly,
-  // otherwise pulled toward its prior.
-  double* first = graph_.nodes.front().pose.data();
-  if (graph_.gauge_constant) {
-    problem_->SetParameterBlockConstant(first);
-  } else {
-    problem_->AddResidualBlock(
-        Pose2PriorFactor::Create(graph_.prior_mean,
-                                 SqrtInformationFromCovariance<3>(graph_.prior_covariance)),
-        nullptr, first);
+  for (; nodes_added_ < graph_.nodes.size(); ++nodes_added_) {
+    AddNode(static_cast<int>(nodes_added_));
   }
+  for (; cameras_added_ < graph_.cameras.size(); ++cameras_added_) {
+    AddCamera(static_cast<int>(cameras_added_));
+  }
+  for (; observations_added_ < graph_.observations.size(); ++observations_added_) {
+    AddObservation(graph_.observations[observations_added_]);
+  }
+}
+
+void SmootherProblem::AddPose2Block(RobotNode& node) {
+  double* block = node.pose.data();
+  if (problem_->HasParameterBlock(block)) return;
+  problem_->AddParameterBlock(block, kPose2BlockSize, pose2_manifold_.get());
+  if (scope_ == ProblemScope::kUnsolved && node.solved) problem_->SetParameterBlockConstant(block);
+}
+
+void SmootherProblem::AddPose3Block(CameraRecord& camera) {
+  double* block = camera.pose.data();
+  if (problem_->HasParameterBlock(block)) return;
+  problem_->AddParameterBlock(block, kPose3BlockSize, pose3_manifold_.get());
+  if (scope_ == ProblemScope::kUnsolved && camera.solved) {
+    problem_->SetParameterBlockConstant(block);
+  }
+}
+
+void SmootherProblem::AddNode(int i) {
+  RobotNode& node = graph_.nodes[i];
+  AddPose2Block(node);
+  if (i == 0) {
+    // The gauge: the world frame is the first pose. Held constant when it is known exactly
+    // (and, while solving, loosened: see Solve), otherwise pulled toward its prior.
+    if (graph_.gauge_constant) {
+      problem_->SetParameterBlockConstant(node.pose.data());
+      if (scope_ == ProblemScope::kAll || !node.solved) {
+        problem_->AddResidualBlock(
+            Pose2PriorFactor::Create(
+                graph_.prior_mean,
+                Vec3(1.0 / kLooseGaugeSigmaM, 1.0 / kLooseGaugeSigmaM, 1.0 / kLooseGaugeSigmaRad)
+                    .asDiagonal()),
+            nullptr, node.pose.data());
+        loose_gauge_ = node.pose.data();
+      }
+    } else {
+      problem_->AddResidualBlock(
+          Pose2PriorFactor::Create(graph_.prior_mean,
+                                   SqrtInformationFromCovariance<3>(graph_.prior_covariance)),
+          nullptr, node.pose.data());
+    }
+    return;
+  }
+  const double floor_m = options_.odometry_min_sigma_m * options_.odometry_min_sigma_m;
+  const double floor_rad = options_.odometry_min_sigma_rad * options_.odometry_min_sigma_rad;
+  const Mat3 covariance =
+      node.increment_covariance + Mat3(Vec3(floor_m, floor_m, floor_rad).asDiagonal());
+  RobotNode& previous = graph_.nodes[i - 1];
+  AddPose2Block(previous);
+  problem_->AddResidualBlock(
+      Pose2BetweenFactor::Create(node.increment, SqrtInformationFromCovariance<3>(covariance)),
+      nullptr, previous.pose.data(), node.pose.data());
+  ++num_odometry_residuals_;
 }
 
 std::array<bool, kNumIntrinsics> SmootherProblem::FreeIntrinsics(const CameraRecord& camera) const {
@@ -97,63 +143,87 @@ std::array<bool, kNumIntrinsics> SmootherProblem::FreeIntrinsics(const CameraRec
   return free;
 }
 
-void SmootherProblem::AddCameras() {
-  for (std::size_t c = 0; c < graph_.cameras.size(); ++c) {
-    CameraRecord& camera = graph_.cameras[c];
-    problem_->AddParameterBlock(camera.pose.data(), kPose3BlockSize, pose3_manifold_.get());
-    if (kind_ != ProblemKind::kCorners) continue;
-    if (!camera.has_model) {
-      throw std::invalid_argument("NetworkSmoother: camera " + std::to_string(camera.cam) +
-                                  " has no intrinsics, which corner mode needs");
-    }
-    double* intrinsics = camera.model.params.data();
-    problem_->AddParameterBlock(intrinsics, kNumIntrinsics);
-    const std::array<bool, kNumIntrinsics> free = FreeIntrinsics(camera);
-    std::vector<int> constant;
-    for (int k = 0; k < kNumIntrinsics; ++k) {
-      if (!free[k]) constant.push_back(k);
-    }
-    if (static_cast<int>(constant.size()) == kNumIntrinsics) {
-      problem_->SetParameterBlockConstant(intrinsics);
-      continue;
-    }
-    intrinsics_free_[c] = true;
-    if (!constant.empty()) {
-      intrinsics_manifolds_.push_back(
-          std::make_unique<ceres::SubsetManifold>(kNumIntrinsics, constant));
-      problem_->SetManifold(intrinsics, intrinsics_manifolds_.back().get());
-    }
-    if (options_.intrinsics == SmootherIntrinsics::kFreeWithPrior) {
-      problem_->AddResidualBlock(
-          new IntrinsicsPriorFactor(camera.prior_mean, graph_.intrinsics_priors.at(camera.cam),
-                                    free),
-          nullptr, intrinsics);
-    }
+void SmootherProblem::AddCamera(int c) {
+  CameraRecord& camera = graph_.cameras[c];
+  AddPose3Block(camera);
+  if (intrinsics_free_.size() <= static_cast<std::size_t>(c)) intrinsics_free_.resize(c + 1);
+  if (kind_ != ProblemKind::kCorners) return;
+  if (!camera.has_model) {
+    throw std::invalid_argument("NetworkSmoother: camera " + std::to_string(camera.cam) +
+                                " has no intrinsics, which corner mode needs");
+  }
+  double* intrinsics = camera.model.params.data();
+  problem_->AddParameterBlock(intrinsics, kNumIntrinsics);
+  const std::array<bool, kNumIntrinsics> free = FreeIntrinsics(camera);
+  std::vector<int> constant;
+  for (int k = 0; k < kNumIntrinsics; ++k) {
+    if (!free[k]) constant.push_back(k);
+  }
+  if (static_cast<int>(constant.size()) == kNumIntrinsics) {
+    problem_->SetParameterBlockConstant(intrinsics);
+    return;
+  }
+  intrinsics_free_[c] = true;
+  if (!constant.empty()) {
+    intrinsics_manifolds_.push_back(
+        std::make_unique<ceres::SubsetManifold>(kNumIntrinsics, constant));
+    problem_->SetManifold(intrinsics, intrinsics_manifolds_.back().get());
+  }
+  if (options_.intrinsics == SmootherIntrinsics::kFreeWithPrior) {
+    problem_->AddResidualBlock(
+        new IntrinsicsPriorFactor(camera.prior_mean, graph_.intrinsics_priors.at(camera.cam), free),
+        nullptr, intrinsics);
   }
 }
 
-void SmootherProblem::AddObservations() {
-  const Mat2 corner_sqrt_information = Mat2::Identity() / options_.pixel_sigma_px;
+void SmootherProblem::AddObservation(const ObservationRecord& observation) {
+  CameraRecord& camera = graph_.cameras[observation.camera];
+  RobotNode& node = graph_.nodes[observation.node];
+  AddPose3Block(camera);
+  AddPose2Block(node);
+  double* robot = node.pose.data();
+  if (kind_ == ProblemKind::kCorners && !observation.corners.empty()) {
+    const Mat2 corner_sqrt_information = Mat2::Identity() / options_.pixel_sigma_px;
+    for (const CornerMeasurement& corner : observation.corners) {
+      problem_->AddResidualBlock(
+          CornerReprojectionFactor::Create(corner.p_robot, corner.uv, corner_sqrt_information),
+          corner_loss_.get(), camera.pose.data(), robot, camera.model.params.data());
+      ++num_corner_residuals_;
+    }
+  } else {
+    problem_->AddResidualBlock(
+        CameraRobotPoseFactor::Create(observation.z.T_cam_robot, observation.sqrt_information),
+        pose_loss_.get(), camera.pose.data(), robot);
+    ++num_pose_residuals_;
+  }
+}
+
+void SmootherProblem::AddUnsolved() {
+  if (kind_ == ProblemKind::kCorners) {
+    throw std::logic_error("SmootherProblem: scope kUnsolved is for the pose-graph warm start");
+  }
+  intrinsics_free_.assign(graph_.cameras.size(), false);
+  if (!graph_.nodes.front().solved) AddNode(0);
+  for (std::size_t i = 1; i < graph_.nodes.size(); ++i) {
+    if (!graph_.nodes[i].solved || !graph_.nodes[i - 1].solved) AddNode(static_cast<int>(i));
+  }
   for (const ObservationRecord& observation : graph_.observations) {
-    CameraRecord& camera = graph_.cameras[observation.camera];
-    double* robot = graph_.nodes[observation.node].pose.data();
-    if (kind_ == ProblemKind::kCorners && !observation.corners.empty()) {
-      for (const CornerMeasurement& corner : observation.corners) {
-        problem_->AddResidualBlock(
-            CornerReprojectionFactor::Create(corner.p_robot, corner.uv, corner_sqrt_information),
-            corner_loss_.get(), camera.pose.data(), robot, camera.model.params.data());
-        ++num_corner_residuals_;
-      }
-    } else {
-      problem_->AddResidualBlock(
-          CameraRobotPoseFactor::Create(observation.z.T_cam_robot, observation.sqrt_information),
-          pose_loss_.get(), camera.pose.data(), robot);
-      ++num_pose_residuals_;
+    if (!graph_.nodes[observation.node].solved || !graph_.cameras[observation.camera].solved) {
+      AddObservation(observation);
     }
   }
 }
 
-ceres::Solver::Summary SmootherProblem::Solve() const {
+std::vector<double*> SmootherProblem::VariableBlocks() const {
+  std::vector<double*> blocks;
+  problem_->GetParameterBlocks(&blocks);
+  blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
+                              [&](double* b) { return problem_->IsParameterBlockConstant(b); }),
+               blocks.end());
+  return blocks;
+}
+
+ceres::Solver::Summary SmootherProblem::Solve() {
   ceres::Solver::Options solver;
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -178,8 +248,35 @@ ceres::Solver::Summary SmootherProblem::Solve() const {
   solver.logging_type = ceres::SILENT;
   solver.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
+  if (loose_gauge_ == nullptr) {
+    ceres::Solve(solver, problem_.get(), &summary);
+    return summary;
+  }
+  problem_->SetParameterBlockVariable(loose_gauge_);
   ceres::Solve(solver, problem_.get(), &summary);
+  problem_->SetParameterBlockConstant(loose_gauge_);
+  SnapGauge();
   return summary;
+}
+
+void SmootherProblem::SnapGauge() {
+  // Every factor is invariant to a rigid motion of the whole map, so moving the answer by the
+  // motion D that takes the first pose back to the world frame's definition changes no
+  // residual, and gives the constant-gauge problem's answer.
+  const Pose2 first = Pose2FromBlock(graph_.nodes.front().pose.data());
+  const Pose2 D = Compose(graph_.prior_mean, Inverse(first));
+  const Pose3 D3 = Lift(D);
+  for (RobotNode& node : graph_.nodes) {
+    if (!problem_->HasParameterBlock(node.pose.data())) continue;
+    if (scope_ == ProblemScope::kUnsolved && node.solved) continue;
+    node.pose = ToBlock(Compose(D, Pose2FromBlock(node.pose.data())));
+  }
+  for (CameraRecord& camera : graph_.cameras) {
+    if (!problem_->HasParameterBlock(camera.pose.data())) continue;
+    if (scope_ == ProblemScope::kUnsolved && camera.solved) continue;
+    camera.pose = ToBlock(Compose(D3, Pose3FromBlock(camera.pose.data())));
+  }
+  graph_.nodes.front().pose = ToBlock(graph_.prior_mean);
 }
 
 }  // namespace camnet::smoother_internal

@@ -1,7 +1,9 @@
 #pragma once
 // One Ceres problem over a SmootherGraph: which blocks are variables, which factor ties them,
-// which manifold moves them, and how it is solved. Built fresh at every solve from the graph
-// (cheap next to the solve itself), it works in place on the graph's blocks.
+// which manifold moves them, and how it is solved. It works in place on the graph's blocks.
+// Extend() adds what the graph recorded since the problem was built (new nodes with their
+// odometry, new cameras, new observations), so an incremental re-solve adds only the new
+// residual blocks instead of rebuilding tens of thousands of them.
 //
 // Factors (all from estimation/smoother/, whitened by U with UᵀU = Λ):
 //   - Pose2BetweenFactor between consecutive nodes: the (composed) odometry increment, Λ from
@@ -10,6 +12,12 @@
 //     pose mode (and observations without corners): CameraRobotPoseFactor, U from Cω;
 //   - the gauge: node 0 held constant, or Pose2PriorFactor;
 //   - kFreeWithPrior: IntrinsicsPriorFactor per camera.
+//
+// Scope kUnsolved (the pose-graph warm start of a re-solve) keeps only the factors that touch a
+// variable that has not been through a solve, and holds the solved variables they touch
+// constant: it places what is new against what is already solved without pulling the solved
+// part to the pose graph's optimum. On the first solve nothing is solved and it is the whole
+// graph.
 
 #include <array>
 #include <memory>
@@ -27,37 +35,70 @@ enum class ProblemKind {
   kRelativePoses,  // 6-DOF residuals only
 };
 
+// The loose prior on the first pose while it is solved free (1σ): weak next to any factor, so
+// it shapes the iterations, not the answer (which the rigid move afterwards makes exact).
+inline constexpr double kLooseGaugeSigmaM = 100.0;
+inline constexpr double kLooseGaugeSigmaRad = 10.0;
+
+enum class ProblemScope {
+  kAll,       // every variable and factor of the graph
+  kUnsolved,  // factors touching an unsolved variable; solved ones held constant
+};
+
 class SmootherProblem {
  public:
   // Throws std::invalid_argument when kFreeWithPrior meets a camera without a prior, or a
   // corner-mode camera has no intrinsics.
-  SmootherProblem(SmootherGraph& graph, const SmootherOptions& options, ProblemKind kind);
+  SmootherProblem(SmootherGraph& graph, const SmootherOptions& options, ProblemKind kind,
+                  ProblemScope scope = ProblemScope::kAll);
   ~SmootherProblem();
   SmootherProblem(const SmootherProblem&) = delete;
   SmootherProblem& operator=(const SmootherProblem&) = delete;
 
   ceres::Problem& problem() { return *problem_; }
 
-  // Levenberg-Marquardt with the options' linear solver.
-  ceres::Solver::Summary Solve() const;
+  // Adds the nodes, cameras and observations the graph recorded since construction or the
+  // last Extend (scope kAll only: a kUnsolved problem is built for one solve).
+  void Extend();
+
+  // Levenberg-Marquardt with the options' linear solver. With a constant gauge the first pose
+  // is set free during the solve, held only by a loose prior (kLooseGaugeSigma*), and the
+  // answer is then moved rigidly so that the first pose is the world frame's definition again.
+  // Every factor but that prior is invariant to a rigid motion of the whole map, so this is
+  // the optimum of holding the first pose, reached in fewer iterations: a turn of the map
+  // about the first pose, which the odometry before the first camera leaves weakly
+  // determined, no longer has to be followed on an arc through the whole map
+  // (docs/performance.md, "Iterations"). The first pose is constant again afterwards.
+  ceres::Solver::Summary Solve();
 
   // Whether camera c's intrinsics are a (non-constant) variable of this problem.
   bool IntrinsicsInProblem(int c) const { return intrinsics_free_.at(c); }
+  // The blocks of the problem that are variables (not held constant), in the order they were
+  // added.
+  std::vector<double*> VariableBlocks() const;
 
   int num_corner_residuals() const { return num_corner_residuals_; }
   int num_pose_residuals() const { return num_pose_residuals_; }
   int num_odometry_residuals() const { return num_odometry_residuals_; }
 
  private:
-  void AddRobotNodes();
-  void AddCameras();
-  void AddObservations();
+  void AddNode(int i);
+  void AddCamera(int c);
+  void AddObservation(const ObservationRecord& observation);
+  // Moves the answer rigidly so that the first pose is the gauge's value (see Solve).
+  void SnapGauge();
+  // The unsolved-scope problem: the factors touching something new.
+  void AddUnsolved();
+  // Adds the block once; `solved` blocks are held constant in scope kUnsolved.
+  void AddPose2Block(RobotNode& node);
+  void AddPose3Block(CameraRecord& camera);
   // The entries of camera c's intrinsics that this problem estimates.
   std::array<bool, kNumIntrinsics> FreeIntrinsics(const CameraRecord& camera) const;
 
   SmootherGraph& graph_;
   const SmootherOptions& options_;
   ProblemKind kind_;
+  ProblemScope scope_;
   // Shared by many blocks and residuals, so the problem must not own (and delete) them: the
   // problem is declared after them and destroyed first.
   std::unique_ptr<ceres::Manifold> pose2_manifold_;
@@ -67,6 +108,11 @@ class SmootherProblem {
   std::unique_ptr<ceres::LossFunction> pose_loss_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<bool> intrinsics_free_;
+  double* loose_gauge_ = nullptr;  // the first pose while it is held loosely (see Solve)
+  // How much of the graph is in the problem (scope kAll).
+  std::size_t nodes_added_ = 0;
+  std::size_t cameras_added_ = 0;
+  std::size_t observations_added_ = 0;
   int num_corner_residuals_ = 0;
   int num_pose_residuals_ = 0;
   int num_odometry_residuals_ = 0;

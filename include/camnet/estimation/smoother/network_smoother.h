@@ -6,10 +6,19 @@
 //
 // Use: the Estimator calls record the run (Propagate per odometry step, AddCamera when a camera
 // is calibrated, Observe per later detection); Solve() optimizes the whole history and recovers
-// the marginal covariances with ceres::Covariance. Between solves, the estimate of new poses is
-// their initialization and the covariances are the last solve's, carried forward EKF-style by
-// odometry (they grow with travel, observations do not shrink them until the next solve). With
-// SmootherOptions::incremental, AddCamera re-solves (warm-started from the last answer).
+// the marginal covariances. Between solves, the estimate of new poses is their initialization
+// and the covariances are the last solve's, carried forward EKF-style by odometry (they grow
+// with travel, observations do not shrink them until the next solve). With
+// SmootherOptions::incremental, AddCamera re-solves.
+//
+// Incremental use (an online session re-solving on a new camera, every few seconds or on
+// request; a planner asking for marginals in between): Solve() may be called any number of
+// times. The Ceres problem is kept from one solve to the next and only the residual blocks
+// recorded since are added; every variable starts from its latest value (the last answer for
+// what was solved, the initialization for what is new), and the pose-graph warm start, when it
+// runs, moves only what is new. Cost: docs/performance.md. After a solve with covariances,
+// CamerasCovariance and RobotCamerasCovariance are read from that solve's factorization until
+// something new is recorded; after that, each call factors once, for the blocks asked for only.
 //
 // Math, solver choice and measured numbers: docs/smoother_network.md.
 
@@ -117,11 +126,20 @@ class NetworkSmoother final : public Estimator {
   Pose3 CameraPose(int cam) const override;
   Mat6 CameraCovariance(int cam) const override;
   Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
-  // From a ceres::Covariance at the current estimate, computed on each call (the marginals of
-  // Solve hold no cross terms between cameras). Throws std::invalid_argument for an unknown
-  // camera, one that has not been through a solve or one asked for twice, std::runtime_error
-  // if the covariance is rank deficient.
+  // The joint covariance at the current estimate: right after a Solve with covariances, read
+  // from its factorization (microseconds); once something new was recorded, one factorization
+  // with these cameras ordered last (or a ceres::Covariance, for the QR / SVD algorithms).
+  // Throws std::invalid_argument for an unknown camera, one that has not been through a solve
+  // or one asked for twice, std::runtime_error if the covariance is rank deficient.
   Eigen::MatrixXd CamerasCovariance(const std::vector<int>& cams) const override;
+  // The joint covariance of the current robot pose and these cameras (layout as
+  // Estimator::RobotCamerasCovariance), exact at the current estimate as CamerasCovariance is:
+  // the marginal of the latest robot pose variable and the cameras, from the same
+  // factorization, carried through the odometry recorded since that pose to the current one.
+  // Unlike RobotCovariance and RobotCameraCovariance (the last solve's marginals carried
+  // forward), it includes what was observed since the last solve. Same exceptions as
+  // CamerasCovariance.
+  Eigen::MatrixXd RobotCamerasCovariance(const std::vector<int>& cams) const override;
 
   // The camera model as currently estimated (the given one when intrinsics are fixed).
   CameraModel Intrinsics(int cam) const;
@@ -135,9 +153,9 @@ class NetworkSmoother final : public Estimator {
   std::vector<StampedPose2> Trajectory() const;
 
   // Marginal 3x3 covariances of the robot poses at these times (each must be a pose variable:
-  // any Propagate time in kEveryStep mode, a keyframe time in kKeyframes mode), from a
-  // ceres::Covariance at the current estimate. Throws std::invalid_argument for a time without
-  // a variable, std::runtime_error if the covariance is rank deficient.
+  // any Propagate time in kEveryStep mode, a keyframe time in kKeyframes mode), at the current
+  // estimate (one factorization with these poses ordered last). Throws std::invalid_argument for a
+  // time without a variable, std::runtime_error if the covariance is rank deficient.
   std::vector<Mat3> RobotCovariances(const std::vector<std::int64_t>& times_ns);
 
   // Number of robot pose variables (and odometry factors + 1) so far.

@@ -63,8 +63,14 @@ enum class SmootherLinearSolver {
   kEigenSparseNormalCholesky,  // SPARSE_NORMAL_CHOLESKY with Eigen's SimplicialLDLT
 };
 
-// How ceres::Covariance factors the Jacobian.
+// How the marginal covariances are recovered.
 enum class SmootherCovarianceAlgorithm {
+  // One sparse Cholesky factorization (CHOLMOD) of JᵀJ with the blocks asked for ordered last,
+  // then only the dense corner of the factor that holds them is inverted. As fast as one
+  // solver iteration; the factorization of a solve is kept, so later questions about the
+  // same estimate are answered from it.
+  kSparseCholesky,
+  // ceres::Covariance:
   kSparseQrSuiteSparse,  // SPARSE_QR with SuiteSparseQR
   kSparseQrEigen,        // SPARSE_QR with Eigen's SparseQR (slower; no SuiteSparse needed)
   kDenseSvd,             // DENSE_SVD: small problems only (O(n³)), robust to near-singularity
@@ -104,6 +110,12 @@ struct SmootherOptions {
   double odometry_min_sigma_rad = 1e-4;
 
   SmootherInitialization initialization = SmootherInitialization::kOdometryRelocalized;
+  // With kOdometry / kOdometryRelocalized: the first solve starts every variable that
+  // SetInitialEstimate did not set from the chordal relaxation of the camera-network pose graph
+  // (rotations of every pose and camera at once, then translations), which does not depend on
+  // how far dead reckoning drifted before the loops closed. Later solves start from their
+  // predecessor's answer. Off: the first solve starts from the initialization above.
+  bool chordal_start = true;
   // Corner mode: solve the 6-DOF pose graph first and start the corner problem from its
   // answer. The pose graph is smooth and cheap, and brings a drifted initialization within the
   // reach of the reprojection residuals (which fail for corners behind a camera).
@@ -121,8 +133,7 @@ struct SmootherOptions {
   // After each solve, the marginal covariances of every camera pose (and intrinsics when
   // free), of the latest robot pose, and of their robot-camera cross terms.
   bool compute_covariance = true;
-  SmootherCovarianceAlgorithm covariance_algorithm =
-      SmootherCovarianceAlgorithm::kSparseQrSuiteSparse;
+  SmootherCovarianceAlgorithm covariance_algorithm = SmootherCovarianceAlgorithm::kSparseCholesky;
 
   // Incremental mode (exploration): AddCamera re-solves warm-started, so the covariances the
   // explorer reads include every camera mapped so far. Solve() re-solves on demand either way.

@@ -1,0 +1,304 @@
+#include "estimation/smoother/block_marginals.h"
+
+#include <camd.h>
+#include <ceres/cost_function.h>
+#include <cholmod.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <unordered_set>
+
+namespace camnet::smoother_internal {
+namespace {
+
+// CHOLMOD's workspace, released on every path out.
+class Cholmod {
+ public:
+  Cholmod() {
+    cholmod_start(&common_);
+    common_.print = 0;  // failures are reported through the return value, not on stderr
+  }
+  ~Cholmod() {
+    if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
+    cholmod_finish(&common_);
+  }
+  Cholmod(const Cholmod&) = delete;
+  Cholmod& operator=(const Cholmod&) = delete;
+  cholmod_common* common() { return &common_; }
+  cholmod_factor*& factor() { return factor_; }
+
+ private:
+  cholmod_common common_{};
+  cholmod_factor* factor_ = nullptr;
+};
+
+}  // namespace
+
+bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const double*>& blocks,
+                             std::string* message, double min_reciprocal_condition) {
+  offsets_.clear();
+  Z_.resize(0, 0);
+
+  // --- The variable blocks: R (everything else) first, then S in the order given. ---
+  std::vector<double*> all;
+  problem.GetParameterBlocks(&all);
+  std::unordered_map<const double*, int> index;  // block -> variable index
+  std::vector<const double*> variables;
+  std::vector<int> tangent;
+  auto add_variable = [&](const double* b) {
+    index.emplace(b, static_cast<int>(variables.size()));
+    variables.push_back(b);
+    tangent.push_back(problem.ParameterBlockTangentSize(b));
+  };
+  std::unordered_set<const double*> in_s;
+  for (const double* b : blocks) {
+    if (!problem.HasParameterBlock(b) || problem.IsParameterBlockConstant(const_cast<double*>(b))) {
+      *message = "a block asked for is not a variable of the problem";
+      return false;
+    }
+    if (!in_s.insert(b).second) {
+      *message = "a block is asked for twice";
+      return false;
+    }
+  }
+  for (double* b : all) {
+    if (!problem.IsParameterBlockConstant(b) && in_s.count(b) == 0) add_variable(b);
+  }
+  const int num_rest = static_cast<int>(variables.size());
+  for (const double* b : blocks) add_variable(b);
+  const int nb = static_cast<int>(variables.size());
+
+  // --- Which variables each residual block touches, and the block pattern of H. ---
+  std::vector<ceres::ResidualBlockId> residuals;
+  problem.GetResidualBlocks(&residuals);
+  std::vector<int> touched;           // variable indices, residual by residual
+  std::vector<int> touched_start{0};  // residual r's are touched[touched_start[r] ...]
+  std::vector<std::vector<int>> neighbours(nb);
+  std::vector<double*> parameters;
+  for (ceres::ResidualBlockId id : residuals) {
+    problem.GetParameterBlocksForResidualBlock(id, &parameters);
+    const std::size_t first = touched.size();
+    for (const double* b : parameters) {
+      const auto it = index.find(b);
+      touched.push_back(it == index.end() ? -1 : it->second);
+    }
+    for (std::size_t a = first; a < touched.size(); ++a) {
+      for (std::size_t b = first; b < touched.size(); ++b) {
+        if (a != b && touched[a] >= 0 && touched[b] >= 0) {
+          neighbours[touched[a]].push_back(touched[b]);
+        }
+      }
+    }
+    touched_start.push_back(static_cast<int>(touched.size()));
+  }
+  for (auto& list : neighbours) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+
+  // --- Block ordering: CAMD with S as the last constraint set. ---
+  std::vector<int> Ap{0}, Ai;
+  for (const auto& list : neighbours) {
+    Ai.insert(Ai.end(), list.begin(), list.end());
+    Ap.push_back(static_cast<int>(Ai.size()));
+  }
+  std::vector<int> constraint(nb, 0), order(nb);
+  std::fill(constraint.begin() + num_rest, constraint.end(), 1);
+  const int status =
+      camd_order(nb, Ap.data(), Ai.data(), order.data(), nullptr, nullptr, constraint.data());
+  if (status != CAMD_OK && status != CAMD_OK_BUT_JUMBLED) {
+    *message = "CAMD ordering failed";
+    return false;
+  }
+  std::vector<int> position(nb);  // variable -> position in the elimination order
+  for (int k = 0; k < nb; ++k) position[order[k]] = k;
+  for (int v = num_rest; v < nb; ++v) {
+    if (position[v] < num_rest) {
+      *message = "the ordering did not keep the asked-for blocks last";
+      return false;
+    }
+  }
+  // Scalar offsets in the elimination order.
+  std::vector<int> start(nb + 1, 0);
+  for (int k = 0; k < nb; ++k) start[k + 1] = start[k] + tangent[order[k]];
+  const int n = start[nb];
+
+  // --- The lower triangle of P H Pᵀ, block column by block column: each scalar column of block
+  // column k holds the whole diagonal block (CHOLMOD ignores the upper part) and then every
+  // block below it, so a block's rows sit at the same offset in each of its columns. ---
+  std::vector<std::vector<int>> rows_below(nb);  // positions > k coupled to k
+  for (int v = 0; v < nb; ++v) {
+    for (int w : neighbours[v]) {
+      if (position[w] > position[v]) rows_below[position[v]].push_back(position[w]);
+    }
+  }
+  std::vector<std::vector<int>> row_offset(nb);  // offset of each row block in a column of k
+  std::vector<int> column_height(nb);
+  for (int k = 0; k < nb; ++k) {
+    std::sort(rows_below[k].begin(), rows_below[k].end());
+    int height = tangent[order[k]];
+    for (int r : rows_below[k]) {
+      row_offset[k].push_back(height);
+      height += tangent[order[r]];
+    }
+    column_height[k] = height;
+  }
+  std::vector<int> Hp(n + 1, 0);
+  for (int k = 0; k < nb; ++k) {
+    for (int c = start[k]; c < start[k + 1]; ++c) Hp[c + 1] = Hp[c] + column_height[k];
+  }
+  std::vector<int> Hi(Hp[n]);
+  std::vector<double> Hx(Hp[n], 0.0);
+  for (int k = 0; k < nb; ++k) {
+    for (int c = start[k]; c < start[k + 1]; ++c) {
+      int p = Hp[c];
+      for (int r = start[k]; r < start[k + 1]; ++r) Hi[p++] = r;
+      for (int b : rows_below[k]) {
+        for (int r = start[b]; r < start[b + 1]; ++r) Hi[p++] = r;
+      }
+    }
+  }
+  // Where block (row position i >= column position k) starts in each column of k.
+  auto offset_in_column = [&](int i, int k) {
+    if (i == k) return 0;
+    const auto it = std::lower_bound(rows_below[k].begin(), rows_below[k].end(), i);
+    return row_offset[k][it - rows_below[k].begin()];
+  };
+
+  // --- Accumulate JᵀJ residual block by residual block: tangent Jacobians with the robust
+  // loss applied, as the solve and ceres::Covariance use them. ---
+  std::vector<std::vector<double>> jacobian_storage;
+  std::vector<double*> jacobians;
+  std::vector<double> residual_values;
+  for (std::size_t r = 0; r < residuals.size(); ++r) {
+    problem.GetParameterBlocksForResidualBlock(residuals[r], &parameters);
+    const int m = problem.GetCostFunctionForResidualBlock(residuals[r])->num_residuals();
+    const int* vars = touched.data() + touched_start[r];
+    const int count = touched_start[r + 1] - touched_start[r];
+    jacobian_storage.resize(std::max<std::size_t>(jacobian_storage.size(), count));
+    jacobians.assign(count, nullptr);
+    for (int a = 0; a < count; ++a) {
+      if (vars[a] < 0) continue;
+      jacobian_storage[a].resize(static_cast<std::size_t>(m) * tangent[vars[a]]);
+      jacobians[a] = jacobian_storage[a].data();
+    }
+    residual_values.resize(m);
+    double cost = 0.0;
+    if (!problem.EvaluateResidualBlock(residuals[r], true, &cost, residual_values.data(),
+                                       jacobians.data())) {
+      *message = "a residual block could not be evaluated";
+      return false;
+    }
+    for (int a = 0; a < count; ++a) {
+      if (vars[a] < 0) continue;
+      for (int b = 0; b < count; ++b) {
+        if (vars[b] < 0) continue;
+        const int pa = position[vars[a]], pb = position[vars[b]];
+        if (pa < pb) continue;  // the lower triangle: row block pa, column block pb
+        const int ta = tangent[vars[a]], tb = tangent[vars[b]];
+        const Eigen::Map<
+            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+            Ja(jacobians[a], m, ta), Jb(jacobians[b], m, tb);
+        const Eigen::MatrixXd block = Ja.transpose() * Jb;  // ta x tb
+        const int offset = offset_in_column(pa, pb);
+        for (int col = 0; col < tb; ++col) {
+          double* column = Hx.data() + Hp[start[pb] + col] + offset;
+          for (int row = 0; row < ta; ++row) column[row] += block(row, col);
+        }
+      }
+    }
+  }
+
+  Cholmod cholmod;
+  cholmod_common* c = cholmod.common();
+  cholmod_sparse H{};
+  H.nrow = static_cast<std::size_t>(n);
+  H.ncol = static_cast<std::size_t>(n);
+  H.nzmax = Hx.size();
+  H.p = Hp.data();
+  H.i = Hi.data();
+  H.x = Hx.data();
+  H.stype = -1;  // symmetric, lower triangle used
+  H.itype = CHOLMOD_INT;
+  H.xtype = CHOLMOD_REAL;
+  H.dtype = CHOLMOD_DOUBLE;
+  H.sorted = 1;
+  H.packed = 1;
+  // The matrix is already in elimination order.
+  c->nmethods = 1;
+  c->method[0].ordering = CHOLMOD_NATURAL;
+  c->postorder = 0;
+  cholmod_factor*& L = cholmod.factor();
+  L = cholmod_analyze(&H, c);
+  if (L == nullptr) {
+    *message = "CHOLMOD analysis failed";
+    return false;
+  }
+  if (!cholmod_factorize(&H, L, c) || c->status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
+    *message = "the Hessian is not positive definite (rank-deficient Jacobian?)";
+    return false;
+  }
+  // (min diag / max diag)² of L: the square of the reciprocal condition ceres::Covariance
+  // bounds on R of the QR factorization (R = Lᵀ up to signs and the ordering).
+  const double rcond = cholmod_rcond(L, c);
+  if (!(std::sqrt(rcond) >= min_reciprocal_condition)) {
+    *message = "the Hessian is rank deficient (reciprocal condition " +
+               std::to_string(std::sqrt(rcond)) + ")";
+    return false;
+  }
+  // The factor as simplicial LLᵀ, whose last columns hold L_SS.
+  if (!cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, c)) {
+    *message = "CHOLMOD could not convert the factor";
+    return false;
+  }
+  const int first_s = start[num_rest];
+  const int s_size = n - first_s;
+  Eigen::MatrixXd L_ss = Eigen::MatrixXd::Zero(s_size, s_size);
+  const int* Lp = static_cast<const int*>(L->p);
+  const int* Li = static_cast<const int*>(L->i);
+  const double* Lx = static_cast<const double*>(L->x);
+  for (int j = first_s; j < n; ++j) {
+    for (int p = Lp[j]; p < Lp[j + 1]; ++p) L_ss(Li[p] - first_s, j - first_s) = Lx[p];
+  }
+  // Z = L_SS⁻¹ with its rows in elimination order (Σ = ZᵀZ sums over them) and its columns
+  // where each block of S sits in it.
+  Z_ = L_ss.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(s_size, s_size));
+  for (int v = num_rest; v < nb; ++v) {
+    offsets_[variables[v]] = Slot{start[position[v]] - first_s, tangent[v]};
+  }
+  return true;
+}
+
+BlockMarginals::Slot BlockMarginals::SlotOf(const double* block) const {
+  const auto it = offsets_.find(block);
+  if (it == offsets_.end()) {
+    throw std::invalid_argument("BlockMarginals: the block was not among those factored last");
+  }
+  return it->second;
+}
+
+Eigen::MatrixXd BlockMarginals::TangentBlock(const double* a, const double* b) const {
+  const Slot sa = SlotOf(a), sb = SlotOf(b);
+  return Z_.middleCols(sa.offset, sa.size).transpose() * Z_.middleCols(sb.offset, sb.size);
+}
+
+Eigen::MatrixXd BlockMarginals::TangentJoint(const std::vector<const double*>& blocks) const {
+  std::vector<Slot> slots;
+  int size = 0;
+  for (const double* b : blocks) {
+    slots.push_back(SlotOf(b));
+    size += slots.back().size;
+  }
+  Eigen::MatrixXd Zs(Z_.rows(), size);
+  int offset = 0;
+  for (const Slot& slot : slots) {
+    Zs.middleCols(offset, slot.size) = Z_.middleCols(slot.offset, slot.size);
+    offset += slot.size;
+  }
+  return Zs.transpose() * Zs;
+}
+
+}  // namespace camnet::smoother_internal
