@@ -71,31 +71,77 @@ struct EdgeData {
   double border_px = 0.0;  // mean width of the black border, px
 };
 
-// Where the profile along `t` first falls through `mid` (white outside to black inside),
-// closest to the transversal's edge point; nothing if it never does.
+// Where the profile along `t` falls through `mid` (white outside to black inside), closest
+// to the transversal's edge point; nothing if it never does or the profile leaves the image.
+// The profile is sampled at n + 1 points and the crossing interpolated between neighbours.
+// Samples are taken from the edge point outward, in both directions, and the search stops
+// once no unexamined pair of samples can hold a closer crossing: libapriltag's edge is within
+// about a pixel, so most of the profile (which reaches up to 3 px to either side) is never
+// sampled. The answer is the one a scan of every sample would give.
 std::optional<Eigen::Vector2d> Crossing(const GrayImageView& image, const Transversal& t,
                                         double mid) {
-  const double length = (t.inner - t.outer).norm();
+  const Eigen::Vector2d span = t.inner - t.outer;
+  const double length = span.norm();
   const int n = std::max(4, static_cast<int>(std::ceil(length * kProfileSamplesPerPx)));
+  const auto point_at = [&](int i) {
+    return (t.outer + span * (static_cast<double>(i) / n)).eval();
+  };
+  // The sampled region is convex: the whole profile is inside iff both of its ends are.
+  const Eigen::Vector2d first = point_at(0), last = point_at(n);
+  if (std::isnan(Sample(image, first.x(), first.y())) ||
+      std::isnan(Sample(image, last.x(), last.y()))) {
+    return std::nullopt;
+  }
+  std::vector<double> values(static_cast<std::size_t>(n) + 1, NAN);
+  const auto value_at = [&](int i) {
+    double& v = values[static_cast<std::size_t>(i)];
+    if (std::isnan(v)) {
+      const Eigen::Vector2d p = point_at(i);
+      v = Sample(image, p.x(), p.y());
+    }
+    return v;
+  };
+  // The edge point's position along the profile, in samples (it lies on the profile's line:
+  // a homography maps the transversal's line to a line).
+  const double e = std::clamp(span.dot(t.edge - t.outer) / (length * length), 0.0, 1.0) * n;
+  const double px_per_sample = length / n;
+  // Pairs (i - 1, i), i = 1..n; the pair starting below e and the one above it come first.
+  int down = std::clamp(static_cast<int>(std::floor(e)), 0, n - 1) + 1;  // next pair downward
+  int up = down + 1;                                                     // next pair upward
   std::optional<Eigen::Vector2d> best;
   double best_distance = HUGE_VAL;
-  double previous = NAN;
-  Eigen::Vector2d previous_point = t.outer;
-  for (int i = 0; i <= n; ++i) {
-    const Eigen::Vector2d point = t.outer + (t.inner - t.outer) * (static_cast<double>(i) / n);
-    const double value = Sample(image, point.x(), point.y());
-    if (std::isnan(value)) return std::nullopt;
-    if (i > 0 && previous > mid && value <= mid) {
-      const double a = (previous - mid) / (previous - value);
-      const Eigen::Vector2d crossing = previous_point + a * (point - previous_point);
-      const double distance = (crossing - t.edge).norm();
-      if (distance < best_distance) {
-        best_distance = distance;
-        best = crossing;
-      }
+  int best_pair = 0;
+  const auto examine = [&](int i) {
+    const double previous = value_at(i - 1), value = value_at(i);
+    if (!(previous > mid && value <= mid)) return;
+    const double a = (previous - mid) / (previous - value);
+    const Eigen::Vector2d previous_point = point_at(i - 1);
+    const Eigen::Vector2d crossing = previous_point + a * (point_at(i) - previous_point);
+    const double distance = (crossing - t.edge).norm();
+    // A scan from the outer end keeps the first of equally close crossings.
+    if (distance < best_distance || (distance == best_distance && i < best_pair)) {
+      best_distance = distance;
+      best = crossing;
+      best_pair = i;
     }
-    previous = value;
-    previous_point = point;
+  };
+  // How far (px) the closest point of pair i can be from the edge point, along the profile;
+  // the edge point may sit off the profile's line by rounding only.
+  const auto reach = [&](int i) {
+    const double lo = i - 1, hi = i;
+    const double along = e < lo ? lo - e : (e > hi ? e - hi : 0.0);
+    return along * px_per_sample;
+  };
+  while (down >= 1 || up <= n) {
+    const double d_down = down >= 1 ? reach(down) : HUGE_VAL;
+    const double d_up = up <= n ? reach(up) : HUGE_VAL;
+    // 1e-9 px of slack for the rounding of the projection above.
+    if (std::min(d_down, d_up) > best_distance + 1e-9) break;
+    if (d_down <= d_up) {
+      examine(down--);
+    } else {
+      examine(up++);
+    }
   }
   return best;
 }

@@ -10,6 +10,7 @@
 #include <apriltag/tag36h11.h>
 #include <benchmark/benchmark.h>
 
+#include <time.h>
 #include <cstdio>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -88,6 +89,55 @@ void BM_BareApriltagDetect(benchmark::State& state) {
   tag36h11_destroy(family);
 }
 BENCHMARK(BM_BareApriltagDetect)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// camnet's wrapper against the bare library, alternating the two on every iteration so that
+// a shared machine's load drifts through both alike: counters wrapper_ms, bare_ms (thread CPU
+// per image), overhead = wrapper / bare - 1 (the acceptance item: <= 10 %), and the same for
+// the wrapper with subpixel_edges off (overhead_no_refinement), which isolates what the edge
+// re-measurement costs from the rest of the wrapper (the copy, the conversion, the sort).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+void BM_WrapperOverhead(benchmark::State& state) {
+  const cv::Mat& image = BenchImage();
+  DetectorOptions options;
+  options.quad_decimate = static_cast<double>(state.range(0));
+  TagDetector wrapper(options);
+  options.subpixel_edges = false;
+  TagDetector unrefined(options);
+  apriltag_family_t* family = tag36h11_create();
+  apriltag_detector_t* td = apriltag_detector_create();
+  apriltag_detector_add_family_bits(td, family, 2);
+  td->quad_decimate = static_cast<float>(state.range(0));
+  image_u8_t im{image.cols, image.rows, static_cast<int32_t>(image.step[0]),
+                const_cast<std::uint8_t*>(image.ptr<std::uint8_t>())};
+  const GrayImageView view = testing::ViewOfMat(image);
+  double wrapper_ms = 0.0, unrefined_ms = 0.0, bare_ms = 0.0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuMs();
+    benchmark::DoNotOptimize(wrapper.Detect(view, 0, 0, nullptr));
+    const double t1 = ThreadCpuMs();
+    zarray_t* detections = apriltag_detector_detect(td, &im);
+    apriltag_detections_destroy(detections);
+    const double t2 = ThreadCpuMs();
+    benchmark::DoNotOptimize(unrefined.Detect(view, 0, 0, nullptr));
+    const double t3 = ThreadCpuMs();
+    wrapper_ms += t1 - t0;
+    bare_ms += t2 - t1;
+    unrefined_ms += t3 - t2;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["wrapper_ms"] = wrapper_ms / n;
+  state.counters["bare_ms"] = bare_ms / n;
+  state.counters["overhead"] = wrapper_ms / bare_ms - 1.0;
+  state.counters["overhead_no_refinement"] = unrefined_ms / bare_ms - 1.0;
+  apriltag_detector_destroy(td);
+  tag36h11_destroy(family);
+}
+BENCHMARK(BM_WrapperOverhead)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 // What a new detector costs (tag36h11's decode table for 2 bit errors): why
 // batch detection keeps one detector per worker for all its images.
