@@ -105,16 +105,26 @@ void Ekf::JosephUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& K, con
   //   F = (P H^T) L^-T,  E = (P H^T - K S) L^-T.
   // F F^T is the information the detection brings; E E^T >= 0 is what an imperfect K costs, and
   // it is second order in the error of K: the Joseph form's robustness. Both terms go into one
-  // product of inner dimension 12 on the upper triangle, which is then mirrored: one pass over P.
+  // product of inner dimension 12 on the upper triangle (6 when E vanishes), which is then
+  // mirrored: one pass over P.
   const int n = static_cast<int>(PHt.rows());
   const auto L_lower = L.triangularView<Eigen::Lower>();
-  Eigen::MatrixXd A(n, 2 * kC);
-  A.leftCols<kC>() = L_lower.solve((PHt - K * S).transpose()).transpose();
-  A.rightCols<kC>() = L_lower.solve(PHt.transpose()).transpose();
-  Eigen::MatrixXd B = A;
-  B.rightCols<kC>() *= -1.0;
+  const Eigen::MatrixXd E = L_lower.solve((PHt - K * S).transpose()).transpose();
+  const Eigen::MatrixXd F = L_lower.solve(PHt.transpose()).transpose();
   auto P = state_.MutableCovariance();
-  P.triangularView<Eigen::Upper>() += A * B.transpose();
+  // With the gain of Update, K S = P H^T up to rounding, so E is rounding: when |E| <= 1e-8 |F|,
+  // E E^T is below 1e-16 of F F^T, under the last bit of P's entries, and adding it would
+  // change nothing but the time (half the flops of the pass).
+  if (E.squaredNorm() <= 1e-16 * F.squaredNorm()) {
+    P.selfadjointView<Eigen::Upper>().rankUpdate(F, -1.0);
+  } else {
+    Eigen::MatrixXd A(n, 2 * kC);
+    A.leftCols<kC>() = E;
+    A.rightCols<kC>() = F;
+    Eigen::MatrixXd B = A;
+    B.rightCols<kC>() *= -1.0;
+    P.triangularView<Eigen::Upper>() += A * B.transpose();
+  }
   MirrorUpperToLower(P);
 }
 
