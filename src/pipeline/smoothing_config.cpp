@@ -62,8 +62,8 @@ SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions o
   node.ExpectKeys({"use_calibration_images", "alternative_starts", "joint_camera_covariance",
                    "measurements", "robot_poses", "keyframe_distance_m", "keyframe_angle_rad",
                    "intrinsics", "initialization", "linear_solver", "corner_loss",
-                   "corner_loss_scale_px", "pose_graph_warm_start", "max_iterations", "num_threads",
-                   "compute_covariance"});
+                   "corner_loss_scale_px", "pose_graph_warm_start", "chordal_start",
+                   "max_iterations", "num_threads", "compute_covariance"});
   SmootherOptions& s = o.smoother;
   o.use_calibration_images = node.Get<bool>("use_calibration_images", o.use_calibration_images);
   o.alternative_starts = node.Get<bool>("alternative_starts", o.alternative_starts);
@@ -84,6 +84,7 @@ SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions o
   if (const auto n = node.Optional("corner_loss")) s.corner_loss = ParseName(*n, kLosses);
   s.corner_loss_scale_px = node.Get<double>("corner_loss_scale_px", s.corner_loss_scale_px);
   s.pose_graph_warm_start = node.Get<bool>("pose_graph_warm_start", s.pose_graph_warm_start);
+  s.chordal_start = node.Get<bool>("chordal_start", s.chordal_start);
   s.max_iterations = node.Get<int>("max_iterations", s.max_iterations);
   s.num_threads = node.Get<int>("num_threads", s.num_threads);
   s.compute_covariance = node.Get<bool>("compute_covariance", s.compute_covariance);

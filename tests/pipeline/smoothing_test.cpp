@@ -140,6 +140,7 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
       "  intrinsics: prior\n"
       "  initialization: ekf\n"
       "  linear_solver: sparse_schur\n"
+      "  chordal_start: false\n"
       "  max_iterations: 7\n",
       "map.yaml");
   EXPECT_FALSE(c.smoothing.use_calibration_images);
@@ -151,12 +152,14 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
   EXPECT_EQ(c.smoothing.smoother.initialization, SmootherInitialization::kFilter);
   EXPECT_EQ(c.smoothing.smoother.linear_solver, SmootherLinearSolver::kSparseSchur);
   EXPECT_EQ(c.smoothing.smoother.max_iterations, 7);
+  EXPECT_FALSE(c.smoothing.smoother.chordal_start);
   // Defaults: the offline settings.
   const MappingConfig d = LoadMappingConfigFromString("{}", "map.yaml");
   EXPECT_TRUE(d.smoothing.use_calibration_images);
   EXPECT_TRUE(d.smoothing.alternative_starts);
   EXPECT_FALSE(d.smoothing.joint_camera_covariance);
   EXPECT_EQ(d.smoothing.smoother.intrinsics, SmootherIntrinsics::kFree);
+  EXPECT_TRUE(d.smoothing.smoother.chordal_start);
 
   const auto error = [](const std::string& yaml) -> std::string {
     try {
