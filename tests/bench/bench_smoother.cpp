@@ -6,12 +6,17 @@
 //
 // The timed region is Solve() alone (Levenberg-Marquardt, warm start included, plus the
 // marginal covariances); building the scene and recording it are not timed. Counters:
-// solve_s and covariance_s split the time, poses / corners / iterations give the size.
+// solve_s and covariance_s split the (wall) time, cpu_s is the thread's CPU time of the whole
+// Solve() (what counts on a shared machine: Solve runs on one thread), poses / corners /
+// iterations give the size; main_iterations and *_s_per_iteration the main (corner or pose)
+// stage's Levenberg-Marquardt iterations and its (wall) time per iteration, total, in residual
+// and Jacobian evaluation and in the linear solver.
 //
 //   build/<dir>/bench/bench_smoother --benchmark_filter=Length
 // Tables and the discussion: docs/smoother_network.md.
 
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +34,12 @@ using smoother_testing::FeedScene;
 using smoother_testing::MakeScene;
 using smoother_testing::Scene;
 using smoother_testing::SceneOptions;
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // One scene per (length, cameras), built once: generating 5 km of detections takes seconds.
 const Scene& CachedScene(int length_m, int cameras) {
@@ -59,13 +70,15 @@ void BM_Smoother(benchmark::State& state) {
   options.linear_solver = static_cast<SmootherLinearSolver>(state.range(3));
   options.intrinsics = SmootherIntrinsics::kFreeWithPrior;
   SmootherSummary summary;
-  double solve = 0.0, covariance = 0.0;
+  double solve = 0.0, covariance = 0.0, cpu = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     NetworkSmoother smoother(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
     FeedScene(scene, smoother);
     state.ResumeTiming();
+    const double cpu_start = ThreadCpuSeconds();
     summary = smoother.Solve();
+    cpu += ThreadCpuSeconds() - cpu_start;
     solve += summary.solve_seconds;
     covariance += summary.covariance_seconds;
     if (!summary.usable || !summary.covariance_ok) state.SkipWithError(summary.message.c_str());
@@ -73,10 +86,20 @@ void BM_Smoother(benchmark::State& state) {
   const double n = static_cast<double>(state.iterations());
   state.counters["solve_s"] = solve / n;
   state.counters["covariance_s"] = covariance / n;
+  state.counters["cpu_s"] = cpu / n;
   state.counters["poses"] = summary.num_robot_poses;
   state.counters["corners"] = summary.num_corner_residuals;
   state.counters["pose_factors"] = summary.num_pose_residuals;
   state.counters["iterations"] = summary.iterations;
+#ifndef CAMNET_BENCH_BASELINE  // (apps/scripts/bench_baseline.sh: a commit without these)
+  // The main (corner or pose) stage: iterations and seconds per iteration.
+  state.counters["main_iterations"] = summary.main_iterations;
+  state.counters["s_per_iteration"] = summary.main_seconds / summary.main_iterations;
+  state.counters["eval_s_per_iteration"] =
+      summary.main_evaluation_seconds / summary.main_iterations;
+  state.counters["linear_s_per_iteration"] =
+      summary.main_linear_solver_seconds / summary.main_iterations;
+#endif
   state.counters["length_m"] = static_cast<double>(scene.steps.size()) * 0.1;
 }
 

@@ -76,6 +76,11 @@ SmootherSummary NetworkSmoother::Solve() {
   summary.ceres_report = solver_summary.FullReport();
   summary.initialization_warning = s.filter_dropped;
   summary.iterations += static_cast<int>(solver_summary.iterations.size());
+  summary.main_iterations = static_cast<int>(solver_summary.iterations.size());
+  summary.main_seconds = solver_summary.total_time_in_seconds;
+  summary.main_evaluation_seconds = solver_summary.residual_evaluation_time_in_seconds +
+                                    solver_summary.jacobian_evaluation_time_in_seconds;
+  summary.main_linear_solver_seconds = solver_summary.linear_solver_time_in_seconds;
   summary.initial_cost = solver_summary.initial_cost;
   summary.final_cost = solver_summary.final_cost;
   summary.num_robot_poses = static_cast<int>(s.graph.nodes.size());

@@ -58,6 +58,12 @@ struct SmootherSummary {
   int num_corner_residuals = 0;  // 2-vector reprojection residuals
   int num_pose_residuals = 0;    // 6-DOF camera-robot residuals
   int num_odometry_residuals = 0;
+  // The main stage alone (corners, or poses in pose-graph mode): its Levenberg-Marquardt
+  // iterations and where its time went, for the cost per iteration (docs/performance.md).
+  int main_iterations = 0;
+  double main_seconds = 0.0;             // Ceres' total for the stage
+  double main_evaluation_seconds = 0.0;  // residual and Jacobian evaluation
+  double main_linear_solver_seconds = 0.0;
   // Ceres' Summary::FullReport() of the main stage: where the time went (Jacobian evaluation,
   // linear solver), the ordering, the termination. `camnet map|compare -v` prints it.
   std::string ceres_report;
