@@ -56,7 +56,10 @@ TEST_P(SmoothingStarts, ReachTheOptimumOfAStartAtTheTruth) {
   std::unique_ptr<Estimator> ekf = MakeEstimator(Backend::kEkf, dataset, BackendOptions{});
   const MappingRun filtered = pipeline.Filter(dataset, prepared, *ekf, "ekf");
 
-  const SmoothingOptions options;  // the defaults: alternative starts on
+  // Alternative starts on (the default), over the smoother's relocalized start: the one these
+  // runs were found with (the smoother's own default start is chordal now, checked below).
+  SmoothingOptions options;
+  options.smoother.chordal_start = false;
   const SmoothingRun run =
       RunSmoothing(pipeline, dataset, prepared, target, options, &filtered.results.estimate);
   // The reference: the same problem started at the ground truth.
@@ -72,6 +75,12 @@ TEST_P(SmoothingStarts, ReachTheOptimumOfAStartAtTheTruth) {
   }
   EXPECT_NEAR(run.summary.final_cost, from_truth.final_cost, 1e-4 * from_truth.final_cost)
       << "chosen start: " << run.chosen_start;
+  // The smoother's default start (SmootherOptions::chordal_start) alone reaches it too.
+  SmoothingOptions single;
+  single.alternative_starts = false;
+  const SmoothingRun chordal = RunSmoothing(pipeline, dataset, prepared, target, single, nullptr);
+  ASSERT_TRUE(chordal.summary.usable) << chordal.summary.message;
+  EXPECT_NEAR(chordal.summary.final_cost, from_truth.final_cost, 1e-4 * from_truth.final_cost);
 
   // And it is a good map: within its own covariance, better than the filter's trajectory.
   const MapMetrics smoothed =

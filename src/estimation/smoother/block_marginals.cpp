@@ -2,6 +2,8 @@
 
 #include <camd.h>
 #include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
 #include <cholmod.h>
 
 #include <Eigen/Core>
@@ -169,28 +171,78 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
   };
 
   // --- Accumulate JᵀJ residual block by residual block: tangent Jacobians with the robust
-  // loss applied, as the solve and ceres::Covariance use them. ---
-  std::vector<std::vector<double>> jacobian_storage;
-  std::vector<double*> jacobians;
+  // loss applied as the solve and ceres::Covariance apply it (Ceres' Corrector: Triggs et al.,
+  // "Bundle adjustment: a modern synthesis", 4.3). The cost functions are called directly and
+  // each manifold's PlusJacobian is taken once per block, not once per residual. ---
+  std::vector<int> ambient(nb);
+  std::vector<std::vector<double>> plus_jacobian(nb);  // ambient x tangent, row-major; empty: I
+  for (int v = 0; v < nb; ++v) {
+    ambient[v] = problem.ParameterBlockSize(variables[v]);
+    const ceres::Manifold* manifold = problem.GetManifold(variables[v]);
+    if (manifold == nullptr) continue;
+    plus_jacobian[v].resize(static_cast<std::size_t>(ambient[v]) * tangent[v]);
+    if (!manifold->PlusJacobian(variables[v], plus_jacobian[v].data())) {
+      *message = "a manifold's PlusJacobian failed";
+      return false;
+    }
+  }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<std::vector<double>> ambient_storage, tangent_storage;
+  std::vector<double*> ambient_jacobians;
   std::vector<double> residual_values;
   for (std::size_t r = 0; r < residuals.size(); ++r) {
     problem.GetParameterBlocksForResidualBlock(residuals[r], &parameters);
-    const int m = problem.GetCostFunctionForResidualBlock(residuals[r])->num_residuals();
+    const ceres::CostFunction& cost = *problem.GetCostFunctionForResidualBlock(residuals[r]);
+    const ceres::LossFunction* loss = problem.GetLossFunctionForResidualBlock(residuals[r]);
+    const int m = cost.num_residuals();
     const int* vars = touched.data() + touched_start[r];
     const int count = touched_start[r + 1] - touched_start[r];
-    jacobian_storage.resize(std::max<std::size_t>(jacobian_storage.size(), count));
-    jacobians.assign(count, nullptr);
+    if (static_cast<int>(ambient_storage.size()) < count) {
+      ambient_storage.resize(count);
+      tangent_storage.resize(count);
+    }
+    ambient_jacobians.assign(count, nullptr);
     for (int a = 0; a < count; ++a) {
       if (vars[a] < 0) continue;
-      jacobian_storage[a].resize(static_cast<std::size_t>(m) * tangent[vars[a]]);
-      jacobians[a] = jacobian_storage[a].data();
+      ambient_storage[a].resize(static_cast<std::size_t>(m) * ambient[vars[a]]);
+      ambient_jacobians[a] = ambient_storage[a].data();
     }
     residual_values.resize(m);
-    double cost = 0.0;
-    if (!problem.EvaluateResidualBlock(residuals[r], true, &cost, residual_values.data(),
-                                       jacobians.data())) {
+    if (!cost.Evaluate(parameters.data(), residual_values.data(), ambient_jacobians.data())) {
       *message = "a residual block could not be evaluated";
       return false;
+    }
+    // Robust loss: J <- sqrt(ρ') (I - α r rᵀ / |r|²) J, the Jacobian the solver uses.
+    double sqrt_rho1 = 1.0, alpha_sq_norm = 0.0;
+    if (loss != nullptr) {
+      double sq_norm = 0.0;
+      for (int k = 0; k < m; ++k) sq_norm += residual_values[k] * residual_values[k];
+      double rho[3];
+      loss->Evaluate(sq_norm, rho);
+      sqrt_rho1 = std::sqrt(rho[1]);
+      if (sq_norm != 0.0 && rho[2] > 0.0) {
+        const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * sq_norm * rho[2] / rho[1]);
+        alpha_sq_norm = alpha / sq_norm;
+      }
+    }
+    for (int a = 0; a < count; ++a) {
+      if (vars[a] < 0) continue;
+      const int v = vars[a];
+      tangent_storage[a].resize(static_cast<std::size_t>(m) * tangent[v]);
+      Eigen::Map<RowMajor> J(tangent_storage[a].data(), m, tangent[v]);
+      const Eigen::Map<const RowMajor> J_ambient(ambient_jacobians[a], m, ambient[v]);
+      if (plus_jacobian[v].empty()) {
+        J = J_ambient;
+      } else {
+        J.noalias() =
+            J_ambient * Eigen::Map<const RowMajor>(plus_jacobian[v].data(), ambient[v], tangent[v]);
+      }
+      if (alpha_sq_norm != 0.0) {
+        const Eigen::Map<const Eigen::VectorXd> res(residual_values.data(), m);
+        const Eigen::RowVectorXd rtj = res.transpose() * J;
+        J -= alpha_sq_norm * res * rtj;
+      }
+      if (sqrt_rho1 != 1.0) J *= sqrt_rho1;
     }
     for (int a = 0; a < count; ++a) {
       if (vars[a] < 0) continue;
@@ -199,14 +251,16 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
         const int pa = position[vars[a]], pb = position[vars[b]];
         if (pa < pb) continue;  // the lower triangle: row block pa, column block pb
         const int ta = tangent[vars[a]], tb = tangent[vars[b]];
-        const Eigen::Map<
-            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-            Ja(jacobians[a], m, ta), Jb(jacobians[b], m, tb);
-        const Eigen::MatrixXd block = Ja.transpose() * Jb;  // ta x tb
+        const double* Ja = tangent_storage[a].data();
+        const double* Jb = tangent_storage[b].data();
         const int offset = offset_in_column(pa, pb);
         for (int col = 0; col < tb; ++col) {
           double* column = Hx.data() + Hp[start[pb] + col] + offset;
-          for (int row = 0; row < ta; ++row) column[row] += block(row, col);
+          for (int row = 0; row < ta; ++row) {
+            double sum = 0.0;
+            for (int k = 0; k < m; ++k) sum += Ja[k * ta + row] * Jb[k * tb + col];
+            column[row] += sum;
+          }
         }
       }
     }
