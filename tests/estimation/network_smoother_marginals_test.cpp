@@ -127,5 +127,15 @@ TEST(NetworkSmootherMarginalsTest, UnknownUnsolvedOrRepeatedCamerasAreRefused) {
   EXPECT_EQ(smoother.RobotCamerasCovariance({}).rows(), 3);
 }
 
+TEST(NetworkSmootherMarginalsTest, NothingToEstimateGivesZeroCovariances) {
+  // Before any motion or camera, the only pose is the (constant) gauge: nothing is a variable.
+  const Scene scene = TwoLaps(25);
+  NetworkSmoother smoother(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target);
+  const SmootherSummary summary = smoother.Solve();
+  EXPECT_TRUE(summary.usable) << summary.message;
+  EXPECT_TRUE(smoother.RobotCovariance().isZero(0.0));
+  EXPECT_TRUE(smoother.RobotCamerasCovariance({}).isZero(0.0));
+}
+
 }  // namespace
 }  // namespace camnet

@@ -69,6 +69,8 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
   for (double* b : all) {
     if (!problem.IsParameterBlockConstant(b) && in_s.count(b) == 0) add_variable(b);
   }
+  // Nothing asked for: nothing to factor (also when nothing is a variable at all).
+  if (blocks.empty()) return true;
   const int num_rest = static_cast<int>(variables.size());
   for (const double* b : blocks) add_variable(b);
   const int nb = static_cast<int>(variables.size());

@@ -29,7 +29,8 @@ namespace camnet::smoother_internal {
 class BlockMarginals {
  public:
   // Factors the problem's Hessian with `blocks` (variable blocks of `problem`, each once) last.
-  // Every other non-constant block is marginalized out. Returns false, with the reason in
+  // Every other non-constant block is marginalized out; with no block asked for nothing is
+  // factored (and the object is empty). Returns false, with the reason in
   // *message, when a block is not a variable of the problem or H is rank deficient
   // (a reciprocal condition number of L below min_reciprocal_condition, the test
   // ceres::Covariance makes on its QR factor); the object is then empty.
