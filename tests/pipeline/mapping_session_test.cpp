@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "camnet/eval/metrics.h"
 #include "camnet/pipeline/backend.h"
@@ -194,6 +195,21 @@ TEST(MappingSession, RunMappingIsTheReplay) {
   }
   ExpectSameMap(outcome.session.ekf.results.estimate, replayed.ekf.results.estimate);
   EXPECT_FALSE(outcome.session.smoother.has_value());
+}
+
+// The smoother's refinement too: two of the same run in one process give the same bits, with
+// the heap rearranged in between (its marginals once ordered the variables by address).
+TEST(MappingSession, TwoSmootherRefinementsInOneProcessGiveTheSameBits) {
+  const Dataset& dataset = testing::SmallLoopDataset(3);
+  const MappingOutcome first = RunMapping(dataset, {}, SessionOptions{}, true);
+  std::vector<std::vector<double>> clutter;  // blocks of assorted sizes left on the heap
+  for (int i = 0; i < 2000; ++i) clutter.emplace_back(1 + (i * 37) % 23);
+  const MappingOutcome second = RunMapping(dataset, {}, SessionOptions{}, true);
+  ASSERT_TRUE(first.session.smoother.has_value() && second.session.smoother.has_value());
+  ASSERT_TRUE(first.session.smoother->summary.covariance_ok);
+  EXPECT_EQ(first.session.smoother->chosen_start, second.session.smoother->chosen_start);
+  ExpectSameMap(first.session.smoother->run.results.estimate,
+                second.session.smoother->run.results.estimate);
 }
 
 }  // namespace

@@ -66,9 +66,25 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
       return false;
     }
   }
-  for (double* b : all) {
-    if (!problem.IsParameterBlockConstant(b) && in_s.count(b) == 0) add_variable(b);
+  // R in the order the residual blocks first touch them (the order they were added), not in
+  // GetParameterBlocks' order, which is by address: CAMD breaks ties by the input order, and the
+  // sums of the factorization follow the ordering, so an address order would make the last bits
+  // of the covariances (1e-8 of them, through the Hessian's condition) depend on the heap, and a
+  // live run differ from the replay of its recording (docs/online.md). A variable no residual
+  // touches (H singular: the factorization fails below) comes last.
+  auto consider = [&](double* b) {
+    if (index.count(b) == 0 && in_s.count(b) == 0 && !problem.IsParameterBlockConstant(b)) {
+      add_variable(b);
+    }
+  };
+  std::vector<ceres::ResidualBlockId> residuals;
+  problem.GetResidualBlocks(&residuals);  // program order
+  std::vector<double*> parameters;
+  for (ceres::ResidualBlockId id : residuals) {
+    problem.GetParameterBlocksForResidualBlock(id, &parameters);
+    for (double* b : parameters) consider(b);
   }
+  for (double* b : all) consider(b);
   // Nothing asked for: nothing to factor (also when nothing is a variable at all).
   if (blocks.empty()) return true;
   const int num_rest = static_cast<int>(variables.size());
@@ -76,12 +92,9 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
   const int nb = static_cast<int>(variables.size());
 
   // --- Which variables each residual block touches, and the block pattern of H. ---
-  std::vector<ceres::ResidualBlockId> residuals;
-  problem.GetResidualBlocks(&residuals);
   std::vector<int> touched;           // variable indices, residual by residual
   std::vector<int> touched_start{0};  // residual r's are touched[touched_start[r] ...]
   std::vector<std::vector<int>> neighbours(nb);
-  std::vector<double*> parameters;
   for (ceres::ResidualBlockId id : residuals) {
     problem.GetParameterBlocksForResidualBlock(id, &parameters);
     const std::size_t first = touched.size();
