@@ -1,6 +1,7 @@
 // `camnet experiment compare --scenario config/office.yaml --seeds 20 [--odometry-noise-scale S]`:
 // the filter-vs-smoother study of docs/filter_vs_smoother.md (camnet/experiment/compare_study.h).
-// Prints the per-seed table, the means and the consistency tests, and writes them as JSON with
+// Prints the per-seed table, the means and the consistency tests (with --crlb, both back-ends'
+// efficiency against the Cramér–Rao bound: docs/accuracy.md), and writes them as JSON with
 // --out.
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "camnet/commands.h"
+#include "camnet/eval/efficiency.h"
 #include "camnet/experiment/compare_study.h"
 #include "camnet/io/atomic_file.h"
 #include "camnet/pipeline/pipeline_config.h"
@@ -28,6 +30,8 @@ struct CompareStudyArgs {
   bool check_optimum = false;
   bool truth_intrinsics = false;
   std::optional<double> pixel_sigma;
+  bool crlb = false;
+  std::string ekf_jacobians;  // empty: the config's ekf section decides
   std::string out;
 };
 
@@ -58,8 +62,12 @@ int RunStudy(const CompareStudyArgs& args) {
       options.scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
   if (args.pixel_sigma) options.scenario.options.observation.pixel_sigma = *args.pixel_sigma;
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
+  if (!args.ekf_jacobians.empty()) {
+    options.config.ekf = WithEkfJacobians(options.config.ekf, args.ekf_jacobians);
+  }
   options.check_optimum = args.check_optimum;
   options.truth_intrinsics = args.truth_intrinsics;
+  options.crlb = args.crlb;
 
   const std::vector<CompareSeedResult> results = RunSeeds<CompareSeedResult>(
       args.seeds, args.first_seed, args.threads,
@@ -113,6 +121,11 @@ int RunStudy(const CompareStudyArgs& args) {
     }
     std::printf("\n");
   }
+  if (args.crlb) {
+    for (int backend = 0; backend < 2; ++backend) {
+      std::printf("%s", FormatEfficiencyTable(names[backend], summary.efficiency[backend]).c_str());
+    }
+  }
   if (!args.out.empty()) {
     WriteFileAtomically(args.out,
                         CompareStudyJson(args.scenario, args.first_seed, args.odometry_noise_scale,
@@ -152,6 +165,13 @@ void AddExperimentCompareCommand(CLI::App& experiment) {
   cmd->add_flag("--truth-intrinsics", args->truth_intrinsics,
                 "Give every camera the simulator's intrinsics and hold them fixed in the smoother "
                 "(isolates the poses' consistency from the calibration's)");
+  cmd->add_flag("--crlb", args->crlb,
+                "Also compute each seed's Cramér–Rao bound and report both back-ends' efficiency "
+                "(bound / mean squared error) per camera and pooled (docs/accuracy.md)");
+  cmd->add_option("--ekf-jacobians", args->ekf_jacobians,
+                  "Where the EKF's Jacobians are evaluated: latest, first_estimate, or truth (the "
+                  "ideal EKF, for diagnosis); default: the config's ekf section (first_estimate)")
+      ->check(CLI::IsMember({"latest", "first_estimate", "truth"}));
   cmd->add_option("--out", args->out, "Write the summary as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });
 }

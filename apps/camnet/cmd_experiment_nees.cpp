@@ -30,6 +30,7 @@ struct NeesArgs {
   bool no_delayed_placement = false;
   bool plain_jacobians = false;
   bool plain_propagation = false;
+  std::string ekf_jacobians;  // overrides the two above when given
   std::string out;
 };
 
@@ -52,6 +53,7 @@ int RunNees(const NeesArgs& args) {
   ekf.shared_error = SharedErrorModelNames().at(args.shared_error);  // CLI11 checked the name
   ekf.first_estimate_jacobians = !args.plain_jacobians;
   ekf.first_estimate_propagation = !args.plain_propagation;
+  if (!args.ekf_jacobians.empty()) ekf = WithEkfJacobians(ekf, args.ekf_jacobians);
 
   const std::vector<NeesSeedResult> results = RunSeeds<NeesSeedResult>(
       args.seeds, args.first_seed, args.threads,
@@ -120,6 +122,10 @@ void AddExperimentCommand(CLI::App& app) {
                 "EKF Jacobians at the latest estimates instead of the first estimates");
   cmd->add_flag("--plain-propagation", args->plain_propagation,
                 "First-estimate measurement Jacobians, but the propagation's own F");
+  cmd->add_option("--ekf-jacobians", args->ekf_jacobians,
+                  "latest, first_estimate or truth (the ideal EKF: every Jacobian at the ground "
+                  "truth); overrides --plain-jacobians and --plain-propagation")
+      ->check(CLI::IsMember({"latest", "first_estimate", "truth"}));
   cmd->add_option("--out", args->out, "Write the summary as JSON");
   cmd->callback([args] { SetExitCode(RunNees(*args)); });
 }

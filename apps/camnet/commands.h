@@ -20,6 +20,7 @@ void AddCalibrateCommand(CLI::App& app);
 void AddMapCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
+void AddCrlbCommand(CLI::App& app);
 void AddOnlineCommand(CLI::App& app);
 void AddEventsCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);

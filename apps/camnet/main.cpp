@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   camnet::cli::AddMapCommand(app);
   camnet::cli::AddEvalCommand(app);
   camnet::cli::AddCompareCommand(app);
+  camnet::cli::AddCrlbCommand(app);
   camnet::cli::AddOnlineCommand(app);
   camnet::cli::AddEventsCommand(app);
   camnet::cli::AddPosegraphCommand(app);

@@ -9,6 +9,8 @@
 
 #include "camnet/eval/intrinsics_errors.h"
 #include "camnet/eval/metrics.h"
+#include "camnet/pipeline/cramer_rao.h"
+#include "camnet/pipeline/ekf_ground_truth.h"
 #include "camnet/pipeline/run_mapping.h"
 #include "camnet/sim/scenario_runner.h"
 #include "camnet/target/target_config.h"
@@ -139,6 +141,7 @@ CompareSeedResult RunCompareSeed(const CompareStudyOptions& study, int seed) {
   options.config = study.config;
   options.config.smoothing.joint_camera_covariance = true;  // for the joint NEES
   options.ekf_joint_camera_covariance = true;
+  if (study.config.ekf.truth_jacobians) options.ekf_truth = EkfTruthFromGroundTruth(truth);
   if (study.truth_intrinsics) {
     for (const CameraTruth& camera : truth.cameras) {
       options.known_intrinsics[camera.cam] = camera.camera;
@@ -152,13 +155,15 @@ CompareSeedResult RunCompareSeed(const CompareStudyOptions& study, int seed) {
   CompareSeedResult out;
   out.seed = seed;
   const MapEstimate& ekf_map = session.ekf.results.estimate;
-  out.ekf = Summarize(ComputeMapMetrics(truth, ekf_map, &dataset.odometry));
+  const MapMetrics ekf_metrics = ComputeMapMetrics(truth, ekf_map, &dataset.odometry);
+  out.ekf = Summarize(ekf_metrics);
   out.ekf.seconds = session.ekf.statistics.seconds;
   SetJointNees(truth, ekf_map, session.ekf_camera_joint_covariance, &out.ekf);
   SetIntrinsicsErrors(ekf_map, truth, &out.ekf);
 
   const MapEstimate& smoothed_map = smoothed.run.results.estimate;
-  out.smoother = Summarize(ComputeMapMetrics(truth, smoothed_map, &dataset.odometry));
+  const MapMetrics smoother_metrics = ComputeMapMetrics(truth, smoothed_map, &dataset.odometry);
+  out.smoother = Summarize(smoother_metrics);
   out.smoother.seconds = smoothed.seconds;
   out.smoother.ok = smoothed.summary.usable && smoothed.summary.covariance_ok;
   SetJointNees(truth, smoothed_map, smoothed.camera_joint_covariance, &out.smoother);
@@ -167,15 +172,24 @@ CompareSeedResult RunCompareSeed(const CompareStudyOptions& study, int seed) {
   out.starts = smoothed.starts;
   out.final_cost = smoothed.summary.final_cost;
   out.truth_start_cost = std::nan("");
+  const MappingPipeline pipeline(options.config.pipeline);
+  const TargetModel target = LoadTarget(dataset.target_config);
   if (study.check_optimum) {
-    const MappingPipeline pipeline(options.config.pipeline);
-    const TargetModel target = LoadTarget(dataset.target_config);
     const SmootherStart from_truth =
         SolveFromStart(pipeline, session.run, session.prepared, target, options.config.smoothing,
                        MapEstimateFromTruth(truth));
     if (from_truth.usable) out.truth_start_cost = from_truth.final_cost;
   }
   out.odometry = Summarize(ComputeMapMetrics(truth, *session.ekf.results.dead_reckoning, nullptr));
+  if (study.crlb) {
+    // The bound of the problem the smoother solved: the session's calibrations and
+    // measurements, with the simulated dataset's truth.
+    const CramerRaoBound bound = ComputeCramerRaoBound(pipeline, dataset, session.prepared, target,
+                                                       options.config.smoothing);
+    out.ekf_bound = CompareWithBound(truth, ekf_map, bound, ekf_metrics.robot.alignment);
+    out.smoother_bound =
+        CompareWithBound(truth, smoothed_map, bound, smoother_metrics.robot.alignment);
+  }
   return out;
 }
 
@@ -230,6 +244,14 @@ CompareStudySummary SummarizeCompareStudy(const std::vector<CompareSeedResult>& 
     truth_cost.push_back(r.truth_start_cost);
   }
   summary.optimum = OptimalityGapOf(cost, truth_cost);
+  for (int backend = 0; backend < 2; ++backend) {
+    std::vector<std::vector<CameraBoundComparison>> runs;
+    for (const CompareSeedResult& r : results) {
+      runs.push_back(backend == 0 ? r.ekf_bound : r.smoother_bound);
+      summary.seed_efficiency[backend].push_back(SummarizeEfficiency({runs.back()}).pooled);
+    }
+    summary.efficiency[backend] = SummarizeEfficiency(runs);
+  }
   return summary;
 }
 
@@ -244,6 +266,7 @@ std::string CompareStudyJson(const std::string& scenario_file, int first_seed,
   j["odometry_noise_scale"] = odometry_noise_scale;
   j["pixel_sigma"] = options.scenario.options.observation.pixel_sigma;
   j["truth_intrinsics"] = options.truth_intrinsics;
+  j["ekf_jacobians"] = EkfJacobiansName(options.config.ekf);
   j["smoother_uses_calibration_images"] = options.config.smoothing.use_calibration_images;
   for (const CompareStudyRow& row : summary.rows) {
     j["ekf"][row.key] = row.ekf;
@@ -261,6 +284,11 @@ std::string CompareStudyJson(const std::string& scenario_file, int first_seed,
       b["camera_nees_parts"][CameraNeesPartNames()[p]] = summary.camera_nees_parts[backend][p];
     }
   }
+  if (options.crlb) {
+    for (int backend = 0; backend < 2; ++backend) {
+      j["crlb"][names[backend]] = Json::parse(EfficiencyReportJson(summary.efficiency[backend]));
+    }
+  }
   j["smoother_failed_seeds"] = summary.smoother_failed_seeds;
   j["smoother_chosen_starts"] = summary.chosen_starts;
   if (options.check_optimum) {
@@ -269,7 +297,8 @@ std::string CompareStudyJson(const std::string& scenario_file, int first_seed,
                           {"largest_relative_gap", summary.optimum.largest_gap}};
   }
   Json per_seed = Json::array();
-  for (const CompareSeedResult& r : results) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const CompareSeedResult& r = results[i];
     Json row;
     row["seed"] = r.seed;
     for (const auto& [name, b] : {std::pair<const char*, const BackendSeedResult*>{"ekf", &r.ekf},
@@ -284,6 +313,12 @@ std::string CompareStudyJson(const std::string& scenario_file, int first_seed,
       if (b != &r.odometry) {
         row[name]["camera_joint_nees"] = b->camera_joint_nees[0];
         row[name]["camera_joint_nees_floor"] = b->camera_joint_nees[1];
+      }
+    }
+    if (options.crlb) {
+      for (int backend = 0; backend < 2; ++backend) {
+        row[names[backend]]["crlb"] =
+            Json::parse(EfficiencyRowJson(summary.seed_efficiency[backend].at(i)));
       }
     }
     row["smoother"]["start"] = r.smoother_start;

@@ -9,6 +9,7 @@
 #include "camnet/eval/metrics.h"
 #include "camnet/eval/nees.h"
 #include "camnet/geometry/pose3.h"
+#include "camnet/pipeline/ekf_ground_truth.h"
 #include "camnet/pipeline/run_mapping.h"
 #include "camnet/sim/scenario_runner.h"
 
@@ -35,6 +36,7 @@ NeesSeedResult RunNeesSeed(const NeesStudyOptions& study, int seed) {
   const GroundTruth& truth = *dataset.groundtruth;
   SessionOptions options;
   options.config = study.config;
+  if (study.config.ekf.truth_jacobians) options.ekf_truth = EkfTruthFromGroundTruth(truth);
   if (study.true_intrinsics) {
     for (const CameraTruth& camera : truth.cameras) {
       options.known_intrinsics[camera.cam] = camera.camera;
@@ -120,6 +122,7 @@ std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first
   j["delayed_camera_placement"] = pipeline.delayed_camera_placement;
   j["first_estimate_jacobians"] = ekf.first_estimate_jacobians;
   j["first_estimate_propagation"] = ekf.first_estimate_propagation;
+  j["ekf_jacobians"] = EkfJacobiansName(ekf);
   for (const auto& [cam, pooled] : s.cameras)
     j["cameras"][std::to_string(cam)] = PooledJson(pooled);
   j["cameras_pooled"] = PooledJson(s.cameras_pooled);

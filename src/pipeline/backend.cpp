@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "camnet/estimation/ekf/ekf.h"
+#include "camnet/pipeline/ekf_ground_truth.h"
 #include "camnet/pipeline/mapping_pipeline.h"
 
 namespace camnet {
@@ -58,8 +59,18 @@ std::unique_ptr<Estimator> MakeEstimator(Backend backend, const Dataset& dataset
                                          const BackendOptions& options) {
   const std::int64_t t0 = InitialTimeNs(dataset);
   switch (backend) {
-    case Backend::kEkf:
-      return std::make_unique<Ekf>(dataset.initial_pose, Mat3::Zero(), t0, options.ekf);
+    case Backend::kEkf: {
+      auto ekf = std::make_unique<Ekf>(dataset.initial_pose, Mat3::Zero(), t0, options.ekf);
+      if (options.ekf.truth_jacobians) {
+        if (!dataset.groundtruth) {
+          throw std::invalid_argument(
+              "the ideal EKF (ekf truth_jacobians) needs the dataset's ground truth, and " +
+              dataset.name + " has none");
+        }
+        ekf->SetTruth(EkfTruthFromGroundTruth(*dataset.groundtruth));
+      }
+      return ekf;
+    }
     case Backend::kSmoother:
       throw std::invalid_argument(
           "the smoother is an offline pass over the whole run: use RunSmoothing "

@@ -45,6 +45,11 @@ void SessionOptions::Validate() const {
                                 std::to_string(resolve_every_s));
   }
   for (const auto& [cam, model] : known_intrinsics) model.Validate();
+  if (config.ekf.truth_jacobians && !ekf_truth) {
+    throw std::invalid_argument(
+        "SessionOptions: config.ekf.truth_jacobians (the ideal EKF) needs the true state, and "
+        "ekf_truth is not set");
+  }
 }
 
 namespace {
@@ -87,6 +92,7 @@ struct MappingSession::Impl {
 
   void Start(std::int64_t t0_ns) {
     ekf = std::make_unique<Ekf>(setup.initial_pose, Mat3::Zero(), t0_ns, options.config.ekf);
+    if (options.config.ekf.truth_jacobians) ekf->SetTruth(options.ekf_truth);
     feed = std::make_unique<EstimatorFeed>(*ekf, "ekf", setup.initial_pose, t0_ns, odometry_model,
                                            options.config.pipeline, /*dead_reckoning=*/true);
     if (options.live_smoother) {

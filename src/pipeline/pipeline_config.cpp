@@ -83,16 +83,33 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
 
 EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions o) {
   node.ExpectMap();
-  node.ExpectKeys({"gate_chi2", "shared_error", "first_estimate_jacobians", "min_cos_pitch",
-                   "symmetry_tolerance"});
+  node.ExpectKeys({"gate_chi2", "shared_error", "first_estimate_jacobians", "truth_jacobians",
+                   "min_cos_pitch", "symmetry_tolerance"});
   o.gate_chi2 = node.Get<double>("gate_chi2", o.gate_chi2);
   if (const auto n = node.Optional("shared_error")) o.shared_error = ParseSharedErrorModel(*n);
   o.first_estimate_jacobians =
       node.Get<bool>("first_estimate_jacobians", o.first_estimate_jacobians);
+  o.truth_jacobians = node.Get<bool>("truth_jacobians", o.truth_jacobians);
   o.min_cos_pitch = node.Get<double>("min_cos_pitch", o.min_cos_pitch);
   o.symmetry_tolerance = node.Get<double>("symmetry_tolerance", o.symmetry_tolerance);
   ValidateAt(o, node);
   return o;
+}
+
+EkfOptions WithEkfJacobians(EkfOptions options, const std::string& name) {
+  options.first_estimate_jacobians = name != "latest";
+  options.first_estimate_propagation = name != "latest";
+  options.truth_jacobians = name == "truth";
+  if (name != "latest" && name != "first_estimate" && name != "truth") {
+    throw std::invalid_argument("unknown EKF Jacobians '" + name +
+                                "' (latest, first_estimate or truth)");
+  }
+  return options;
+}
+
+std::string EkfJacobiansName(const EkfOptions& options) {
+  if (options.truth_jacobians) return "truth";
+  return options.first_estimate_jacobians ? "first_estimate" : "latest";
 }
 
 MappingConfig ParseMappingConfig(const ConfigNode& root) {

@@ -1,6 +1,11 @@
 #include "camnet/pipeline/run_mapping.h"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "camnet/pipeline/ekf_ground_truth.h"
 
 namespace camnet {
 namespace {
@@ -23,7 +28,16 @@ MappingOutcome RunMapping(const Dataset& dataset, const std::filesystem::path& d
   out.detect_seconds = SecondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  MappingSession session(std::move(setup), options);
+  SessionOptions session_options = options;
+  if (session_options.config.ekf.truth_jacobians && !session_options.ekf_truth) {
+    if (!dataset.groundtruth) {
+      throw std::invalid_argument(
+          "the ideal EKF (ekf truth_jacobians) needs the dataset's ground truth, and " +
+          dataset.name + " has none");
+    }
+    session_options.ekf_truth = EkfTruthFromGroundTruth(*dataset.groundtruth);
+  }
+  MappingSession session(std::move(setup), std::move(session_options));
   std::size_t next = 0;
   const std::size_t n = dataset.odometry.size();
   for (std::size_t k = 0; k < n; ++k) {

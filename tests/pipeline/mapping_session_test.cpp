@@ -15,6 +15,8 @@
 
 #include "camnet/eval/metrics.h"
 #include "camnet/pipeline/backend.h"
+#include "camnet/pipeline/ekf_ground_truth.h"
+#include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/run_mapping.h"
 #include "camnet/target/target_config.h"
 #include "pipeline_scenario.h"
@@ -210,6 +212,46 @@ TEST(MappingSession, TwoSmootherRefinementsInOneProcessGiveTheSameBits) {
   EXPECT_EQ(first.session.smoother->chosen_start, second.session.smoother->chosen_start);
   ExpectSameMap(first.session.smoother->run.results.estimate,
                 second.session.smoother->run.results.estimate);
+}
+
+// The ideal EKF (EkfOptions::truth_jacobians) in the session: it needs the true state
+// (SessionOptions::ekf_truth), which RunMapping takes from the dataset's ground truth when not
+// given; the session's filter is then the batch one given the same truth, and not the
+// first-estimate filter.
+TEST(MappingSession, TheIdealEkfIsGivenTheTruth) {
+  const Dataset& dataset = testing::SmallLoopDataset(1);
+  SessionOptions ideal;
+  ideal.config.ekf = WithEkfJacobians(ideal.config.ekf, "truth");
+  EXPECT_THROW(MappingSession(SessionSetupOf(dataset, {}), ideal), std::invalid_argument);
+  Dataset no_truth = dataset;
+  no_truth.groundtruth.reset();
+  EXPECT_THROW(RunMapping(no_truth, {}, ideal, false), std::invalid_argument);
+
+  const MappingOutcome outcome = RunMapping(dataset, {}, ideal, false);
+  SessionOptions given = ideal;
+  given.ekf_truth = EkfTruthFromGroundTruth(*dataset.groundtruth);
+  MappingSession session(SessionSetupOf(dataset, {}), given);
+  Replay(dataset, &session);
+  ExpectSameMap(outcome.session.ekf.results.estimate, session.Finish(false).ekf.results.estimate);
+
+  const MappingPipeline pipeline{MappingPipelineOptions{}};
+  const TargetModel target = LoadTarget(dataset.target_config);
+  const PreparedRun batch = pipeline.Prepare(dataset, {}, target);
+  std::unique_ptr<Estimator> ekf =
+      MakeEstimator(Backend::kEkf, dataset, BackendOptions{ideal.config.ekf});
+  ExpectSameMap(outcome.session.ekf.results.estimate,
+                pipeline.Filter(dataset, batch, *ekf, "ekf").results.estimate);
+
+  const MappingOutcome first_estimate = RunMapping(dataset, {}, SessionOptions{}, false);
+  ASSERT_EQ(first_estimate.session.ekf.results.estimate.cameras.size(),
+            outcome.session.ekf.results.estimate.cameras.size());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < outcome.session.ekf.results.estimate.cameras.size(); ++i) {
+    const CameraPoseEstimate& a = outcome.session.ekf.results.estimate.cameras[i];
+    const CameraPoseEstimate& b = first_estimate.session.ekf.results.estimate.cameras[i];
+    largest = std::max(largest, (a.covariance - b.covariance).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(largest, 0.0);
 }
 
 }  // namespace

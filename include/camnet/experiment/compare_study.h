@@ -4,13 +4,15 @@
 // maps it once through RunMapping (the EKF and the smoother's offline refinement on the same
 // calibrations and measurements), and scores both maps and the dead reckoning against the
 // simulator's truth. The summary holds the means over seeds, the consistency tests of the
-// camera maps in both charts (pooled, joint, per seed) and the smoother's optimality gap.
+// camera maps in both charts (pooled, joint, per seed), the smoother's optimality gap and, when
+// asked, both back-ends' efficiency against each seed's Cramér–Rao bound (docs/accuracy.md).
 
 #include <array>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "camnet/eval/efficiency.h"
 #include "camnet/experiment/seed_runner.h"
 #include "camnet/experiment/study_statistics.h"
 #include "camnet/pipeline/pipeline_config.h"
@@ -20,13 +22,18 @@
 namespace camnet {
 
 struct CompareStudyOptions {
-  Scenario scenario;     // noise already scaled as asked
-  MappingConfig config;  // pipeline, EKF and smoother settings
+  Scenario scenario;  // noise already scaled as asked
+  // Pipeline, EKF and smoother settings. With config.ekf.truth_jacobians (the ideal EKF) each
+  // seed's EKF linearizes at that seed's ground truth.
+  MappingConfig config;
   // Also solve each seed's smoother problem from the truth, for the optimality gap.
   bool check_optimum = false;
   // Give every camera the simulator's intrinsics, held fixed in the smoother (takes the
   // calibration's error out of the poses' consistency).
   bool truth_intrinsics = false;
+  // Also compute each seed's Cramér–Rao bound (camnet/pipeline/cramer_rao.h: the smoother's
+  // problem at the truth) and compare both back-ends' cameras with it.
+  bool crlb = false;
 };
 
 // What one back-end did on one seed.
@@ -58,6 +65,8 @@ struct CompareSeedResult {
   std::vector<SmootherStart> starts;
   double final_cost = 0.0;        // of the smoother's answer
   double truth_start_cost = 0.0;  // check_optimum: the same problem solved from the truth
+  // crlb: each back-end's cameras against the Cramér–Rao bound of this seed's problem.
+  std::vector<CameraBoundComparison> ekf_bound, smoother_bound;
 };
 
 // One seed (the scenario simulated with it). Throws what simulation and mapping throw.
@@ -90,6 +99,10 @@ struct CompareStudySummary {
   std::map<std::string, int> chosen_starts;  // how often each start gave the answer
   int smoother_failed_seeds = 0;
   OptimalityGap optimum;  // meaningful with check_optimum
+  // crlb, [backend: 0 ekf, 1 smoother]: the efficiency over every seed, and each seed's own
+  // (its cameras pooled), in seed order.
+  std::array<EfficiencyReport, 2> efficiency;
+  std::array<std::vector<EfficiencyRow>, 2> seed_efficiency;
 };
 
 // The names and dof of the parts, in camera_nees_parts order.
@@ -99,7 +112,8 @@ const std::array<int, 5>& CameraNeesPartDof();
 CompareStudySummary SummarizeCompareStudy(const std::vector<CompareSeedResult>& results);
 
 // The study's JSON document (`--out`): the settings, the means per back-end and their ratios,
-// the consistency tests, the starts, the optimality gap and every seed's row. `scenario_file`
+// the consistency tests, the efficiency (crlb: "crlb", and per seed), the starts, the
+// optimality gap and every seed's row. `scenario_file`
 // names the scenario in it.
 std::string CompareStudyJson(const std::string& scenario_file, int first_seed,
                              double odometry_noise_scale, const CompareStudyOptions& options,

@@ -5,7 +5,7 @@
 // pose (6 dof) and of the final robot pose (3 dof) against the chi-square band for that many
 // runs, per camera and pooled. Options isolate the causes of inconsistency: scaled odometry
 // noise, the true lenses instead of the calibrations, no intrinsics term in C_w, another gate,
-// another shared-error model, immediate placement, plain Jacobians.
+// another shared-error model, immediate placement, plain Jacobians, Jacobians at the truth.
 
 #include <map>
 #include <string>
@@ -19,8 +19,10 @@
 namespace camnet {
 
 struct NeesStudyOptions {
-  Scenario scenario;             // noise already scaled as asked
-  MappingConfig config;          // the pipeline's and the EKF's settings
+  Scenario scenario;  // noise already scaled as asked
+  // The pipeline's and the EKF's settings; with config.ekf.truth_jacobians (the ideal EKF)
+  // each seed's EKF linearizes at that seed's ground truth.
+  MappingConfig config;
   bool true_intrinsics = false;  // measure with the simulator's lenses (uncertainty zero)
 };
 

@@ -34,7 +34,9 @@ struct BackendOptions {
 
 // A filter back-end (kEkf) at the dataset's initial pose and time (InitialTimeNs) with zero robot
 // covariance: the first pose fixes the world frame, for the estimate and the ground truth alike.
-// kSmoother throws std::invalid_argument: it needs the whole run (RunSmoothing).
+// kSmoother throws std::invalid_argument: it needs the whole run (RunSmoothing). With
+// options.ekf.truth_jacobians (the ideal EKF) the EKF linearizes at the dataset's ground truth;
+// a dataset without one throws std::invalid_argument.
 std::unique_ptr<Estimator> MakeEstimator(Backend backend, const Dataset& dataset,
                                          const BackendOptions& options);
 

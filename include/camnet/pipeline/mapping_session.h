@@ -37,6 +37,7 @@
 #include "camnet/core/gray_image.h"
 #include "camnet/core/image_observation.h"
 #include "camnet/core/odometry_record.h"
+#include "camnet/estimation/ekf/ekf_truth.h"
 #include "camnet/estimation/estimator.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/png.h"
@@ -75,6 +76,11 @@ struct SessionOptions {
   // Finish also gives the EKF's joint covariance of every mapped camera (SessionResults::
   // ekf_camera_joint_covariance), for consistency checks of the whole map.
   bool ekf_joint_camera_covariance = false;
+  // The true state for the ideal EKF (config.ekf.truth_jacobians: every Jacobian at the
+  // truth; diagnosis in simulation only, docs/accuracy.md). Required with truth_jacobians and
+  // ignored without; EkfTruthFromGroundTruth (camnet/pipeline/ekf_ground_truth.h) makes one
+  // from a simulated dataset's ground truth, and RunMapping does when it is not given.
+  std::shared_ptr<const EkfTruth> ekf_truth;
   void Validate() const;  // std::invalid_argument naming the field
 };
 

@@ -20,6 +20,7 @@
 //     gate_chi2: 22.4577   # chi-square (6 dof) gate on r^T S^-1 r; .inf disables gating
 //     shared_error: camera_bias   # per_measurement | camera_bias | camera_bias_in_state
 //     first_estimate_jacobians: true
+//     truth_jacobians: false   # diagnosis: Jacobians at the ground truth (the ideal EKF)
 //     min_cos_pitch: 1.0e-7
 //     symmetry_tolerance: 1.0e-9
 
@@ -52,6 +53,15 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node,
                                             MappingPipelineOptions base = {});
 EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions base = {});
 SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions base = {});
+
+// Where the EKF's Jacobians are evaluated, by name: "latest" (the plain EKF of the paper),
+// "first_estimate" (the default) or "truth" (the ideal EKF: diagnosis in simulation only).
+// Returns `options` with the matching switches; throws std::invalid_argument for another name.
+EkfOptions WithEkfJacobians(EkfOptions options, const std::string& name);
+// The name of where `options` evaluates the Jacobians: "truth" with truth_jacobians, else
+// "first_estimate" or "latest" by first_estimate_jacobians (first_estimate_propagation is
+// reported on its own).
+std::string EkfJacobiansName(const EkfOptions& options);
 
 // The names the YAML and the command line use for the EKF's shared-error models and the
 // smoother's choices.

@@ -20,7 +20,9 @@ struct MappingOutcome {
   double replay_seconds = 0.0;  // calibration, measurements and the EKF, event by event
 };
 
-// `dataset_dir` is where the dataset's images are (may be empty with detections.csv). Throws
+// `dataset_dir` is where the dataset's images are (may be empty with detections.csv). With
+// options.config.ekf.truth_jacobians (the ideal EKF) and no options.ekf_truth, the EKF
+// linearizes at the dataset's ground truth (std::invalid_argument when it has none). Throws
 // what DatasetDetections and the session throw (ConfigError for a dataset that lacks what the
 // options ask for, std::invalid_argument for time going backwards).
 MappingOutcome RunMapping(const Dataset& dataset, const std::filesystem::path& dataset_dir,

@@ -4,6 +4,7 @@
 #include "camnet/estimation/ekf/ekf.h"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -44,8 +45,16 @@ void Ekf::Propagate(std::int64_t t_ns, const Pose2& increment, const Mat3& incre
   const Pose2& robot = state_.robot_;
   const Pose2 predicted = Compose(robot, increment);
   Mat3 F = ComposeJacobianLeft(robot, increment);
-  const Mat3 G = ComposeJacobianRight(robot, increment);
-  if (options_.first_estimate_jacobians && options_.first_estimate_propagation) {
+  Mat3 G = ComposeJacobianRight(robot, increment);
+  if (options_.truth_jacobians) {
+    // The ideal filter: F's heading column is the true world-frame step, G turns by the true
+    // heading.
+    const EkfTruth& truth = Truth("Ekf::Propagate");
+    const Pose2 before = truth.RobotAt(state_.t_ns_);
+    const Pose2 after = truth.RobotAt(t_ns);
+    F = ComposeJacobianLeft(before, Between(before, after));
+    G = ComposeJacobianRight(before, increment);
+  } else if (options_.first_estimate_jacobians && options_.first_estimate_propagation) {
     // dF/dtheta of the position is [-dy, dx] of the step; taken between the two propagated
     // (first) estimates, it maps the global-frame null space at one first estimate onto the
     // next, as the true system does. Without updates in between this is the plain F.
@@ -146,7 +155,17 @@ void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_cov
         std::to_string(xyz_rpy[4]) +
         " rad, too close to +-90 deg for the roll-pitch-yaw state (EkfOptions::min_cos_pitch)");
   }
-  const CameraFromRelativePoseJacobians J = CameraFromRelativePoseJacobian(robot, z.T_cam_robot);
+  // The ideal filter places the camera with the Jacobians at the true robot pose of z's time
+  // and the true relative pose.
+  Pose2 robot_linearization = robot;
+  Pose3 z_linearization = z.T_cam_robot;
+  if (options_.truth_jacobians) {
+    const EkfTruth& truth = Truth("Ekf::AugmentCamera");
+    robot_linearization = truth.RobotAt(clone != nullptr ? clone->t_ns : state_.t_ns_);
+    z_linearization = Inverse(truth.CameraPose(z.cam)) * Lift(robot_linearization);
+  }
+  const CameraFromRelativePoseJacobians J =
+      CameraFromRelativePoseJacobian(robot_linearization, z_linearization);
 
   // What enters P as measurement noise, and what stays outside as the camera's bias.
   Mat6 C_placement = C_independent;
@@ -154,7 +173,7 @@ void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_cov
   if (options_.shared_error == SharedErrorModel::kCameraBiasInState) {
     C_placement = z.covariance;
   } else if (options_.shared_error == SharedErrorModel::kCameraBias) {
-    const Mat6 N = MeasurementTangentToCameraFrameError(z.T_cam_robot);
+    const Mat6 N = MeasurementTangentToCameraFrameError(z_linearization);
     bias = N * shared_covariance * N.transpose();
     bias = 0.5 * (bias + bias.transpose()).eval();
   }
@@ -176,6 +195,30 @@ void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_cov
   P.block<kC, kC>(o, o) = 0.5 * (P_new_new + P_new_new.transpose());
   // The camera now carries everything the clone knew: marginalize it.
   if (clone != nullptr) state_.RemoveClone(z.cam);
+}
+
+const EkfTruth& Ekf::Truth(const char* where) const {
+  if (!truth_) {
+    throw std::logic_error(std::string(where) +
+                           ": EkfOptions::truth_jacobians is set but no truth was given "
+                           "(Ekf::SetTruth)");
+  }
+  return *truth_;
+}
+
+Vec6 Ekf::TrueXyzRpy(const EkfCamera& camera) const {
+  const Vec6 a = ToXyzRpy(truth_->CameraPose(camera.cam));
+  // The same rotation as (roll + pi, +-pi - pitch, yaw + pi): ApplyCorrection's other chart.
+  Vec6 b = a;
+  b[3] = WrapAngle(a[3] + std::numbers::pi);
+  b[4] = std::copysign(std::numbers::pi, a[4]) - a[4];
+  b[5] = WrapAngle(a[5] + std::numbers::pi);
+  const auto distance = [&camera](const Vec6& x) {
+    const Vec6& e = camera.xyz_rpy;
+    return std::abs(WrapAngle(x[3] - e[3])) + std::abs(x[4] - e[4]) +
+           std::abs(WrapAngle(x[5] - e[5]));
+  };
+  return distance(a) <= distance(b) ? a : b;
 }
 
 std::vector<int> Ekf::Cameras() const {

@@ -60,10 +60,15 @@ ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shar
   // (EkfOptions::first_estimate_jacobians), which keeps the filter from inventing information
   // about the unobservable global frame.
   const Vec6 r = BoxMinus(z.T_cam_robot, PredictRelativePose(state_.robot_, camera.xyz_rpy));
-  const RelativePoseJacobians H = options_.first_estimate_jacobians
-                                      ? PredictRelativePoseJacobians(state_.robot_first_estimate_,
-                                                                     camera.xyz_rpy_first_estimate)
-                                      : PredictRelativePoseJacobians(state_.robot_, camera.xyz_rpy);
+  RelativePoseJacobians H;
+  if (options_.truth_jacobians) {
+    H = PredictRelativePoseJacobians(Truth("Ekf::Update").RobotAt(state_.t_ns_),
+                                     TrueXyzRpy(camera));
+  } else if (options_.first_estimate_jacobians) {
+    H = PredictRelativePoseJacobians(state_.robot_first_estimate_, camera.xyz_rpy_first_estimate);
+  } else {
+    H = PredictRelativePoseJacobians(state_.robot_, camera.xyz_rpy);
+  }
 
   Eigen::MatrixXd PHt(P.rows(), kC);
   PHt.noalias() = P.leftCols<kR>() * H.robot.transpose();

@@ -117,9 +117,9 @@ void SmootherProblem::AddNode(int i) {
       node.increment_covariance + Mat3(Vec3(floor_m, floor_m, floor_rad).asDiagonal());
   RobotNode& previous = graph_.nodes[i - 1];
   AddPose2Block(previous);
-  problem_->AddResidualBlock(
+  odometry_blocks_.push_back(problem_->AddResidualBlock(
       Pose2BetweenFactor::Create(node.increment, SqrtInformationFromCovariance<3>(covariance)),
-      nullptr, previous.pose.data(), node.pose.data());
+      nullptr, previous.pose.data(), node.pose.data()));
   ++num_odometry_residuals_;
 }
 
@@ -185,15 +185,15 @@ void SmootherProblem::AddObservation(const ObservationRecord& observation) {
   if (kind_ == ProblemKind::kCorners && !observation.corners.empty()) {
     const Mat2 corner_sqrt_information = Mat2::Identity() / options_.pixel_sigma_px;
     for (const CornerMeasurement& corner : observation.corners) {
-      problem_->AddResidualBlock(
+      corner_blocks_.push_back(problem_->AddResidualBlock(
           CornerReprojectionFactor::Create(corner.p_robot, corner.uv, corner_sqrt_information),
-          corner_loss_.get(), camera.pose.data(), robot, camera.model.params.data());
+          corner_loss_.get(), camera.pose.data(), robot, camera.model.params.data()));
       ++num_corner_residuals_;
     }
   } else {
-    problem_->AddResidualBlock(
+    pose_blocks_.push_back(problem_->AddResidualBlock(
         CameraRobotPoseFactor::Create(observation.z.T_cam_robot, observation.sqrt_information),
-        pose_loss_.get(), camera.pose.data(), robot);
+        pose_loss_.get(), camera.pose.data(), robot));
     ++num_pose_residuals_;
   }
 }

@@ -80,6 +80,11 @@ class SmootherProblem {
   int num_corner_residuals() const { return num_corner_residuals_; }
   int num_pose_residuals() const { return num_pose_residuals_; }
   int num_odometry_residuals() const { return num_odometry_residuals_; }
+  // The residual blocks of each kind, in the order they were added (for evaluating parts of the
+  // problem, e.g. the corners' residuals at a given point).
+  const std::vector<ceres::ResidualBlockId>& corner_blocks() const { return corner_blocks_; }
+  const std::vector<ceres::ResidualBlockId>& pose_blocks() const { return pose_blocks_; }
+  const std::vector<ceres::ResidualBlockId>& odometry_blocks() const { return odometry_blocks_; }
 
  private:
   void AddNode(int i);
@@ -116,6 +121,9 @@ class SmootherProblem {
   int num_corner_residuals_ = 0;
   int num_pose_residuals_ = 0;
   int num_odometry_residuals_ = 0;
+  std::vector<ceres::ResidualBlockId> corner_blocks_;
+  std::vector<ceres::ResidualBlockId> pose_blocks_;
+  std::vector<ceres::ResidualBlockId> odometry_blocks_;
 };
 
 }  // namespace camnet::smoother_internal

@@ -5,11 +5,13 @@
 // covariance update that costs one pass over P. Math and cost argument: docs/ekf.md.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "camnet/core/relative_pose_measurement.h"
 #include "camnet/estimation/ekf/ekf_options.h"
 #include "camnet/estimation/ekf/ekf_state.h"
+#include "camnet/estimation/ekf/ekf_truth.h"
 #include "camnet/estimation/estimator.h"
 
 namespace camnet {
@@ -67,6 +69,10 @@ class Ekf final : public Estimator {
   Eigen::Matrix<double, 9, 9> RobotCameraCovariance(int cam) const override;
   Eigen::MatrixXd CamerasCovariance(const std::vector<int>& cams) const override;
 
+  // The true state the Jacobians are evaluated at with options.truth_jacobians (required
+  // then: Propagate, AugmentCamera and Update throw std::logic_error without it).
+  void SetTruth(std::shared_ptr<const EkfTruth> truth) { truth_ = std::move(truth); }
+
   // Makes room for this many cameras in total, so later augmentations do not reallocate P.
   void ReserveCameras(int num_cameras) { state_.ReserveCameras(num_cameras); }
 
@@ -93,9 +99,15 @@ class Ekf final : public Estimator {
                              SharedPartUse use, const char* where) const;
   // The camera's bias covariance mapped to the box-plus tangent of its current T_world_cam.
   Mat6 BiasTangentCovariance(const EkfCamera& camera) const;
+  // options_.truth_jacobians: the truth, or std::logic_error naming `where`.
+  const EkfTruth& Truth(const char* where) const;
+  // The true pose of `camera` as (x, y, z, roll, pitch, yaw) in the chart its estimate is in
+  // (of the two roll-pitch-yaw triples of one rotation, the one nearer the estimate).
+  Vec6 TrueXyzRpy(const EkfCamera& camera) const;
 
   EkfOptions options_;
   EkfState state_;
+  std::shared_ptr<const EkfTruth> truth_;
   int num_accepted_ = 0;
   int num_rejected_ = 0;
 };

@@ -47,6 +47,11 @@ struct EkfOptions {
   // correction as a lever arm; false uses the step's own lever arm (the plain F).
   bool first_estimate_propagation = true;
 
+  // Diagnosis only: evaluate every Jacobian (propagation, augmentation, update) at the true
+  // state, which Ekf::SetTruth supplies (the "ideal EKF" of Huang, Mourikis & Roumeliotis).
+  // Innovations still use the estimate. Overrides the two first-estimate switches above.
+  bool truth_jacobians = false;
+
   // See SharedErrorModel.
   SharedErrorModel shared_error = SharedErrorModel::kCameraBias;
 

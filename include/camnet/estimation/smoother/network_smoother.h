@@ -34,6 +34,7 @@
 #include "camnet/camera/camera_model.h"
 #include "camnet/core/stamped_pose.h"
 #include "camnet/estimation/estimator.h"
+#include "camnet/estimation/smoother/smoother_information.h"
 #include "camnet/estimation/smoother/smoother_options.h"
 #include "camnet/geometry/pose2.h"
 #include "camnet/geometry/types.h"
@@ -123,6 +124,14 @@ class NetworkSmoother final : public Estimator {
   SmootherSummary Solve();
   // The summary of the latest Solve (default-constructed before the first).
   const SmootherSummary& LastSummary() const;
+
+  // The Fisher information JᵀJ of the whole recorded problem (options.measurements decides
+  // corners or 6-DOF factors) at the current estimate, without the robust loss and without
+  // solving (smoother_information.h). The latest pose becomes a variable first, as in Solve.
+  // With SetInitialEstimate at the truth this is the information behind the Cramér–Rao bound.
+  // Throws std::runtime_error when the problem cannot be evaluated there (a corner behind its
+  // camera).
+  SmootherInformation Information();
 
   std::int64_t TimeNs() const override;
   Pose2 RobotPose() const override;
