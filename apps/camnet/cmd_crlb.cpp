@@ -58,17 +58,17 @@ int RunCrlb(const CrlbArgs& args) {
       bound.dataset_name.c_str(), bound.num_variables, bound.num_corner_residuals,
       bound.num_odometry_residuals, bound.pixel_sigma_px, bound.corner_residual_rms_px,
       bound.seconds);
-  std::printf("%4s | %9s %9s %9s %9s | %9s %9s | %8s %8s %8s %8s\n", "cam", "pos (m)", "aligned",
-              "floor xy", "z (m)", "orient.", "yaw (deg)", "fx (px)", "fy", "cx", "cy");
+  std::printf("%4s | %9s %9s %9s | %9s %9s | %8s %8s %8s %8s\n", "cam", "pos (m)", "aligned",
+              "z (m)", "orient.", "yaw (deg)", "fx (px)", "fy", "cx", "cy");
   constexpr double kDeg = 180.0 / std::numbers::pi;
   for (const CameraBound& c : bound.cameras) {
-    std::printf("%4d | %9.4f %9.4f %9.4f %9.4f | %9.4f %9.4f | %8.3f %8.3f %8.3f %8.3f\n", c.cam,
+    std::printf("%4d | %9.4f %9.4f %9.4f | %9.4f %9.4f | %8.3f %8.3f %8.3f %8.3f\n", c.cam,
                 RootTrace(c.pose.topLeftCorner<3, 3>()),
                 c.has_position_aligned ? RootTrace(c.position_aligned) : NAN,
-                RootTrace(c.pose_floor.topLeftCorner<2, 2>()), std::sqrt(c.pose(2, 2)),
-                kDeg * RootTrace(c.pose.bottomRightCorner<3, 3>()), kDeg * std::sqrt(c.pose(5, 5)),
-                std::sqrt(c.intrinsics(0, 0)), std::sqrt(c.intrinsics(1, 1)),
-                std::sqrt(c.intrinsics(2, 2)), std::sqrt(c.intrinsics(3, 3)));
+                std::sqrt(c.pose(2, 2)), kDeg * RootTrace(c.pose.bottomRightCorner<3, 3>()),
+                kDeg * std::sqrt(c.pose(5, 5)), std::sqrt(c.intrinsics(0, 0)),
+                std::sqrt(c.intrinsics(1, 1)), std::sqrt(c.intrinsics(2, 2)),
+                std::sqrt(c.intrinsics(3, 3)));
   }
   std::printf("(square roots of traces: the RMS error no unbiased estimator can beat)\n");
   std::printf("wrote %s/crlb.yaml and crlb.json\n", args.out.c_str());

@@ -9,6 +9,7 @@
 
 #include "camnet/eval/mean_interval.h"
 #include "camnet/eval/nees.h"
+#include "camnet/geometry/floor_chart.h"
 #include "camnet/geometry/pose3.h"
 
 namespace camnet {
@@ -104,14 +105,18 @@ EfficiencyRow Row(const std::vector<std::vector<CameraBoundComparison>>& runs,
         return std::pair{c.principal_sq_px2, c.principal_bound_px2};
       },
       keep);
-  double pose = 0.0, intrinsics = 0.0;
-  int pose_n = 0, intrinsics_dof = 0;
+  double pose = 0.0, pose_floor = 0.0, intrinsics = 0.0;
+  int pose_n = 0, pose_floor_n = 0, intrinsics_dof = 0;
   for (const auto& run : runs) {
     for (const CameraBoundComparison& c : run) {
       if (!keep(c)) continue;
       if (std::isfinite(c.pose_whitened)) {
         pose += c.pose_whitened;
         ++pose_n;
+      }
+      if (std::isfinite(c.pose_floor_whitened)) {
+        pose_floor += c.pose_floor_whitened;
+        ++pose_floor_n;
       }
       if (std::isfinite(c.intrinsics_whitened)) {
         intrinsics += c.intrinsics_whitened;
@@ -120,6 +125,7 @@ EfficiencyRow Row(const std::vector<std::vector<CameraBoundComparison>>& runs,
     }
   }
   if (pose_n > 0) row.pose_whitened_per_dof = pose / (6.0 * pose_n);
+  if (pose_floor_n > 0) row.pose_floor_whitened_per_dof = pose_floor / (6.0 * pose_floor_n);
   if (intrinsics_dof > 0) row.intrinsics_whitened_per_dof = intrinsics / intrinsics_dof;
   return row;
 }
@@ -143,6 +149,8 @@ std::vector<CameraBoundComparison> CompareWithBound(const GroundTruth& truth,
     c.orientation_sq_rad2 = e.tail<3>().squaredNorm();
     c.orientation_bound_rad2 = b->pose.bottomRightCorner<3, 3>().trace();
     c.pose_whitened = Nees(e, b->pose);
+    c.pose_floor_whitened =
+        Nees(FloorChartMinus(estimate.T_world_cam, t->T_world_cam), b->pose_floor);
     if (alignment && b->has_position_aligned) {
       const Vec3 moved = Lift(*alignment) * estimate.T_world_cam.translation();
       c.position_aligned_sq_m2 = (moved - t->T_world_cam.translation()).squaredNorm();
@@ -206,6 +214,7 @@ nlohmann::ordered_json RowJson(const EfficiencyRow& row) {
           {"focal", EfficiencyJson(row.focal)},
           {"principal_point", EfficiencyJson(row.principal)},
           {"pose_whitened_per_dof", number(row.pose_whitened_per_dof)},
+          {"pose_floor_whitened_per_dof", number(row.pose_floor_whitened_per_dof)},
           {"intrinsics_whitened_per_dof", number(row.intrinsics_whitened_per_dof)}};
 }
 

@@ -49,13 +49,13 @@ TEST(CramerRaoBound, IsAPropertyOfTheDesignNotOfTheNoiseDraw) {
 }
 
 TEST(CramerRaoBound, RefusesWhatItCannotBound) {
-  // Prepared with the truth (which also tells the image sizes), bounded without it.
-  Dataset no_truth = testing::SmallLoopDataset(1);
+  const Dataset& dataset = testing::SmallLoopDataset(1);
   const MappingPipeline pipeline{MappingPipelineOptions{}};
-  const TargetModel target = LoadTarget(no_truth.target_config);
-  const PreparedRun prepared = pipeline.Prepare(no_truth, {}, target);
+  const TargetModel target = LoadTarget(dataset.target_config);
+  const PreparedRun prepared = pipeline.Prepare(dataset, {}, target);
+  Dataset no_truth = dataset;
   no_truth.groundtruth.reset();
-  EXPECT_THROW(ComputeCramerRaoBound(pipeline, no_truth, prepared, target, {}),
+  EXPECT_THROW(ComputeCramerRaoBound(pipeline, no_truth, prepared, target, SmoothingOptions{}),
                std::invalid_argument);
   SmoothingOptions keyframes;
   keyframes.smoother.robot_poses = SmootherRobotPoses::kKeyframes;

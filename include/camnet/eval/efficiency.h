@@ -35,6 +35,9 @@ struct CameraBoundComparison {
   // e^T B^-1 e of the pose error (6 dof, box-plus) and of the estimated intrinsics: d on
   // average for an efficient estimator.
   double pose_whitened = kNaN;
+  // The same in the floor chart at the truth: FloorChartMinus(T_est, T_true) against the bound's
+  // floor-chart block (where a turn of the map about a vertical axis is a straight line).
+  double pose_floor_whitened = kNaN;
   double intrinsics_whitened = kNaN;
   int intrinsics_dof = 0;
 };
@@ -62,6 +65,7 @@ struct Efficiency {
 struct EfficiencyRow {
   Efficiency position, position_aligned, orientation, focal, principal;
   double pose_whitened_per_dof = kNaN;  // mean e^T B^-1 e / 6
+  double pose_floor_whitened_per_dof = kNaN;
   double intrinsics_whitened_per_dof = kNaN;
 };
 
