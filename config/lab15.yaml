@@ -51,7 +51,7 @@ camera_defaults:
   intrinsics: [790, 790, 319.5, 239.5]
   distortion: [-0.05, 0.02, 0.0, 0.0, 0.0]
 
-# 2.0-2.2 m up, 1.5 m from the path, aimed at the path at the target's centre height (0.49 m),
+# 2.0-2.1 m up, 1.5 m from the path, aimed at the path at the target's centre height (0.49 m),
 # as in the office: the target passes about 2.1 m from the lens.
 cameras:
   - id: 0                        # south wall (robot drives east)
@@ -60,7 +60,7 @@ cameras:
     intrinsics: [786.0, 788.5, 322.1, 236.4]
     distortion: [-0.062, 0.031, 0.0004, -0.0003, 0.0]
   - id: 1                        # east wall (robot drives north)
-    position: [5.5, 1.25, 2.2]
+    position: [5.5, 1.25, 2.1]
     look_at: [4.0, 1.25, 0.49]
     intrinsics: [795.3, 794.1, 316.8, 242.9]
     distortion: [-0.041, 0.012, -0.0006, 0.0002, 0.0]

@@ -156,6 +156,51 @@ TEST(CamnetCompare, ADatasetWithoutGroundTruthIsRefused) {
   EXPECT_NE(r.output.find("has no ground truth"), std::string::npos) << r.output;
 }
 
+// `camnet crlb`: the bound of the small loop's problem, in both files, with the blocks the
+// docs quote; a dataset without ground truth is refused.
+TEST(CamnetCrlb, WritesTheBoundOfASimulatedRun) {
+  const fs::path out = Workspace() / "crlb";
+  const auto r = RunCamnet("crlb --dataset '" + (Workspace() / "data").string() + "' --out '" +
+                           out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("RMS at the truth"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "crlb.yaml"));
+  const nlohmann::json j = ReadJson(out / "crlb.json");
+  EXPECT_EQ(j["format"].get<std::string>(), "camnet-crlb");
+  ASSERT_EQ(j["cameras"].size(), 3u);
+  for (const nlohmann::json& c : j["cameras"]) {
+    EXPECT_EQ(c["pose_covariance"].size(), 6u);
+    EXPECT_EQ(c["pose_covariance_floor_chart"].size(), 6u);
+    EXPECT_EQ(c["intrinsics_covariance"].size(), 9u);
+    EXPECT_EQ(c["intrinsics_estimated"].size(), 8u);  // k3 held, as the smoother holds it
+    ASSERT_EQ(c["position_aligned_std_m"].size(), 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_GT(c["position_std_m"][i].get<double>(), 0.0);
+  }
+  // One robot bound per odometry record, the first pose holding the world frame.
+  const Dataset dataset = ReadDataset(Workspace() / "data");
+  ASSERT_EQ(j["trajectory"].size(), dataset.odometry.size());
+  EXPECT_EQ(j["trajectory"][0]["std"][0].get<double>(), 0.0);
+  EXPECT_GT(j["trajectory"].back()["std"][0].get<double>(), 0.0);
+}
+
+TEST(CamnetCrlb, ADatasetWithoutGroundTruthIsRefused) {
+  const fs::path copy = Workspace() / "no_truth_crlb";
+  fs::remove_all(copy);
+  fs::copy(Workspace() / "data", copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "groundtruth");
+  std::ifstream in(copy / "dataset.yaml");
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (line.find("groundtruth:") == std::string::npos) text += line + "\n";
+  }
+  in.close();
+  std::ofstream(copy / "dataset.yaml") << text;
+  const auto r = RunCamnet("crlb --dataset '" + copy.string() + "' --out '" +
+                           (Workspace() / "no_truth_crlb_out").string() + "'");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("has no ground truth"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace camnet
 
@@ -182,6 +227,36 @@ TEST(CamnetExperiment, TruthIntrinsicsHoldsTheCamerasAtTheSimulatorsModels) {
     EXPECT_EQ(j[backend]["principal_point_rmse_px"].get<double>(), 0.0) << backend;
     EXPECT_TRUE(j[backend]["camera_nees_floor_average"].is_number()) << backend;
   }
+}
+
+// --crlb: each back-end's efficiency against the bound, pooled and per seed; --ekf-jacobians
+// truth runs the ideal EKF and says so.
+TEST(CamnetExperiment, CrlbReportsTheEfficiencyOfBothBackends) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "camnet_cli_experiment_crlb";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto r = RunCamnet(
+      "experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 1 --crlb "
+      "--ekf-jacobians truth --out '" +
+      (dir / "compare.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("efficiency (bound / mean squared error"), std::string::npos) << r.output;
+  const nlohmann::json j = ReadJson(dir / "compare.json");
+  EXPECT_EQ(j["ekf_jacobians"].get<std::string>(), "truth");
+  for (const char* backend : {"ekf", "smoother"}) {
+    const nlohmann::json& pooled = j["crlb"][backend]["pooled"];
+    for (const char* part : {"position", "position_aligned", "orientation"}) {
+      EXPECT_GT(pooled[part]["efficiency"].get<double>(), 0.0) << backend << " " << part;
+      EXPECT_EQ(pooled[part]["samples"].get<int>(), 3) << backend << " " << part;
+    }
+    EXPECT_EQ(j["crlb"][backend]["cameras"].size(), 3u);
+    EXPECT_TRUE(j["per_seed"][0][backend]["crlb"]["position"]["mean_bound"].is_number());
+  }
+  const auto bad = RunCamnet(
+      "experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 1 --ekf-jacobians "
+      "oracle");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("--ekf-jacobians"), std::string::npos) << bad.output;
 }
 
 // JSON with the fields the docs quote.
