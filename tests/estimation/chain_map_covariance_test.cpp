@@ -14,8 +14,8 @@ namespace {
 
 // A random positive definite information matrix with the chain + map structure: n blocks of
 // size k coupled to their neighbours (J_i^T J_i of random "odometry" residuals between
-// consecutive blocks and a random prior per block), each block coupled to a random subset of
-// the m map columns ("observations").
+// consecutive blocks and a random residual of each block alone), every third block coupled to
+// a few of the m map columns ("observations").
 Eigen::MatrixXd RandomChainMapInformation(int k, int n, int m, std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
   const int N = k * n + m;
@@ -31,7 +31,7 @@ Eigen::MatrixXd RandomChainMapInformation(int k, int n, int m, std::mt19937_64& 
   for (int i = 0; i < n; ++i) {
     std::vector<int> own;
     for (int c = 0; c < k; ++c) own.push_back(k * i + c);
-    if (i == 0) add(own, k);  // a prior on the first block
+    add(own, k);  // what block i sees on its own (a prior on the first, corners on the others)
     if (i > 0) {
       std::vector<int> pair = own;
       for (int c = 0; c < k; ++c) pair.push_back(k * (i - 1) + c);
