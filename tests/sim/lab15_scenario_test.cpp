@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <map>
 
 #include "camnet/sim/scenario.h"
@@ -16,7 +18,7 @@ namespace {
 TEST(Lab15Scenario, FourCamerasAFifteenMetrePathAndALoopClosure) {
   const Scenario scenario = LoadScenario(testing::SourceDir() / "config" / "lab15.yaml");
   ASSERT_EQ(scenario.cameras.size(), 4u);
-  for (const SimCamera& c : scenario.cameras) {
+  for (const WorldCamera& c : scenario.cameras) {
     const double z = c.T_world_cam.translation().z();
     EXPECT_GE(z, 2.0) << "camera " << c.id;
     EXPECT_LE(z, 2.1 + 1e-9) << "camera " << c.id;
