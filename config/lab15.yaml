@@ -17,7 +17,7 @@ name: lab15
 seed: 1
 target: target_paper.yaml        # relative to this file
 
-odometry_noise:                  # the office's (DESIGN §3 placeholders)
+odometry_noise:                  # the office's (placeholders: docs/design.md, "Models")
   k_d: 4.0e-4                    # m^2 per m driven      (2 cm after 1 m)
   k_r: 7.76e-4                   # rad^2 per rad turned  (2 deg after 90 deg)
   k_drift: 3.05e-4               # rad^2 per m driven    (1 deg of heading after 1 m)
