@@ -1,11 +1,15 @@
 // The inverse information of the smoother's problem (InformationBound): against the closed
-// form of dead reckoning, and against the smoother's own ceres::Covariance marginals (SPARSE_QR
-// of the Jacobian, checked against the dense inverse in network_smoother_covariance_test.cpp)
-// at its answer.
+// form of dead reckoning, and against the smoother's own marginals at its answer, from both of
+// its algorithms: ceres::Covariance (SPARSE_QR of the Jacobian) and the default sparse Cholesky
+// of JᵀJ (each checked against the dense inverse in the smoother's covariance tests).
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <iostream>
+#include <string>
 #include <vector>
 
 #include "camnet/estimation/smoother/network_smoother.h"
@@ -69,8 +73,12 @@ TEST(InformationBoundTest, DeadReckoningMatchesTheClosedForm) {
 }
 
 // At the smoother's answer (no robust loss), the inverse information's blocks are the
-// marginals ceres::Covariance reports: cameras (box-plus), intrinsics, robot poses.
-TEST(InformationBoundTest, BlocksAreTheSmoothersCeresMarginals) {
+// marginals the smoother reports: cameras (box-plus), intrinsics, robot poses. Both of its
+// covariance algorithms: an error in the bound's own Jacobian or block inverse would have to be
+// repeated in Ceres' SPARSE_QR and in the smoother's Cholesky path to pass.
+class SmootherMarginals : public ::testing::TestWithParam<SmootherCovarianceAlgorithm> {};
+
+TEST_P(SmootherMarginals, AreTheBlocksOfTheInverseInformation) {
   SceneOptions scene_options;
   scene_options.laps = 1;
   scene_options.step_m = 0.2;
@@ -80,6 +88,7 @@ TEST(InformationBoundTest, BlocksAreTheSmoothersCeresMarginals) {
   SmootherOptions options;
   options.intrinsics = SmootherIntrinsics::kFree;
   options.corner_loss = SmootherLoss::kNone;
+  options.covariance_algorithm = GetParam();
   NetworkSmoother smoother(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
   FeedScene(scene, smoother);
   const SmootherSummary summary = smoother.Solve();
@@ -110,9 +119,19 @@ TEST(InformationBoundTest, BlocksAreTheSmoothersCeresMarginals) {
       if (r.t_ns == times[i]) worst = std::max(worst, MaxRelative(r.covariance, marginals[i]));
     }
   }
-  std::cout << "inverse information vs ceres::Covariance: worst relative entry " << worst << "\n";
+  std::cout << "inverse information vs the smoother's marginals: worst relative entry " << worst
+            << "\n";
   EXPECT_LT(worst, 1e-6);
 }
+
+INSTANTIATE_TEST_SUITE_P(InformationBoundTest, SmootherMarginals,
+                         ::testing::Values(SmootherCovarianceAlgorithm::kSparseQrSuiteSparse,
+                                           SmootherCovarianceAlgorithm::kSparseCholesky),
+                         [](const auto& info) {
+                           return info.param == SmootherCovarianceAlgorithm::kSparseCholesky
+                                      ? std::string("SparseCholesky")
+                                      : std::string("CeresSparseQr");
+                         });
 
 TEST(InformationBoundTest, AlignedBoundNeedsPosesThatAreVariables) {
   SmootherOptions options;
