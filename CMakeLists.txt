@@ -43,7 +43,7 @@ camnet_module(geometry PUBLIC_DEPS Eigen3::Eigen)
 camnet_module(core PUBLIC_DEPS camnet_geometry)
 camnet_module(config PRIVATE_DEPS yaml-cpp)
 camnet_module(odometry PUBLIC_DEPS camnet_geometry camnet_core PRIVATE_DEPS camnet_config)
-camnet_module(camera PUBLIC_DEPS camnet_geometry)
+camnet_module(camera PUBLIC_DEPS camnet_geometry camnet_core)
 camnet_module(target PUBLIC_DEPS camnet_geometry camnet_config
               PRIVATE_DEPS apriltag::apriltag apriltag::apriltag-utils ${OpenCV_LIBS})
 # The environment: floor plans, walls, camera graphs, paths, visibility, where cameras hang.

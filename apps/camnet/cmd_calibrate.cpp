@@ -25,10 +25,12 @@
 #include "camnet/calib/camera_calibrator.h"
 #include "camnet/calib/chessboard.h"
 #include "camnet/commands.h"
+#include "camnet/core/limits.h"
 #include "camnet/detection/gray_image_view.h"
 #include "camnet/io/camera_yaml.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/dataset_layout.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -151,6 +153,7 @@ std::optional<std::pair<int, int>> ImageSize(const CalibrateOptions& cli, const 
 
 int RunDataset(const CalibrateOptions& cli) {
   const std::filesystem::path dir = cli.dataset;
+  CheckOutputPath(cli.out, "--out", {{cli.dataset, "--dataset"}, {cli.config, "--config"}});
   const Dataset dataset = ReadDataset(dir);
   if (!dataset.detections) {
     std::cerr << "error: " << dir.string()
@@ -262,6 +265,10 @@ int RunChessboard(const CalibrateOptions& cli) {
     std::cerr << "error: no file matches '" << cli.images << "'\n";
     return 1;
   }
+  std::vector<InputPath> inputs = {{cli.config, "--config"}};
+  for (const std::string& file : files) inputs.push_back({file, "--images"});
+  CheckOutputPath(cli.out, "--out", inputs);
+  CheckOutputFolderExists(cli.out, "--out");
   // OpenCV's calibration default: all five coefficients, unless a config or --distortion says.
   CalibrateOptions defaults = cli;
   if (cli.config.empty() && cli.distortion.empty()) defaults.distortion = "k1,k2,p1,p2,k3";
@@ -319,7 +326,7 @@ int Run(const CalibrateOptions& cli) {
   }
   if (cli.dataset.empty()) throw std::invalid_argument("give --dataset DIR or --chessboard CxR");
   if (cli.out.empty()) throw std::invalid_argument("--dataset needs --out DIR");
-  if (cli.max_images < 1) throw std::invalid_argument("--max-images must be >= 1");
+  limits::CheckRange("--max-images", cli.max_images, 1, limits::kMaxCalibrationImages);
   return RunDataset(cli);
 }
 

@@ -15,10 +15,12 @@
 #include <string>
 
 #include "camnet/commands.h"
+#include "camnet/core/limits.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/experiment/compare_report.h"
 #include "camnet/io/atomic_file.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/results_folder.h"
 #include "camnet/pipeline/run_mapping.h"
@@ -87,6 +89,7 @@ void PrintTable(const MapMetrics& ekf, const MapMetrics& smoother, double ekf_se
 int RunCompare(const CompareArgs& args) {
   const fs::path dataset_dir(args.dataset);
   const fs::path out(args.out);
+  CheckResultsFolderPath(out, {{args.dataset, "--dataset"}, {args.config, "--config"}});
   spdlog::info("reading {}", dataset_dir.string());
   const Dataset dataset = ReadDataset(dataset_dir);
   if (!dataset.groundtruth) {
@@ -168,8 +171,8 @@ void AddCompareCommand(CLI::App& app) {
       ->check(CLI::IsMember({"odometry", "relocalized", "ekf"}));
   cmd->add_option("--solver", args->solver, "sparse_normal_cholesky, sparse_schur, eigen_sparse")
       ->check(CLI::IsMember({"sparse_normal_cholesky", "sparse_schur", "eigen_sparse"}));
-  cmd->add_option("--threads", args->threads, "Threads for the smoother (default 1)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args->threads, "Threads for the smoother, 1 to 256 (default 1)")
+      ->check(CLI::Range(1, limits::kMaxThreads));
   cmd->add_flag("--no-calibration-images", args->no_calibration_images,
                 "Feed the smoother only the detections after each camera's calibration, as the "
                 "EKF gets them (default: also the calibration images)");

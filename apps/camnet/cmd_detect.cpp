@@ -18,10 +18,12 @@
 
 #include "camnet/commands.h"
 #include "camnet/config/config_node.h"
+#include "camnet/core/limits.h"
 #include "camnet/detection/batch_detection.h"
 #include "camnet/detection/detector_config.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/dataset_layout.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -90,6 +92,11 @@ void PrintDuplicates(const std::vector<DetectionResult>& results) {
 
 int Run(const DetectOptions& options) {
   const std::filesystem::path dir = options.dataset;
+  // detect updates the dataset in place (detections.csv, dataset.yaml): its one other input,
+  // the detector config, must not be one of those files.
+  for (const char* file : {"detections.csv", "dataset.yaml"}) {
+    CheckOutputPath(dir / file, file, {{options.config, "--config"}});
+  }
   Dataset dataset = ReadDataset(dir);
   const TargetModel target = LoadTarget(dataset.target_config);
   const DetectorOptions detector =
@@ -176,7 +183,7 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_option("-j,--threads", options->threads,
                   "Worker threads, one detector each (images are spread over them)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 256));
+      ->check(CLI::Range(1, limits::kMaxThreads));
   cmd->callback([options] {
     try {
       SetExitCode(Run(*options));

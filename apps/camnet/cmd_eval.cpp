@@ -6,11 +6,13 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "camnet/commands.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/eval/metrics_json.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/io/results.h"
 
 namespace camnet::cli {
@@ -36,6 +38,13 @@ void PrintMap(const MapMetrics& m) {
 }
 
 int RunEval(const EvalArgs& args) {
+  const fs::path out =
+      args.out.empty() ? fs::path(args.results) / "metrics.json" : fs::path(args.out);
+  // The results folder itself holds the default metrics.json: its files are the inputs.
+  std::vector<InputPath> inputs = {{args.dataset, "--dataset"}};
+  for (const fs::path& file : MappingResultsInputs(args.results)) inputs.push_back({file, "--results"});
+  CheckOutputPath(out, "--out", inputs);
+  CheckOutputFolderExists(out, "--out");
   const Dataset dataset = ReadDataset(args.dataset);
   if (!dataset.groundtruth) {
     std::cerr << "error: dataset '" << args.dataset << "' has no ground truth\n";
@@ -43,8 +52,6 @@ int RunEval(const EvalArgs& args) {
   }
   const MappingResults results = ReadMappingResults(args.results);
   const Evaluation evaluation = Evaluate(dataset, results);
-  const fs::path out =
-      args.out.empty() ? fs::path(args.results) / "metrics.json" : fs::path(args.out);
   WriteMetricsJson(out, evaluation);
   PrintMap(evaluation.estimate);
   if (evaluation.dead_reckoning) PrintMap(*evaluation.dead_reckoning);

@@ -12,8 +12,10 @@
 
 #include "camnet/commands.h"
 #include "camnet/eval/efficiency.h"
+#include "camnet/core/limits.h"
 #include "camnet/experiment/compare_study.h"
 #include "camnet/io/atomic_file.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/sim/scenario.h"
 
@@ -65,6 +67,10 @@ int RunStudy(const CompareStudyArgs& args) {
   if (!args.ekf_jacobians.empty()) {
     options.config.ekf = WithEkfJacobians(options.config.ekf, args.ekf_jacobians);
   }
+  std::vector<InputPath> inputs = {{args.config, "--config"}};
+  for (const auto& file : options.scenario.inputs) inputs.push_back({file, "--scenario"});
+  CheckOutputPath(args.out, "--out", inputs);
+  CheckOutputFolderExists(args.out, "--out");
   options.check_optimum = args.check_optimum;
   options.truth_intrinsics = args.truth_intrinsics;
   options.crlb = args.crlb;
@@ -146,11 +152,11 @@ void AddExperimentCompareCommand(CLI::App& experiment) {
   cmd->add_option("--config", args->config, "Mapping config YAML (pipeline, ekf, smoother)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seeds", args->seeds, "Number of seeds")
-      ->check(CLI::Range(1, 100000))
+      ->check(CLI::Range(1, limits::kMaxSeeds))
       ->capture_default_str();
   cmd->add_option("--first-seed", args->first_seed, "First seed")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Seeds run in parallel")
-      ->check(CLI::Range(1, 64))
+      ->check(CLI::Range(1, limits::kMaxThreads))
       ->capture_default_str();
   cmd->add_option("--odometry-noise-scale", args->odometry_noise_scale,
                   "Multiply k_d, k_r, k_drift of the scenario")

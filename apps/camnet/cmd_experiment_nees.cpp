@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "camnet/commands.h"
+#include "camnet/core/limits.h"
 #include "camnet/experiment/nees_study.h"
 #include "camnet/io/atomic_file.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/sim/scenario.h"
 
@@ -42,6 +44,10 @@ void PrintRow(const std::string& name, const PooledNees& p) {
 int RunNees(const NeesArgs& args) {
   NeesStudyOptions options;
   options.scenario = LoadScenario(args.scenario);
+  std::vector<InputPath> inputs;
+  for (const auto& file : options.scenario.inputs) inputs.push_back({file, "--scenario"});
+  CheckOutputPath(args.out, "--out", inputs);
+  CheckOutputFolderExists(args.out, "--out");
   options.scenario.options.odometry_noise =
       options.scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
   options.true_intrinsics = args.true_intrinsics;
@@ -100,10 +106,10 @@ void AddExperimentCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->scenario, "Scenario YAML (default config/office.yaml)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seeds", args->seeds, "Number of seeds (default 50)")
-      ->check(CLI::Range(1, 100000));
+      ->check(CLI::Range(1, limits::kMaxSeeds));
   cmd->add_option("--first-seed", args->first_seed, "First seed (default 1)");
   cmd->add_option("--threads", args->threads, "Seeds run in parallel (default 2)")
-      ->check(CLI::Range(1, 64));
+      ->check(CLI::Range(1, limits::kMaxThreads));
   cmd->add_option("--odometry-noise-scale", args->odometry_noise_scale,
                   "Multiply k_d, k_r, k_drift of the scenario (default 1)")
       ->check(CLI::PositiveNumber);

@@ -16,6 +16,7 @@
 
 #include "camnet/commands.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/results_folder.h"
@@ -70,6 +71,7 @@ void PrintSmootherSummary(const SmoothingRun& smoothed) {
 
 int RunMap(const MapArgs& args) {
   const std::vector<Backend> backends = ParseBackendList(args.backend);
+  CheckResultsFolderPath(args.out, {{args.dataset, "--dataset"}, {args.config, "--config"}});
   const fs::path dataset_dir(args.dataset);
   const Dataset dataset = ReadDataset(dataset_dir);
   SessionOptions options;

@@ -36,6 +36,7 @@
 #include "camnet/io/csv_format.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/event_stream.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_session.h"
 #include "camnet/pipeline/pipeline_config.h"
@@ -145,6 +146,10 @@ void PrintMap(const MappingSession& session) {
 
 int RunOnline(const OnlineArgs& args) {
   const std::vector<Backend> backends = ParseBackendList(args.backend);
+  CheckResultsFolderPath(args.out, {{args.dataset, "--dataset"},
+                   {args.setup, "--setup"},
+                   {args.config, "--config"},
+                   {args.images, "--images"}});
   const bool smooth =
       std::find(backends.begin(), backends.end(), Backend::kSmoother) != backends.end();
   SessionSetup setup = args.dataset.empty()

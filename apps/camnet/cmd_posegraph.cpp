@@ -12,10 +12,12 @@
 #include <variant>
 
 #include "camnet/commands.h"
+#include "camnet/core/limits.h"
 #include "camnet/estimation/smoother/pose_graph_optimizer.h"
 #include "camnet/estimation/smoother/pose_graph_options.h"
 #include "camnet/estimation/smoother/sparse_solver_options.h"
 #include "camnet/io/g2o.h"
+#include "camnet/io/output_guard.h"
 
 namespace camnet::cli {
 namespace {
@@ -78,10 +80,10 @@ void AddPosegraphCommand(CLI::App& app) {
       ->check(CLI::IsMember({"block_amd", "cholmod_postordered", "natural"}))
       ->capture_default_str();
   cmd->add_option("--max-iterations", args->max_iterations, "Levenberg-Marquardt iterations")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, limits::kMaxIterations))
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads for Jacobian evaluation")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, limits::kMaxThreads))
       ->capture_default_str();
   cmd->add_flag("--progress", args->progress, "Print Ceres' per-iteration progress");
 
@@ -95,6 +97,8 @@ void AddPosegraphCommand(CLI::App& app) {
     options.max_iterations = args->max_iterations;
     options.log_progress = args->progress;
     options.Validate();
+    CheckOutputPath(args->out, "--out", {{args->g2o, "--g2o"}});
+    CheckOutputFolderExists(args->out, "--out");
 
     spdlog::info("reading {}", args->g2o);
     PoseGraph graph = ReadG2o(args->g2o);

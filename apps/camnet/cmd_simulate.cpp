@@ -13,10 +13,13 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "camnet/commands.h"
 #include "camnet/config/config_node.h"
+#include "camnet/core/limits.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/sim/dataset_images.h"
 #include "camnet/sim/renderer.h"
 #include "camnet/sim/scenario.h"
@@ -64,6 +67,11 @@ class ProgressBar {
 
 int Run(const SimulateOptions& options) {
   const fs::path out(options.out);
+  // Read the scenario first: --overwrite must never remove a folder the scenario's files are in.
+  Scenario scenario = LoadScenario(options.scenario);
+  std::vector<InputPath> inputs;
+  for (const fs::path& file : scenario.inputs) inputs.push_back({file, "--scenario"});
+  CheckOutputPath(out, "--out", inputs);
   if (fs::exists(out) && !fs::is_empty(out)) {
     if (!options.overwrite) {
       std::cerr << "error: --out " << out.string()
@@ -78,7 +86,6 @@ int Run(const SimulateOptions& options) {
     fs::remove_all(out);
   }
 
-  Scenario scenario = LoadScenario(options.scenario);
   scenario.options.odometry_noise =
       scenario.options.odometry_noise.Scaled(options.odometry_noise_scale);
   if (options.pixel_sigma) scenario.options.observation.pixel_sigma = *options.pixel_sigma;
@@ -137,8 +144,8 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--render", options->render,
                 "Also render every image (cam<i>/data/<t_ns>.png) for the real detector");
   cmd->add_option("--threads", options->threads,
-                  "Render threads (default: one per hardware thread)")
-      ->check(CLI::NonNegativeNumber);
+                  "Render threads, at most 256 (default 0: one per hardware thread)")
+      ->check(CLI::Range(0, limits::kMaxThreads));
   cmd->add_flag("--overwrite", options->overwrite, "Replace an existing dataset in --out");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
   cmd->callback([options] { SetExitCode(Run(*options)); });

@@ -15,6 +15,7 @@
 
 #include "camnet/commands.h"
 #include "camnet/config/config_node.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/io/png.h"
 #include "camnet/target/panel_render.h"
 #include "camnet/target/target_config.h"
@@ -95,6 +96,12 @@ int Run(const TargetOptions& options) {
   }
   if (options.out.empty()) {
     std::cerr << "error: --render-panel needs --out <file.png>\n";
+    return 1;
+  }
+  try {
+    CheckOutputPath(options.out, "--out", {{options.config, "--config"}});
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
   const std::filesystem::path out_dir = std::filesystem::path(options.out).parent_path();

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "camnet/core/limits.h"
+
 namespace camnet {
 namespace {
 
@@ -21,7 +23,9 @@ void CalibrationOptions::Validate() const {
           "CalibrationOptions: min_points_per_view must be >= 4 (a homography needs 4 points), "
           "got " +
               std::to_string(min_points_per_view));
-  Require(max_iterations > 0, "CalibrationOptions: max_iterations must be positive");
+  Require(max_iterations > 0 && max_iterations <= limits::kMaxIterations,
+          "CalibrationOptions: max_iterations must be in [1, " +
+              std::to_string(limits::kMaxIterations) + "], got " + std::to_string(max_iterations));
   Require(Positive(pixel_sigma_px), "CalibrationOptions: pixel_sigma_px must be positive");
   Require(std::isfinite(min_zhang_relative_sigma4) && min_zhang_relative_sigma4 >= 0.0 &&
               min_zhang_relative_sigma4 < 1.0,
@@ -42,7 +46,9 @@ void PoseEstimateOptions::Validate() const {
           "PoseEstimateOptions: min_points must be >= 4, got " + std::to_string(min_points));
   Require(Positive(max_rms_px), "PoseEstimateOptions: max_rms_px must be positive");
   Require(std::isfinite(huber_scale_px), "PoseEstimateOptions: huber_scale_px must be finite");
-  Require(max_iterations > 0, "PoseEstimateOptions: max_iterations must be positive");
+  Require(max_iterations > 0 && max_iterations <= limits::kMaxIterations,
+          "PoseEstimateOptions: max_iterations must be in [1, " +
+              std::to_string(limits::kMaxIterations) + "], got " + std::to_string(max_iterations));
   Require(Positive(pixel_sigma_px), "PoseEstimateOptions: pixel_sigma_px must be positive");
   if (intrinsics_covariance) {
     const auto& C = *intrinsics_covariance;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "camnet/core/limits.h"
+
 namespace camnet {
 
 Eigen::Matrix3d CameraModel::K() const {
@@ -107,9 +109,10 @@ bool CameraModel::InImage(const Eigen::Vector2d& uv, double margin_px) const {
 
 void CameraModel::Validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("CameraModel: " + what); };
-  if (width <= 0 || height <= 0) {
-    fail("image size must be positive, got " + std::to_string(width) + "x" +
-         std::to_string(height));
+  if (width <= 0 || height <= 0 || width > limits::kMaxImageSide ||
+      height > limits::kMaxImageSide) {
+    fail("image size must be positive and at most " + std::to_string(limits::kMaxImageSide) +
+         " px a side, got " + std::to_string(width) + "x" + std::to_string(height));
   }
   static const char* const kNames[kNumIntrinsics] = {"fx", "fy", "cx", "cy", "k1",
                                                      "k2", "p1", "p2", "k3"};

@@ -10,6 +10,8 @@
 #include <thread>
 #include <tuple>
 
+#include "camnet/core/limits.h"
+#include "camnet/core/worker_threads.h"
 #include "camnet/detection/gray_image_view.h"
 
 namespace camnet {
@@ -34,10 +36,7 @@ std::vector<DetectionResult> DetectImageFiles(const std::vector<ImageJob>& jobs,
                                               const TargetModel* target, int num_workers,
                                               const DetectionProgress& progress) {
   options.Validate();
-  if (num_workers < 1) {
-    throw std::invalid_argument("DetectImageFiles: num_workers must be >= 1, got " +
-                                std::to_string(num_workers));
-  }
+  limits::CheckThreadCount("DetectImageFiles num_workers", num_workers);
   if (target != nullptr && target->family() != options.family) {
     throw std::invalid_argument("DetectImageFiles: the target's tags are " + target->family() +
                                 " but the detector decodes " + options.family);
@@ -82,13 +81,13 @@ std::vector<DetectionResult> DetectImageFiles(const std::vector<ImageJob>& jobs,
 
   const std::size_t num_threads =
       std::min<std::size_t>(static_cast<std::size_t>(num_workers), total);
-  std::vector<std::thread> threads;
-  threads.reserve(num_threads);
   {
     std::lock_guard<std::mutex> lock(mutex);
     num_running = num_threads;
   }
-  for (std::size_t t = 0; t < num_threads; ++t) threads.emplace_back(work);
+  std::vector<std::thread> threads = StartWorkerThreads(
+      static_cast<int>(num_threads), work, [&] { stop.store(true); }, "detecting tags");
+  JoinOnExit join(&threads);
 
   // The calling thread only reports progress, so a progress callback never
   // runs concurrently with itself and need not be thread-safe. An exception

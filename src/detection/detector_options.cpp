@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "camnet/core/limits.h"
 #include "detection/tag_family_table.h"
 
 namespace camnet {
@@ -33,7 +34,10 @@ void DetectorOptions::Validate() const {
   if (!(std::isfinite(decode_sharpening) && decode_sharpening >= 0.0)) {
     Reject("decode_sharpening", "must be a finite number >= 0", decode_sharpening);
   }
-  if (nthreads < 1) Reject("nthreads", "must be >= 1", nthreads);
+  if (nthreads < 1 || nthreads > limits::kMaxThreads) {
+    Reject("nthreads", "must be in [1, " + std::to_string(limits::kMaxThreads) + "] (threads)",
+           nthreads);
+  }
   if (max_hamming < 0 || max_hamming > 2) {
     Reject("max_hamming", "must be 0, 1 or 2 (3 needs a prohibitively large decode table)",
            max_hamming);

@@ -163,6 +163,14 @@ std::vector<TagDetection> TagDetector::DetectAll(const GrayImageView& image) {
                       : image_u8_t{image.width, image.height, image.stride,
                                    const_cast<std::uint8_t*>(image.data)};
   zarray_t* detections = apriltag_detector_detect(impl_->detector, &im);
+  // libapriltag 3.3 returns an empty list, not an error, when it cannot start its nthreads
+  // worker threads (its pool is then left null): report that instead of "no tags".
+  if (impl_->options.nthreads > 1 && impl_->detector->wp == nullptr) {
+    if (detections != nullptr) apriltag_detections_destroy(detections);
+    throw std::runtime_error("TagDetector: libapriltag could not start its " +
+                             std::to_string(impl_->options.nthreads) +
+                             " worker threads (detector nthreads); lower nthreads");
+  }
   if (detections == nullptr) return tags;
   tags.reserve(static_cast<std::size_t>(zarray_size(detections)));
   for (int i = 0; i < zarray_size(detections); ++i) {

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+
+#include "camnet/core/limits.h"
 namespace camnet {
 namespace {
 
@@ -25,8 +27,17 @@ void ValidateNested(const Options& options, const std::string& field) {
 }  // namespace
 
 void MappingPipelineOptions::Validate() const {
-  Require(detection_workers >= 1, "detection_workers",
-          "must be >= 1, got " + std::to_string(detection_workers));
+  Require(detection_workers >= 1 && detection_workers <= limits::kMaxThreads, "detection_workers",
+          "must be in [1, " + std::to_string(limits::kMaxThreads) + "] (threads), got " +
+              std::to_string(detection_workers));
+  Require(calibration_images <= limits::kMaxCalibrationImages, "calibration_images",
+          "must be <= " + std::to_string(limits::kMaxCalibrationImages) + ", got " +
+              std::to_string(calibration_images));
+  Require(calibration_retry_images <= limits::kMaxCalibrationImages, "calibration_retry_images",
+          "must be <= " + std::to_string(limits::kMaxCalibrationImages) + ", got " +
+              std::to_string(calibration_retry_images));
+  Require(max_calibration_attempts <= 1000, "max_calibration_attempts",
+          "must be <= 1000, got " + std::to_string(max_calibration_attempts));
   Require(
       calibration_images >= 3, "calibration_images",
       "must be >= 3 (Zhang's method needs three views), got " + std::to_string(calibration_images));

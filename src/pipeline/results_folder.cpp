@@ -35,6 +35,11 @@ void SyncFolder(const fs::path& folder) {
 
 }  // namespace
 
+void CheckResultsFolderPath(const fs::path& out, const std::vector<InputPath>& inputs) {
+  CheckOutputPath(out, "--out", inputs);
+  CheckOutputPath(WithSuffix(out, ".partial"), "--out's staging folder", inputs);
+}
+
 fs::path PrepareStagingFolder(const fs::path& out) {
   const fs::path staging = WithSuffix(out, ".partial");
   std::error_code ec;
@@ -43,6 +48,11 @@ fs::path PrepareStagingFolder(const fs::path& out) {
   fs::create_directories(staging, ec);
   if (ec) throw std::runtime_error("cannot create '" + staging.string() + "': " + ec.message());
   return staging;
+}
+
+void RemoveStagingFolder(const fs::path& staging) noexcept {
+  std::error_code ignored;
+  fs::remove_all(staging, ignored);
 }
 
 void CommitStagingFolder(const fs::path& staging, const fs::path& out_in) {

@@ -10,8 +10,10 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
+#include "camnet/core/worker_threads.h"
 #include "camnet/estimation/smoother/pose_graph_initialization.h"
 #include "camnet/geometry/pose2.h"
 #include "camnet/odometry/odometry_model.h"
@@ -192,11 +194,19 @@ SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& datase
   }
   // The starts are independent problems: solve them side by side.
   std::vector<std::thread> others;
-  for (std::size_t i = 1; i < candidates.size(); ++i) {
-    if (candidates[i].smoother) others.emplace_back(Solve, &candidates[i]);
+  {
+    JoinOnExit join(&others);  // a start that fails waits for the running solves, then throws
+    for (std::size_t i = 1; i < candidates.size(); ++i) {
+      if (!candidates[i].smoother) continue;
+      try {
+        others.emplace_back(Solve, &candidates[i]);
+      } catch (const std::system_error& e) {
+        throw std::runtime_error(std::string("smoother: cannot start the thread of the '") +
+                                 candidates[i].start.name + "' start: " + e.what());
+      }
+    }
+    Solve(&candidates.front());
   }
-  Solve(&candidates.front());
-  for (std::thread& t : others) t.join();
   for (const Candidate& c : candidates) {
     if (c.error) std::rethrow_exception(c.error);
   }

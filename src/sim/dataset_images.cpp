@@ -10,6 +10,8 @@
 
 #include "camnet/geometry/pose2.h"
 #include "camnet/io/dataset_layout.h"
+#include "camnet/core/limits.h"
+#include "camnet/core/worker_threads.h"
 #include "camnet/io/png.h"
 
 namespace camnet {
@@ -31,7 +33,11 @@ std::map<int, std::vector<ImageRecord>> RenderDatasetImages(
               [](const ImageRecord& a, const ImageRecord& b) { return a.t_ns < b.t_ns; });
   }
 
-  if (threads < 1) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 1) {
+    threads = std::min(limits::kMaxThreads,
+                       static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  }
+  limits::CheckThreadCount("render threads", threads);
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::atomic<bool> failed{false};
@@ -56,8 +62,9 @@ std::map<int, std::vector<ImageRecord>> RenderDatasetImages(
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  std::vector<std::thread> pool =
+      StartWorkerThreads(threads, worker, [&] { failed = true; }, "rendering the images");
+  JoinOnExit join(&pool);
   // The caller's thread only reports progress, so callbacks never race.
   while (progress && done < requests.size() && !failed) {
     progress(requests.empty() ? 1.0 : static_cast<double>(done) / requests.size());

@@ -9,6 +9,8 @@
 #include <string>
 #include <thread>
 
+#include "camnet/core/limits.h"
+#include "camnet/core/worker_threads.h"
 #include "camnet/geometry/pose2.h"
 
 namespace camnet {
@@ -29,7 +31,11 @@ DetectedObservationSource::DetectedObservationSource(std::vector<WorldCamera> ca
                                   std::to_string(c.id));
     }
   }
-  if (threads_ < 1) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads_ < 1) {
+    threads_ = std::min(limits::kMaxThreads,
+                        static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  }
+  limits::CheckThreadCount("DetectedObservationSource threads", threads_);
 }
 
 GrayImage DetectedObservationSource::Render(const ObservationRequest& request) const {
@@ -63,10 +69,10 @@ std::vector<ImageObservation> DetectedObservationSource::ObserveAll(
       }
     }
   };
-  std::vector<std::thread> pool;
   const int n =
       std::min<int>(threads_, static_cast<int>(std::max<std::size_t>(requests.size(), 1)));
-  for (int t = 0; t < n; ++t) pool.emplace_back(worker);
+  std::vector<std::thread> pool = StartWorkerThreads(
+      n, worker, [&] { next = requests.size(); }, "detecting in rendered images");
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
   return out;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "camnet/core/limits.h"
 #include "camnet/odometry/odometry_model.h"
 
 namespace camnet {
@@ -205,8 +206,12 @@ void ManoeuvreOptions::Validate() const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("ManoeuvreOptions: " + what);
   };
-  if (num_images < 1) fail("num_images must be >= 1");
-  if (images_per_stop < 1) fail("images_per_stop must be >= 1");
+  if (num_images < 1 || num_images > limits::kMaxCalibrationImages) {
+    fail("num_images must be in [1, " + std::to_string(limits::kMaxCalibrationImages) + "]");
+  }
+  if (images_per_stop < 1 || images_per_stop > limits::kMaxCalibrationImages) {
+    fail("images_per_stop must be in [1, " + std::to_string(limits::kMaxCalibrationImages) + "]");
+  }
   if (!(square_side_m > 0.0) || !std::isfinite(square_side_m)) fail("square_side_m must be > 0");
   if (!(translation_span_m > 0.0) || !std::isfinite(translation_span_m)) {
     fail("translation_span_m must be > 0");

@@ -3,6 +3,7 @@
 #include <numbers>
 #include <set>
 
+#include "camnet/core/limits.h"
 #include "camnet/config/config_node.h"
 #include "camnet/sim/render_config.h"
 #include "camnet/sim/scenario.h"
@@ -83,6 +84,8 @@ Eigen::Vector3d Point3(const ConfigNode& node) {
 
 void ParseListedCameras(const ConfigNode& list, const CameraModel& lens, Scenario* s) {
   list.Check(list.IsSequence() && list.size() > 0, "expected a non-empty list of cameras");
+  list.Check(list.size() <= static_cast<std::size_t>(limits::kMaxCameras),
+             "at most " + std::to_string(limits::kMaxCameras) + " cameras");
   std::set<int> ids;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const ConfigNode node = list.at(i);
@@ -112,7 +115,9 @@ void ParseWaypointRoute(const ConfigNode& root, Scenario* s) {
   route.ExpectMap();
   route.ExpectKeys({"laps", "waypoints"});
   s->laps = route.Get<int>("laps", 1);
-  route.Check(s->laps >= 1, "laps must be >= 1");
+  (route.Has("laps") ? route["laps"] : route)
+      .Check(s->laps >= 1 && s->laps <= limits::kMaxLaps,
+             "laps must be in [1, " + std::to_string(limits::kMaxLaps) + "]");
   const ConfigNode points = route["waypoints"];
   points.Check(points.IsSequence() && points.size() > 0, "expected a list of [x, y]");
   for (std::size_t i = 0; i < points.size(); ++i) s->lap.push_back(Point2(points.at(i)));
@@ -163,6 +168,7 @@ Scenario LoadScenario(const std::filesystem::path& yaml) {
   target.Check(std::filesystem::is_regular_file(s.target_config),
                "target file '" + s.target_config.string() + "' does not exist");
   const TargetModel target_model = LoadTarget(s.target_config);
+  s.inputs = {yaml, s.target_config};
   const auto [lo, hi] = target_model.ExtentInRobot();
   const double centre_height = (lo.z() + hi.z()) / 2;
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "camnet/core/limits.h"
 #include "camnet/target/target_config.h"
 #include "camnet/world/motion.h"
 #include "camnet/world/visibility.h"
@@ -66,6 +67,13 @@ ScenarioRun RunScenario(const Scenario& scenario, std::uint64_t seed,
   }
 
   const double total_steps = static_cast<double>(first_lap.size()) * scenario.laps;
+  if (total_steps > static_cast<double>(limits::kMaxSimulationSteps)) {
+    throw std::invalid_argument(
+        "scenario '" + scenario.name + "' (" + scenario.source.string() + "): " +
+        std::to_string(scenario.laps) + " laps of " + std::to_string(first_lap.size()) +
+        " steps are more than the " + std::to_string(limits::kMaxSimulationSteps) +
+        " odometry steps one simulated run may have: fewer laps or a longer step_length_m");
+  }
   double done = 0.0;
   std::vector<std::int64_t> lap_end_ns;
   for (int lap = 0; lap < scenario.laps; ++lap) {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <set>
 
+#include "camnet/core/limits.h"
 #include "camnet/world/camera_placement.h"
 #include "camnet/world/grid_planner.h"
 #include "sim/scenario_parts.h"
@@ -64,7 +65,8 @@ std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const Floor
   node.ExpectMap();
   node.ExpectKeys({"count", "min_spacing", "min_clearance", "seed"});
   const int count = node.Get<int>("count");
-  node["count"].Check(count >= 2, "count must be >= 2");
+  node["count"].Check(count >= 2 && count <= limits::kMaxCameras,
+                      "count must be in [2, " + std::to_string(limits::kMaxCameras) + "]");
   const double spacing = node.Get<double>("min_spacing", 2.0);
   const double clearance = node.Get<double>("min_clearance", 0.5);
   std::mt19937_64 rng(static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", 0)));
@@ -133,7 +135,8 @@ void ParseVisitRoute(const ConfigNode& root, Scenario* s) {
     route->ExpectMap();
     route->ExpectKeys({"laps", "visit"});
     s->laps = route->Get<int>("laps", 1);
-    (*route)["laps"].Check(s->laps >= 1, "laps must be >= 1");
+    (*route)["laps"].Check(s->laps >= 1 && s->laps <= limits::kMaxLaps,
+                           "laps must be in [1, " + std::to_string(limits::kMaxLaps) + "]");
     if (const auto v = route->Optional("visit")) {
       if (!(v->IsScalar() && v->As<std::string>() == "all")) {
         visit = v->As<std::vector<int>>();
@@ -174,7 +177,8 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
   if (type == "random_graph") {
     world.ExpectKeys({"type", "graph", "nodes", "extent", "min_spacing", "seed"});
     const int n = world.Get<int>("nodes");
-    world["nodes"].Check(n >= 2, "nodes must be >= 2");
+    world["nodes"].Check(n >= 2 && n <= limits::kMaxCameras,
+                         "nodes must be in [2, " + std::to_string(limits::kMaxCameras) + "]");
     const Eigen::Vector2d extent = Pair(world["extent"]);
     world["extent"].Check(extent.x() > 0 && extent.y() > 0, "extent must be positive");
     const double spacing = world.Get<double>("min_spacing", 3.0);
@@ -193,6 +197,7 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
     const ConfigNode image = world["image"];
     const std::filesystem::path file = s->source.parent_path() / image.As<std::string>();
     image.Check(std::filesystem::is_regular_file(file), "image '" + file.string() + "' not found");
+    s->inputs.push_back(file);
     const Eigen::Vector2d mpp = Pair(world["metres_per_pixel"]);
     world["metres_per_pixel"].Check(mpp.x() > 0 && mpp.y() > 0, "must be positive");
     const Eigen::Vector2d origin =

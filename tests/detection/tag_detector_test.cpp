@@ -16,6 +16,7 @@
 #include "camnet/detection/tag_detector.h"
 #include "detection/synthetic_tags.h"
 #include "test_support.h"
+#include "thread_starvation.h"
 
 namespace camnet {
 namespace {
@@ -319,6 +320,40 @@ TEST(TagDetector, SeveralInternalThreadsGiveTheSameTags) {
     EXPECT_EQ(a[i].tag_id, b[i].tag_id);
     EXPECT_EQ(MaxCornerError(a[i].corners, b[i].corners), 0.0);
   }
+}
+
+// libapriltag 3.3 answers "no tags" when it cannot start its worker threads; the wrapper must
+// report that as an error (a detect run would otherwise replace detections.csv with nothing).
+TEST(TagDetector, ThreadsLibapriltagCannotStartAreAnErrorNotNoTags) {
+  if (!testing::kCanStarveThreads) GTEST_SKIP() << "address-space caps do not work under ASan";
+  const cv::Mat image = RenderTags(400, 300, {{1, 10, 10, 5}, {2, 150, 10, 5}});
+  DetectorOptions options;
+  options.nthreads = 200;
+  TagDetector threaded(options);
+  bool threw = false;
+  {
+    testing::ThreadStarvation starve;
+    ASSERT_TRUE(starve.active());
+    try {
+      threaded.DetectAll(ViewOfMat(image));
+    } catch (const std::runtime_error& e) {
+      threw = true;
+      EXPECT_NE(std::string(e.what()).find("could not start its 200 worker threads"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_TRUE(threw);
+}
+
+TEST(DetectorOptions, ThreadCountIsCapped) {
+  DetectorOptions options;
+  options.nthreads = 256;
+  EXPECT_NO_THROW(options.Validate());
+  options.nthreads = 257;
+  EXPECT_THROW(options.Validate(), std::invalid_argument);
+  options.nthreads = 0;
+  EXPECT_THROW(options.Validate(), std::invalid_argument);
 }
 
 // libapriltag 3.3 itself crashes on images a few pixels across; the wrapper

@@ -10,9 +10,11 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <thread>
 #include <vector>
+
+#include "camnet/core/limits.h"
+#include "camnet/core/worker_threads.h"
 
 namespace camnet {
 
@@ -40,19 +42,12 @@ std::vector<Result> RunSeeds(int num_seeds, int first_seed, int threads, RunSeed
     }
   };
   // No more workers than seeds; a worker the system cannot start ends the study cleanly (the
-  // running ones finish first) instead of leaving joinable threads behind.
-  std::vector<std::thread> pool;
-  std::string start_error;
-  try {
-    for (int t = 0; t < std::clamp(threads, 1, std::max(1, num_seeds)); ++t) {
-      pool.emplace_back(worker);
-    }
-  } catch (const std::system_error& e) {
-    start_error = std::string("cannot start a worker thread: ") + e.what();
-    next = num_seeds;  // the running workers take no new seed
-  }
+  // running ones finish their seed first) instead of leaving joinable threads behind.
+  limits::CheckThreadCount("threads", threads);
+  limits::CheckRange("seeds", num_seeds, 1, limits::kMaxSeeds);
+  std::vector<std::thread> pool = StartWorkerThreads(
+      std::min(threads, num_seeds), worker, [&] { next = num_seeds; }, "running the seeds");
   for (std::thread& t : pool) t.join();
-  if (!start_error.empty()) throw std::runtime_error(start_error);
   if (!error.empty()) throw std::runtime_error(error);
   return results;
 }

@@ -112,6 +112,9 @@ void WriteMappingResults(const std::filesystem::path& dir, const MappingResults&
 // Reads a folder written by WriteMappingResults. trajectory.tum and cameras.yaml are required;
 // the dead-reckoning files and innovations.csv are read when present.
 MappingResults ReadMappingResults(const std::filesystem::path& dir);
+// Every file and folder of `dir` that ReadMappingResults reads (whether present or not): what
+// a command that reads a results folder must not overwrite.
+std::vector<std::filesystem::path> MappingResultsInputs(const std::filesystem::path& dir);
 
 // The parts on their own. `intrinsics_dir` is relative to the YAML file's folder.
 void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_session.h"
 
@@ -28,15 +29,26 @@ void WriteResults(const std::filesystem::path& dir, const std::vector<Backend>& 
 template <typename Write>
 void ReplaceFolder(const std::filesystem::path& out, Write&& write);
 
+// CheckOutputPath (camnet/io/output_guard.h) for a results folder: neither `out` nor its staging
+// folder "<out>.partial" (removed when a run starts) may be, lie inside or contain an input.
+void CheckResultsFolderPath(const std::filesystem::path& out, const std::vector<InputPath>& inputs);
+
 // ReplaceFolder's two steps, for callers that stage by hand.
 std::filesystem::path PrepareStagingFolder(const std::filesystem::path& out);
 void CommitStagingFolder(const std::filesystem::path& staging, const std::filesystem::path& out);
+// Removes a staging folder after a failure (errors ignored: the first error is the one to report).
+void RemoveStagingFolder(const std::filesystem::path& staging) noexcept;
 
 template <typename Write>
 void ReplaceFolder(const std::filesystem::path& out, Write&& write) {
   const std::filesystem::path staging = PrepareStagingFolder(out);
-  write(staging);
-  CommitStagingFolder(staging, out);
+  try {
+    write(staging);
+    CommitStagingFolder(staging, out);
+  } catch (...) {
+    RemoveStagingFolder(staging);  // a failed write leaves no half folder behind
+    throw;
+  }
 }
 
 }  // namespace camnet

@@ -59,6 +59,9 @@ struct Scenario {
   std::shared_ptr<const FloorPlan> floor_plan;  // walls (occlusion), null if none
   std::optional<CameraGraph> graph;             // generated worlds: camera i sits at node i
   RenderOptions render;
+  // Every file the scenario was read from (the YAML, the target, a floor plan image): what a
+  // command running it must not overwrite.
+  std::vector<std::filesystem::path> inputs;
 };
 
 // Throws ConfigError for any problem in the file (the target file included).

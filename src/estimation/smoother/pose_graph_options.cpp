@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "camnet/core/limits.h"
+
 namespace camnet {
 namespace {
 
@@ -17,10 +19,8 @@ void CheckPositive(double value, const char* field) {
 }  // namespace
 
 void PoseGraphOptions::Validate() const {
-  if (max_iterations < 1) {
-    throw std::invalid_argument("PoseGraphOptions.max_iterations must be >= 1 (got " +
-                                std::to_string(max_iterations) + ")");
-  }
+  limits::CheckRange("PoseGraphOptions.max_iterations", max_iterations, 1,
+                     limits::kMaxIterations);
   CheckPositive(function_tolerance, "function_tolerance");
   CheckPositive(gradient_tolerance, "gradient_tolerance");
   CheckPositive(parameter_tolerance, "parameter_tolerance");

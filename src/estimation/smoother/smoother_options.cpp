@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "camnet/core/limits.h"
 namespace camnet {
 namespace {
 
@@ -27,14 +28,8 @@ void SmootherOptions::Validate() const {
   RequirePositive(odometry_min_sigma_rad, "odometry_min_sigma_rad");
   RequirePositive(function_tolerance, "function_tolerance");
   RequirePositive(parameter_tolerance, "parameter_tolerance");
-  if (max_iterations < 1) {
-    throw std::invalid_argument("SmootherOptions.max_iterations must be >= 1 (got " +
-                                std::to_string(max_iterations) + ")");
-  }
-  if (num_threads < 1) {
-    throw std::invalid_argument("SmootherOptions.num_threads must be >= 1 (got " +
-                                std::to_string(num_threads) + ")");
-  }
+  limits::CheckRange("SmootherOptions.max_iterations", max_iterations, 1, limits::kMaxIterations);
+  limits::CheckThreadCount("SmootherOptions.num_threads", num_threads);
   if (intrinsics != SmootherIntrinsics::kFixed) {
     bool any = false;
     for (bool f : free_intrinsics) any = any || f;

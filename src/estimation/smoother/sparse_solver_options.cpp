@@ -4,13 +4,11 @@
 
 #include <stdexcept>
 
+#include "camnet/core/limits.h"
 namespace camnet {
 
 void SparseSolverOptions::Validate() const {
-  if (num_threads < 1) {
-    throw std::invalid_argument("SparseSolverOptions.num_threads must be >= 1 (got " +
-                                std::to_string(num_threads) + ")");
-  }
+  limits::CheckThreadCount("SparseSolverOptions.num_threads", num_threads);
   const ceres::SparseLinearAlgebraLibraryType library =
       backend == SparseBackend::kSuiteSparse ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(library)) {

@@ -1,0 +1,323 @@
+// The bad-input table: every command fed inputs a hostile or careless user might give it. Each
+// case must exit non-zero with a message holding the expected fragment, and leave every file of
+// the workspace (the dataset, the results, the scenario, the configs) exactly as it was.
+//
+// Placeholders in a case's command: {W} the workspace, {D} a simulated dataset in it, {R} a
+// results folder mapped from {D}, {S} a scenario (small_loop, with its target copied next to
+// it), {G} a small g2o file, {T} the scenario's target copy. `files` are written into {W}
+// before the table runs (bad configs); they are part of the checked workspace too.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/cli_support.h"
+
+namespace camnet::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadInput {
+  const char* command;   // camnet arguments, with placeholders
+  const char* expected;  // a fragment of the message, with placeholders
+};
+
+std::string Substitute(std::string text, const std::map<std::string, std::string>& values) {
+  for (const auto& [key, value] : values) {
+    for (std::size_t at = text.find(key); at != std::string::npos;
+         at = text.find(key, at + value.size())) {
+      text.replace(at, key.size(), value);
+    }
+  }
+  return text;
+}
+
+std::string ReadBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// Every entry under `root` (files with their bytes, folders and links by name): what a failed
+// command must leave as it found it.
+std::map<std::string, std::string> Snapshot(const fs::path& root) {
+  std::map<std::string, std::string> entries;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
+       ++it) {
+    const std::string name = fs::relative(it->path(), root).string();
+    if (it->is_symlink()) {
+      entries[name] = "link -> " + fs::read_symlink(it->path()).string();
+      it.disable_recursion_pending();
+    } else if (it->is_directory()) {
+      entries[name] = "folder";
+    } else {
+      entries[name] = ReadBytes(it->path());
+    }
+  }
+  return entries;
+}
+
+void WriteText(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+}
+
+// The workspace of one test (ctest runs the tests of a file as parallel processes).
+class BadInputTable : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    w_ = fs::path(::testing::TempDir()) / (std::string("camnet_bad_input_") + test->name());
+    fs::remove_all(w_);
+    fs::create_directories(w_);
+    const fs::path source = CAMNET_SOURCE_DIR;
+    fs::copy_file(source / "config/target_paper.yaml", w_ / "target.yaml");
+    std::string scenario = ReadBytes(source / "tests/pipeline/small_loop.yaml");
+    scenario.replace(scenario.find("../../config/target_paper.yaml"),
+                     std::string("../../config/target_paper.yaml").size(), "target.yaml");
+    WriteText(w_ / "scenario.yaml", scenario);
+    WriteText(w_ / "graph.g2o",
+              "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n");
+    values_ = {{"{W}", w_.string()},
+               {"{D}", (w_ / "data").string()},
+               {"{R}", (w_ / "results").string()},
+               {"{S}", (w_ / "scenario.yaml").string()},
+               {"{T}", (w_ / "target.yaml").string()},
+               {"{G}", (w_ / "graph.g2o").string()}};
+  }
+  void TearDown() override { fs::remove_all(w_); }
+
+  // The dataset (and, with `results`, a results folder mapped from it).
+  void MakeDataset(bool results) {
+    const CliResult sim =
+        RunCamnet(Substitute("simulate -q --scenario {S} --seed 3 --out '{D}'", values_));
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    if (!results) return;
+    const CliResult map = RunCamnet(Substitute("map -q --dataset '{D}' --out '{R}'", values_));
+    ASSERT_EQ(map.exit_code, 0) << map.output;
+  }
+
+  // A scenario: small_loop with `line` replaced by `with` (so the rest stays valid).
+  void Scenario(const std::string& name, const std::string& line, const std::string& with) {
+    std::string text = ReadBytes(w_ / "scenario.yaml");
+    const std::size_t at = text.find(line);
+    ASSERT_NE(at, std::string::npos) << line;
+    text.replace(at, line.size(), with);
+    WriteText(w_ / name, text);
+  }
+
+  void Run(const std::vector<BadInput>& table) {
+    const std::map<std::string, std::string> before = Snapshot(w_);
+    int index = 0;
+    for (const BadInput& c : table) {
+      const std::string command = Substitute(c.command, values_);
+      const std::string expected = Substitute(c.expected, values_);
+      SCOPED_TRACE("case " + std::to_string(index++) + ": camnet " + command);
+      const CliResult r = RunCamnet(command);
+      EXPECT_NE(r.exit_code, 0) << r.output;
+      EXPECT_THAT(r.output, ::testing::HasSubstr(expected));
+      EXPECT_THAT(r.output, ::testing::Not(::testing::HasSubstr("terminate called")));
+      const std::map<std::string, std::string> after = Snapshot(w_);
+      if (after != before) {
+        for (const auto& [name, bytes] : after) {
+          const auto it = before.find(name);
+          if (it == before.end()) ADD_FAILURE() << "created " << name;
+          if (it != before.end() && it->second != bytes) ADD_FAILURE() << "changed " << name;
+        }
+        for (const auto& [name, bytes] : before) {
+          if (after.count(name) == 0) ADD_FAILURE() << "removed " << name;
+        }
+        return;  // the later cases would report the same difference
+      }
+    }
+  }
+
+  fs::path w_;
+  std::map<std::string, std::string> values_;
+};
+
+// Outputs that are, lie inside or contain an input: refused before anything is read or written.
+TEST_F(BadInputTable, OutputsThatWouldDestroyAnInputAreRefused) {
+  MakeDataset(/*results=*/true);
+  fs::create_symlink(w_ / "data", w_ / "data_link");
+  fs::create_symlink(w_ / "data", w_ / "r.partial");
+  WriteText(w_ / "map.yaml", "pipeline: {}\n");
+  Run({
+      {"map --dataset '{D}' --out '{D}/groundtruth'", "lies inside the input --dataset"},
+      {"map --dataset '{D}' --out '{D}'", "is the input --dataset"},
+      {"map --dataset '{D}' --out '{W}'", "contains the input --dataset"},
+      {"map --dataset '{D}' --out '{D}/'", "is the input --dataset"},
+      {"map --dataset '{D}' --out '{W}/data_link/results'", "lies inside the input --dataset"},
+      {"map --dataset '{W}/data_link' --out '{D}/x'", "lies inside the input --dataset"},
+      {"map --dataset '{D}' --out '{W}/../' ", "contains the input --dataset"},
+      {"map --dataset '{D}' --config '{W}/map.yaml' --out '{W}/map.yaml'",
+       "is the input --config"},
+      {"map --dataset '{W}/r.partial' --out '{W}/r'",
+       "--out's staging folder '{W}/r.partial' is the input --dataset"},
+      {"compare --dataset '{D}' --out '{D}/compare'", "lies inside the input --dataset"},
+      {"compare --dataset '{D}' --out '{W}'", "contains the input --dataset"},
+      {"eval --dataset '{D}' --results '{R}' --out '{D}/dataset.yaml'",
+       "lies inside the input --dataset"},
+      {"eval --dataset '{D}' --results '{R}' --out '{R}/cameras.yaml'",
+       "is the input --results"},
+      {"eval --dataset '{D}' --results '{R}' --out '{R}/trajectory.tum'",
+       "is the input --results"},
+      {"posegraph --g2o '{G}' --out '{G}'", "is the input --g2o"},
+      {"posegraph --g2o '{G}' --out '{W}/data/../graph.g2o'", "is the input --g2o"},
+      {"calibrate --dataset '{D}' --out '{D}/intrinsics'", "lies inside the input --dataset"},
+      {"simulate --scenario '{S}' --out '{W}' --overwrite", "contains the input --scenario"},
+      {"simulate --scenario '{S}' --out '{S}'", "is the input --scenario"},
+      {"experiment nees --scenario '{S}' --seeds 1 --out '{S}'", "is the input --scenario"},
+      {"experiment compare --scenario '{S}' --seeds 1 --out '{T}'", "is the input --scenario"},
+      {"online --dataset '{D}' --out '{D}/live' < /dev/null", "lies inside the input --dataset"},
+      {"target --config '{T}' --render-panel 0 --out '{T}'", "is the input --config"},
+      {"detect --dataset '{D}' --config '{D}/dataset.yaml'", "is the input --config"},
+  });
+}
+
+// A write that cannot succeed is an error with a non-zero exit, never a silent exit 0.
+TEST_F(BadInputTable, WritesThatCannotSucceedAreErrors) {
+  MakeDataset(/*results=*/true);
+  Run({
+      {"experiment nees --scenario '{S}' --seeds 1 --out /proc/x/a.json",
+       "the folder '/proc/x' does not exist"},
+      {"experiment compare --scenario '{S}' --seeds 1 --out /proc/x/a.json",
+       "the folder '/proc/x' does not exist"},
+      {"eval --dataset '{D}' --results '{R}' --out /proc/x/m.json",
+       "the folder '/proc/x' does not exist"},
+      {"posegraph --g2o '{G}' --out /proc/x/out.g2o", "the folder '/proc/x' does not exist"},
+      {"target --config '{T}' --render-panel 0 --out /proc/x/p.png", "does not exist"},
+      {"map -q --dataset '{D}' --out /proc/x/results", "cannot create '/proc/x/results.partial'"},
+      {"simulate -q --scenario '{S}' --out /proc/x/data", "/proc/x"},
+  });
+}
+
+// Thread counts past the cap, in flags and in config files, are refused by name with the range;
+// none reaches a pool that would crash or a detector that would find nothing.
+TEST_F(BadInputTable, ThreadCountsPastTheCapAreRefused) {
+  MakeDataset(/*results=*/false);
+  WriteText(w_ / "detector_threads.yaml", "detector:\n  nthreads: 100000\n");
+  WriteText(w_ / "detector_zero.yaml", "detector:\n  nthreads: 0\n");
+  WriteText(w_ / "map_smoother_threads.yaml", "smoother:\n  num_threads: 100000\n");
+  WriteText(w_ / "map_workers.yaml", "pipeline:\n  detection_workers: 100000\n");
+  WriteText(w_ / "map_detector.yaml", "detector:\n  nthreads: 100000\n");
+  Run({
+      {"simulate --scenario '{S}' --out '{W}/x' --render --threads 100000", "--threads"},
+      {"detect --dataset '{D}' --config '{W}/detector_threads.yaml'",
+       "{W}/detector_threads.yaml:2:13: DetectorOptions::nthreads = 100000: must be in [1, 256]"},
+      {"detect --dataset '{D}' --config '{W}/detector_zero.yaml'", "nthreads = 0"},
+      {"detect --dataset '{D}' -j 0", "--threads"},
+      {"detect --dataset '{D}' -j 100000", "--threads"},
+      {"compare --dataset '{D}' --out '{W}/c' --threads 100000", "--threads"},
+      {"posegraph --g2o '{G}' --out '{W}/o.g2o' --threads 100000", "--threads"},
+      {"experiment nees --scenario '{S}' --seeds 2 --threads 100000", "--threads"},
+      {"experiment compare --scenario '{S}' --seeds 2 --threads 0", "--threads"},
+      {"map --dataset '{D}' --out '{W}/m' --config '{W}/map_smoother_threads.yaml'",
+       "map_smoother_threads.yaml:2"},
+      {"map --dataset '{D}' --out '{W}/m' --config '{W}/map_workers.yaml'",
+       "detection_workers must be in [1, 256]"},
+      {"map --dataset '{D}' --out '{W}/m' --config '{W}/map_detector.yaml'",
+       "nthreads = 100000: must be in [1, 256]"},
+  });
+}
+
+// Counts and sizes that would loop or allocate without bound are capped with file:line.
+TEST_F(BadInputTable, CountsAndSizesPastTheirCapsAreRefused) {
+  MakeDataset(/*results=*/false);
+  Scenario("laps_huge.yaml", "laps: 2", "laps: 100000000");
+  Scenario("laps_zero.yaml", "laps: 2", "laps: 0");
+  Scenario("step.yaml", "observation: {pixel_sigma: 0.3}",
+           "observation: {pixel_sigma: 0.3}\nmotion: {step_length_m: 1.0e-9}");
+  Scenario("interval.yaml", "observation: {pixel_sigma: 0.3}",
+           "observation: {pixel_sigma: 0.3}\nmotion: {image_interval_s: 1.0e-9}");
+  Scenario("calib_images.yaml", "images: 30", "images: 100000000");
+  Scenario("resolution.yaml", "resolution: [640, 480]", "resolution: [100000, 100000]");
+  Scenario("resolution_zero.yaml", "resolution: [640, 480]", "resolution: [0, 480]");
+  Scenario("seed.yaml", "seed: 1", "seed: -1");
+  Scenario("supersample.yaml", "observation: {pixel_sigma: 0.3}",
+           "observation: {pixel_sigma: 0.3}\nrender: {supersample: 100}");
+  Scenario("far.yaml", "    - [8.0, 4.0]\n", "    - [8.0, 4.0e7]\n");
+  Scenario("long.yaml", "laps: 2", "laps: 1000");
+  WriteText(w_ / "map_iterations.yaml", "smoother:\n  max_iterations: 1000000000\n");
+  WriteText(w_ / "map_calibration.yaml", "pipeline:\n  calibration_images: 100000000\n");
+  Run({
+      {"simulate --scenario '{W}/laps_huge.yaml' --out '{W}/x'",
+       "{W}/laps_huge.yaml:46:9: laps must be in [1, 1000]"},
+      {"simulate --scenario '{W}/laps_zero.yaml' --out '{W}/x'", "laps must be in [1, 1000]"},
+      {"simulate --scenario '{W}/step.yaml' --out '{W}/x'", "step_length_m = 1e-09"},
+      {"simulate --scenario '{W}/interval.yaml' --out '{W}/x'", "image_interval_s = 1e-09"},
+      {"simulate --scenario '{W}/calib_images.yaml' --out '{W}/x'",
+       "num_images must be in [1, 10000]"},
+      {"simulate --scenario '{W}/resolution.yaml' --out '{W}/x'", "at most 16384 px a side"},
+      {"simulate --scenario '{W}/resolution_zero.yaml' --out '{W}/x'",
+       "image size must be positive"},
+      {"simulate --scenario '{W}/seed.yaml' --out '{W}/x'", "seed must be >= 0"},
+      {"simulate --scenario '{W}/supersample.yaml' --out '{W}/x'", "supersample"},
+      {"simulate --scenario '{W}/far.yaml' --out '{W}/x'", "steps"},
+      {"simulate --scenario '{W}/long.yaml' --out '{W}/x'", "odometry steps one simulated run"},
+      {"experiment nees --scenario '{W}/laps_huge.yaml' --seeds 1", "laps must be in [1, 1000]"},
+      {"calibrate --dataset '{D}' --out '{W}/c' --max-images 100000000",
+       "--max-images = 100000000: must be in [1, 10000]"},
+      {"experiment nees --scenario '{S}' --seeds 1000000", "--seeds"},
+      {"posegraph --g2o '{G}' --out '{W}/o.g2o' --max-iterations 1000000000",
+       "--max-iterations"},
+      {"map --dataset '{D}' --out '{W}/m' --config '{W}/map_iterations.yaml'", "max_iterations"},
+      {"map --dataset '{D}' --out '{W}/m' --config '{W}/map_calibration.yaml'",
+       "calibration_images must be <= 10000"},
+  });
+}
+
+// Malformed files and arguments: the file, line or option named, nothing written.
+TEST_F(BadInputTable, MalformedFilesAndArgumentsAreNamed) {
+  MakeDataset(/*results=*/false);
+  WriteText(w_ / "map_unknown.yaml", "pipeline:\n  bogus: 1\n");
+  WriteText(w_ / "syntax.yaml", "name: [unclosed\n");
+  WriteText(w_ / "bad.g2o", "VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n");
+  WriteText(w_ / "garbage.g2o", "this is not a pose graph\n");
+  WriteText(w_ / "empty.g2o", "");
+  WriteText(w_ / "garbage.events", "garbage line\n");
+  WriteText(w_ / "target_bad.yaml", "family: tag36h11\nbogus_key: 1\n");
+  Scenario("world.yaml", "type: waypoints", "type: spaceship");
+  Scenario("no_target.yaml", "target: target.yaml", "target: missing.yaml");
+  fs::create_directories(w_ / "empty_results");
+  fs::create_directories(w_ / "bad_data");
+  fs::copy(w_ / "data", w_ / "bad_data", fs::copy_options::recursive);
+  {
+    std::string odometry = ReadBytes(w_ / "bad_data/odometry.csv");
+    const std::size_t second = odometry.find('\n', odometry.find('\n') + 1);
+    odometry.insert(second + 1, "12,not,a,number\n");
+    WriteText(w_ / "bad_data/odometry.csv", odometry);
+  }
+  Run({
+      {"map --dataset '{W}/missing' --out '{W}/m'", "--dataset"},
+      {"map --dataset '{D}' --out '{W}/m' --config '{W}/map_unknown.yaml'",
+       "map_unknown.yaml:2:3: unknown key 'bogus'"},
+      {"map --dataset '{D}' --out '{W}/m' --backend nonsense", "nonsense"},
+      {"map --dataset '{W}/bad_data' --out '{W}/m'", "odometry.csv:3"},
+      {"posegraph --g2o '{W}/bad.g2o' --out '{W}/o.g2o'", "bad.g2o:2"},
+      {"posegraph --g2o '{W}/garbage.g2o' --out '{W}/o.g2o'", "garbage.g2o:1"},
+      {"posegraph --g2o '{W}/empty.g2o' --out '{W}/o.g2o'", "empty.g2o"},
+      {"eval --dataset '{D}' --results '{W}/empty_results'", "trajectory.tum"},
+      {"simulate --scenario '{W}/world.yaml' --out '{W}/x'", "unknown world type 'spaceship'"},
+      {"simulate --scenario '{W}/no_target.yaml' --out '{W}/x'", "does not exist"},
+      {"simulate --scenario '{W}/syntax.yaml' --out '{W}/x'", "syntax.yaml:"},
+      {"online --dataset '{D}' --out '{W}/o' < '{W}/garbage.events'", "stdin:1"},
+      {"calibrate --chessboard 9y6 --images '{W}/*.png' --out '{W}/c.yml'",
+       "--chessboard must look like 9x6"},
+      {"calibrate --dataset '{D}' --out '{W}/c' --distortion k9", "unknown coefficient 'k9'"},
+      {"target --config '{W}/target_bad.yaml'", "target_bad.yaml:2"},
+      {"experiment nees --scenario '{S}' --shared-error bogus", "--shared-error"},
+      {"eval --dataset '{D}' --results '{W}/missing'", "--results"},
+  });
+}
+
+}  // namespace
+}  // namespace camnet::testing
