@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -26,7 +27,9 @@ void CheckRowCount(const CsvReader& csv, std::size_t expected) {
 std::vector<OdometryRecord> ReadOdometry(const fs::path& file, std::size_t expected_rows) {
   CsvReader csv(file, dataset_files::kOdometryHeader);
   std::vector<OdometryRecord> out;
-  out.reserve(expected_rows);
+  // The count comes from dataset.yaml: reserve no more than a file could plausibly hold, so a
+  // wrong count is the row-count error below, not a huge allocation.
+  out.reserve(std::min<std::size_t>(expected_rows, std::size_t{1} << 20));
   while (csv.Next()) {
     csv.ExpectFields(4);
     OdometryRecord r;

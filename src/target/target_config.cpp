@@ -51,6 +51,9 @@ int CountAtLeastOne(const ConfigNode& parent, const std::string& key) {
   const ConfigNode node = parent[key];
   const int value = node.As<int>();
   node.Check(value >= 1, "must be at least 1, got " + std::to_string(value));
+  // No family has more than a few thousand codes (tag36h11: 587); the cap stops a typo from
+  // expanding into billions of tags before the id check.
+  node.Check(value <= 1000, "must be at most 1000, got " + std::to_string(value));
   return value;
 }
 
