@@ -42,7 +42,8 @@ int RunEval(const EvalArgs& args) {
       args.out.empty() ? fs::path(args.results) / "metrics.json" : fs::path(args.out);
   // The results folder itself holds the default metrics.json: its files are the inputs.
   std::vector<InputPath> inputs = {{args.dataset, "--dataset"}};
-  for (const fs::path& file : MappingResultsInputs(args.results)) inputs.push_back({file, "--results"});
+  for (const fs::path& file : MappingResultsInputs(args.results))
+    inputs.push_back({file, "--results"});
   CheckOutputPath(out, "--out", inputs);
   CheckOutputFolderExists(out, "--out");
   const Dataset dataset = ReadDataset(args.dataset);

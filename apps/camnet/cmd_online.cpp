@@ -147,9 +147,9 @@ void PrintMap(const MappingSession& session) {
 int RunOnline(const OnlineArgs& args) {
   const std::vector<Backend> backends = ParseBackendList(args.backend);
   CheckResultsFolderPath(args.out, {{args.dataset, "--dataset"},
-                   {args.setup, "--setup"},
-                   {args.config, "--config"},
-                   {args.images, "--images"}});
+                                    {args.setup, "--setup"},
+                                    {args.config, "--config"},
+                                    {args.images, "--images"}});
   const bool smooth =
       std::find(backends.begin(), backends.end(), Backend::kSmoother) != backends.end();
   SessionSetup setup = args.dataset.empty()

@@ -65,9 +65,7 @@ void CheckOutputPath(const fs::path& out, const std::string& out_option,
     const bool inside = IsWithin(resolved_out, resolved_in);
     const bool contains = IsWithin(resolved_in, resolved_out);
     if (!inside && !contains) continue;
-    const char* relation = inside && contains ? "is"
-                           : inside           ? "lies inside"
-                                              : "contains";
+    const char* relation = inside && contains ? "is" : inside ? "lies inside" : "contains";
     throw std::invalid_argument(out_option + " " + Quoted(out, resolved_out) + " " + relation +
                                 " the input " + input.option + " " +
                                 Quoted(input.path, resolved_in) +

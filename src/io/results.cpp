@@ -129,9 +129,12 @@ MappingResults ReadMappingResults(const std::filesystem::path& dir) {
 
 std::vector<std::filesystem::path> MappingResultsInputs(const std::filesystem::path& dir) {
   namespace rf = results_files;
-  return {dir / rf::kTrajectoryTum,    dir / rf::kCamerasYaml,
-          dir / rf::kIntrinsicsDir,    dir / rf::kInnovationsCsv,
-          dir / rf::kDeadReckoningTum, dir / rf::kDeadReckoningCamerasYaml,
+  return {dir / rf::kTrajectoryTum,
+          dir / rf::kCamerasYaml,
+          dir / rf::kIntrinsicsDir,
+          dir / rf::kInnovationsCsv,
+          dir / rf::kDeadReckoningTum,
+          dir / rf::kDeadReckoningCamerasYaml,
           dir / rf::kDeadReckoningIntrinsicsDir};
 }
 

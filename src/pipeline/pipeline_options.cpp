@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-
 #include "camnet/core/limits.h"
 namespace camnet {
 namespace {

@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "camnet/geometry/pose2.h"
-#include "camnet/io/dataset_layout.h"
 #include "camnet/core/limits.h"
 #include "camnet/core/worker_threads.h"
+#include "camnet/geometry/pose2.h"
+#include "camnet/io/dataset_layout.h"
 #include "camnet/io/png.h"
 
 namespace camnet {
@@ -62,8 +62,8 @@ std::map<int, std::vector<ImageRecord>> RenderDatasetImages(
       }
     }
   };
-  std::vector<std::thread> pool =
-      StartWorkerThreads(threads, worker, [&] { failed = true; }, "rendering the images");
+  std::vector<std::thread> pool = StartWorkerThreads(
+      threads, worker, [&] { failed = true; }, "rendering the images");
   JoinOnExit join(&pool);
   // The caller's thread only reports progress, so callbacks never race.
   while (progress && done < requests.size() && !failed) {

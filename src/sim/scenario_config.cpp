@@ -3,8 +3,8 @@
 #include <numbers>
 #include <set>
 
-#include "camnet/core/limits.h"
 #include "camnet/config/config_node.h"
+#include "camnet/core/limits.h"
 #include "camnet/sim/render_config.h"
 #include "camnet/sim/scenario.h"
 #include "camnet/target/target_config.h"

@@ -69,8 +69,8 @@ ScenarioRun RunScenario(const Scenario& scenario, std::uint64_t seed,
   const double total_steps = static_cast<double>(first_lap.size()) * scenario.laps;
   if (total_steps > static_cast<double>(limits::kMaxSimulationSteps)) {
     throw std::invalid_argument(
-        "scenario '" + scenario.name + "' (" + scenario.source.string() + "): " +
-        std::to_string(scenario.laps) + " laps of " + std::to_string(first_lap.size()) +
+        "scenario '" + scenario.name + "' (" + scenario.source.string() +
+        "): " + std::to_string(scenario.laps) + " laps of " + std::to_string(first_lap.size()) +
         " steps are more than the " + std::to_string(limits::kMaxSimulationSteps) +
         " odometry steps one simulated run may have: fewer laps or a longer step_length_m");
   }

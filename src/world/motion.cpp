@@ -27,8 +27,8 @@ void MotionOptions::Validate() const {
   CheckPositive(turn_rate_rad_s, "turn_rate_rad_s");
   CheckPositive(image_interval_s, "image_interval_s");
   // Shorter steps or intervals multiply the records without bound (docs/reliability.md).
-  limits::CheckRange("MotionOptions: step_length_m", step_length_m, limits::kMinStepLengthM,
-                     1e3, "m");
+  limits::CheckRange("MotionOptions: step_length_m", step_length_m, limits::kMinStepLengthM, 1e3,
+                     "m");
   limits::CheckRange("MotionOptions: image_interval_s", image_interval_s,
                      limits::kMinImageIntervalS, 1e6, "s");
 }
@@ -49,11 +49,11 @@ std::vector<Pose2> StepsThroughWaypoints(const Pose2& start,
     const double steps_in_leg = std::ceil(length / step_length_m - 1e-9);
     if (!(steps_in_leg + static_cast<double>(steps.size()) <=
           static_cast<double>(limits::kMaxSimulationSteps))) {
-      throw std::invalid_argument(
-          "StepsThroughWaypoints: the route needs more than " +
-          std::to_string(limits::kMaxSimulationSteps) + " steps of " +
-          std::to_string(step_length_m) + " m (a waypoint " + std::to_string(length) +
-          " m away): shorten the route or lengthen the step");
+      throw std::invalid_argument("StepsThroughWaypoints: the route needs more than " +
+                                  std::to_string(limits::kMaxSimulationSteps) + " steps of " +
+                                  std::to_string(step_length_m) + " m (a waypoint " +
+                                  std::to_string(length) +
+                                  " m away): shorten the route or lengthen the step");
     }
     const int n = static_cast<int>(steps_in_leg);
     for (int i = 0; i < n; ++i) {

@@ -84,9 +84,9 @@ TEST_F(OutputGuard, PassesOutputsBesideTheInputs) {
 }
 
 TEST_F(OutputGuard, ChecksEveryInput) {
-  EXPECT_THROW(
-      CheckOutputPath(root_ / "graph.g2o", "--out", {{root_ / "data", "--a"}, {root_ / "graph.g2o", "--b"}}),
-      std::invalid_argument);
+  EXPECT_THROW(CheckOutputPath(root_ / "graph.g2o", "--out",
+                               {{root_ / "data", "--a"}, {root_ / "graph.g2o", "--b"}}),
+               std::invalid_argument);
 }
 
 TEST_F(OutputGuard, AFileOutputNeedsAnExistingFolder) {

@@ -59,6 +59,9 @@ TEST(ResultsFolder, AFailedRunLeavesTheOlderFolder) {
   std::string text;
   in >> text;
   EXPECT_EQ(text, "good");
+  // The failed run removed what it staged: no half folder is left for anyone to read.
+  EXPECT_FALSE(fs::exists(root / "results.partial"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(root), fs::directory_iterator{}), 1);
   // The next run clears what the failed one staged.
   ReplaceFolder(out, [](const fs::path& dir) { Touch(dir / "b.txt", "next"); });
   EXPECT_TRUE(fs::exists(out / "b.txt"));
@@ -70,6 +73,19 @@ TEST(ResultsFolder, RefusesToReplaceAFile) {
   const fs::path root = Fresh("file");
   Touch(root / "results", "a file");
   EXPECT_THROW(ReplaceFolder(root / "results", [](const fs::path&) {}), std::runtime_error);
+  fs::remove_all(root);
+}
+
+TEST(ResultsFolder, RefusesAnOutputOrStagingFolderThatIsAnInput) {
+  const fs::path root = Fresh("guard");
+  fs::create_directories(root / "data");
+  EXPECT_THROW(CheckResultsFolderPath(root / "data" / "results", {{root / "data", "--dataset"}}),
+               std::invalid_argument);
+  // "<out>.partial" is removed when a run starts: it must not be an input either.
+  fs::create_directories(root / "r.partial");
+  EXPECT_THROW(CheckResultsFolderPath(root / "r", {{root / "r.partial", "--dataset"}}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(CheckResultsFolderPath(root / "results", {{root / "data", "--dataset"}}));
   fs::remove_all(root);
 }
 

@@ -175,7 +175,9 @@ TEST(SmootherConfig, ValuesLandAndMistakesNameTheirPlace) {
   EXPECT_THAT(error("smoother:\n  linear_solver: qr\n"),
               MatchesRegex("map\\.yaml:2:18: .*must be one of .*sparse_schur.*got 'qr'.*"));
   EXPECT_THAT(error("smoother:\n  max_iterations: 0\n"),
-              MatchesRegex("map\\.yaml:2:3: .*max_iterations must be >= 1.*"));
+              MatchesRegex("map\\.yaml:2:3: .*max_iterations = 0: must be in \\[1, 100000\\].*"));
+  EXPECT_THAT(error("smoother:\n  num_threads: 100000\n"),
+              MatchesRegex("map\\.yaml:2:3: .*num_threads = 100000: must be in \\[1, 256\\].*"));
 }
 
 }  // namespace

@@ -19,8 +19,7 @@ void CheckPositive(double value, const char* field) {
 }  // namespace
 
 void PoseGraphOptions::Validate() const {
-  limits::CheckRange("PoseGraphOptions.max_iterations", max_iterations, 1,
-                     limits::kMaxIterations);
+  limits::CheckRange("PoseGraphOptions.max_iterations", max_iterations, 1, limits::kMaxIterations);
   CheckPositive(function_tolerance, "function_tolerance");
   CheckPositive(gradient_tolerance, "gradient_tolerance");
   CheckPositive(parameter_tolerance, "parameter_tolerance");
