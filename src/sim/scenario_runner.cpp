@@ -48,8 +48,13 @@ ScenarioRun RunScenario(const Scenario& scenario, std::uint64_t seed,
   const double centre_height = (lo.z() + hi.z()) / 2;
   const double step_length = scenario.options.motion.step_length_m;
 
-  const std::vector<Pose2> first_lap =
-      StepsThroughWaypoints(scenario.start, scenario.lap, step_length);
+  const std::string where = "scenario '" + scenario.name + "' (" + scenario.source.string() + ")";
+  std::vector<Pose2> first_lap;
+  try {
+    first_lap = StepsThroughWaypoints(scenario.start, scenario.lap, step_length);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
   std::vector<Pose2> poses;
   Pose2 pose = scenario.start;
   for (const Pose2& step : first_lap) {

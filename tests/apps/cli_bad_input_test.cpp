@@ -209,7 +209,8 @@ TEST_F(BadInputTable, ThreadCountsPastTheCapAreRefused) {
   Run({
       {"simulate --scenario '{S}' --out '{W}/x' --render --threads 100000", "--threads"},
       {"detect --dataset '{D}' --config '{W}/detector_threads.yaml'",
-       "{W}/detector_threads.yaml:2:13: DetectorOptions::nthreads = 100000: must be in [1, 256]"},
+       "{W}/detector_threads.yaml:2:13: detector.nthreads: DetectorOptions::nthreads = 100000: "
+       "must be in [1, 256]"},
       {"detect --dataset '{D}' --config '{W}/detector_zero.yaml'", "nthreads = 0"},
       {"detect --dataset '{D}' -j 0", "--threads"},
       {"detect --dataset '{D}' -j 100000", "--threads"},
@@ -242,14 +243,21 @@ TEST_F(BadInputTable, CountsAndSizesPastTheirCapsAreRefused) {
   Scenario("supersample.yaml", "observation: {pixel_sigma: 0.3}",
            "observation: {pixel_sigma: 0.3}\nrender: {supersample: 100}");
   Scenario("far.yaml", "    - [8.0, 4.0]\n", "    - [8.0, 4.0e7]\n");
-  Scenario("long.yaml", "laps: 2", "laps: 1000");
+  Scenario("long_lap.yaml", "    - [8.0, 2.0]\n",
+           "    - [8.0, 2.0]\n    - [8.0, 4.0e3]\n    - [8.0, 2.0]\n");
+  {
+    std::string text = ReadBytes(w_ / "long_lap.yaml");
+    text.replace(text.find("laps: 2"), 7, "laps: 1000");
+    WriteText(w_ / "long.yaml", text);
+  }
   WriteText(w_ / "map_iterations.yaml", "smoother:\n  max_iterations: 1000000000\n");
   WriteText(w_ / "map_calibration.yaml", "pipeline:\n  calibration_images: 100000000\n");
   Run({
       {"simulate --scenario '{W}/laps_huge.yaml' --out '{W}/x'",
-       "{W}/laps_huge.yaml:46:9: laps must be in [1, 1000]"},
+       "{W}/laps_huge.yaml:42:9: route.laps: laps must be in [1, 1000]"},
       {"simulate --scenario '{W}/laps_zero.yaml' --out '{W}/x'", "laps must be in [1, 1000]"},
-      {"simulate --scenario '{W}/step.yaml' --out '{W}/x'", "step_length_m = 1e-09"},
+      {"simulate --scenario '{W}/step.yaml' --out '{W}/x'",
+       "step.yaml:17:9: motion: MotionOptions: step_length_m = 1e-09: must be in [0.001, 1000]"},
       {"simulate --scenario '{W}/interval.yaml' --out '{W}/x'", "image_interval_s = 1e-09"},
       {"simulate --scenario '{W}/calib_images.yaml' --out '{W}/x'",
        "num_images must be in [1, 10000]"},
@@ -258,8 +266,10 @@ TEST_F(BadInputTable, CountsAndSizesPastTheirCapsAreRefused) {
        "image size must be positive"},
       {"simulate --scenario '{W}/seed.yaml' --out '{W}/x'", "seed must be >= 0"},
       {"simulate --scenario '{W}/supersample.yaml' --out '{W}/x'", "supersample"},
-      {"simulate --scenario '{W}/far.yaml' --out '{W}/x'", "steps"},
-      {"simulate --scenario '{W}/long.yaml' --out '{W}/x'", "odometry steps one simulated run"},
+      {"simulate --scenario '{W}/far.yaml' --out '{W}/x'",
+       "far.yaml): StepsThroughWaypoints: the route needs more than 5000000 steps"},
+      {"simulate --scenario '{W}/long.yaml' --out '{W}/x'",
+       "1000 laps of 80200 steps are more than the 5000000 odometry steps"},
       {"experiment nees --scenario '{W}/laps_huge.yaml' --seeds 1", "laps must be in [1, 1000]"},
       {"calibrate --dataset '{D}' --out '{W}/c' --max-images 100000000",
        "--max-images = 100000000: must be in [1, 10000]"},
