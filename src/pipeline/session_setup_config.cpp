@@ -2,8 +2,10 @@
 
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include "camnet/config/config_node.h"
+#include "camnet/core/limits.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet {
@@ -12,8 +14,9 @@ namespace {
 ImageSize ParseImageSize(const ConfigNode& node) {
   const std::vector<int> wh = node.As<std::vector<int>>();
   node.Check(wh.size() == 2, "expected [width, height]");
-  node.Check(wh[0] > 0 && wh[1] > 0 && wh[0] <= 65536 && wh[1] <= 65536,
-             "width and height must be in 1..65536");
+  node.Check(
+      wh[0] > 0 && wh[1] > 0 && wh[0] <= limits::kMaxImageSide && wh[1] <= limits::kMaxImageSide,
+      "width and height must be in 1.." + std::to_string(limits::kMaxImageSide));
   return ImageSize{wh[0], wh[1]};
 }
 
