@@ -15,6 +15,7 @@
 #include "camnet/commands.h"
 #include "camnet/io/cramer_rao_bound.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/cramer_rao.h"
 #include "camnet/pipeline/mapping_pipeline.h"
 #include "camnet/pipeline/pipeline_config.h"
@@ -35,6 +36,7 @@ struct CrlbArgs {
 double RootTrace(const Eigen::MatrixXd& m) { return std::sqrt(m.trace()); }
 
 int RunCrlb(const CrlbArgs& args) {
+  CheckOutputPath(args.out, "--out", {{args.dataset, "--dataset"}, {args.config, "--config"}});
   Dataset dataset = ReadDataset(args.dataset);
   if (!dataset.groundtruth) {
     spdlog::error("{} has no ground truth: the bound is taken at the truth", args.dataset);

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "camnet/commands.h"
-#include "camnet/eval/efficiency.h"
 #include "camnet/core/limits.h"
+#include "camnet/eval/efficiency.h"
 #include "camnet/experiment/compare_study.h"
 #include "camnet/io/atomic_file.h"
 #include "camnet/io/output_guard.h"

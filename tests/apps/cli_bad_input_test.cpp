@@ -163,6 +163,7 @@ TEST_F(BadInputTable, OutputsThatWouldDestroyAnInputAreRefused) {
        "--out's staging folder '{W}/r.partial' ({D}) is the input --dataset"},
       {"compare --dataset '{D}' --out '{D}/compare'", "lies inside the input --dataset"},
       {"compare --dataset '{D}' --out '{W}'", "contains the input --dataset"},
+      {"crlb --dataset '{D}' --out '{D}/crlb'", "lies inside the input --dataset"},
       {"eval --dataset '{D}' --results '{R}' --out '{D}/dataset.yaml'",
        "lies inside the input --dataset"},
       {"eval --dataset '{D}' --results '{R}' --out '{R}/cameras.yaml'", "is the input --results"},
