@@ -67,8 +67,11 @@ camnet_module(smoother DIR estimation/smoother
 camnet_module(pipeline PUBLIC_DEPS camnet_ekf camnet_smoother camnet_calib camnet_detection
               PRIVATE_DEPS camnet_config Threads::Threads)
 camnet_module(eval PUBLIC_DEPS camnet_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# Where the robot goes next: the exploration strategies and the closed loop. Above world and
+# pipeline, never the simulator (tests/link checks it).
+camnet_module(explore PUBLIC_DEPS camnet_pipeline camnet_world)
 # Comparisons and Monte Carlo studies over seeds (what `camnet compare` / `experiment` report).
-camnet_module(experiment PUBLIC_DEPS camnet_pipeline camnet_sim camnet_eval
+camnet_module(experiment PUBLIC_DEPS camnet_explore camnet_pipeline camnet_sim camnet_eval
               PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 add_subdirectory(apps)

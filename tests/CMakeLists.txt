@@ -5,7 +5,7 @@ include(GoogleTest)
 set(CAMNET_TEST_EXTRA_sim detection)
 set(CAMNET_TEST_EXTRA_calib sim detection)
 set(CAMNET_TEST_EXTRA_estimation ekf smoother sim calib)
-set(CAMNET_TEST_EXTRA_explore sim calib pipeline)
+set(CAMNET_TEST_EXTRA_explore experiment sim)
 set(CAMNET_TEST_EXTRA_eval sim calib pipeline)
 set(CAMNET_TEST_EXTRA_pipeline sim eval)
 set(CAMNET_TEST_EXTRA_world config)
@@ -56,6 +56,13 @@ add_executable(ekf_only_program link/ekf_only_main.cpp)
 target_link_libraries(ekf_only_program PRIVATE camnet_ekf)
 add_test(NAME EkfOnlyProgramLinksNoCeresOpenCvOrAprilTag
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link/check_ekf_only.sh $<TARGET_FILE:ekf_only_program>)
+
+# The explorer plans from what a robot knows: it links no simulator (docs/exploration.md).
+add_executable(explore_only_program link/explore_only_main.cpp)
+target_link_libraries(explore_only_program PRIVATE camnet_explore)
+add_test(NAME ExplorerLinksNoSimulator
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link/check_no_simulator.sh
+                 $<TARGET_FILE:explore_only_program>)
 
 if(CAMNET_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -23,6 +23,7 @@ void AddCompareCommand(CLI::App& app);
 void AddCrlbCommand(CLI::App& app);
 void AddOnlineCommand(CLI::App& app);
 void AddEventsCommand(CLI::App& app);
+void AddExploreCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);

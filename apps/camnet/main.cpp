@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   camnet::cli::AddCrlbCommand(app);
   camnet::cli::AddOnlineCommand(app);
   camnet::cli::AddEventsCommand(app);
+  camnet::cli::AddExploreCommand(app);
   camnet::cli::AddPosegraphCommand(app);
   camnet::cli::AddExperimentCommand(app);
   camnet::cli::AddExperimentCompareCommand(*app.get_subcommand("experiment"));

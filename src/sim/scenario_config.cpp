@@ -149,8 +149,10 @@ CameraModel ParseLens(const ConfigNode& node, const CameraModel& base) {
 
 }  // namespace scenario_parts
 
-Scenario LoadScenario(const std::filesystem::path& yaml) {
-  const ConfigNode root = ConfigNode::LoadFile(yaml);
+namespace {
+
+// `yaml` names the document: relative paths in it are relative to its folder.
+Scenario ParseScenario(const ConfigNode& root, const std::filesystem::path& yaml) {
   root.ExpectMap();
   root.ExpectKeys({"name", "seed", "target", "odometry_noise", "observation", "motion",
                    "calibration", "world", "camera_defaults", "cameras", "camera_placement",
@@ -209,6 +211,17 @@ Scenario LoadScenario(const std::filesystem::path& yaml) {
   }
   ValidateAt(root, [&] { s.options.Validate(); });
   return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& yaml) {
+  return ParseScenario(ConfigNode::LoadFile(yaml), yaml);
+}
+
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
+                                const std::filesystem::path& base_dir) {
+  return ParseScenario(ConfigNode::LoadString(yaml_text, source_name), base_dir / source_name);
 }
 
 }  // namespace camnet

@@ -66,5 +66,9 @@ struct Scenario {
 
 // Throws ConfigError for any problem in the file (the target file included).
 Scenario LoadScenario(const std::filesystem::path& yaml);
+// The same from text: `source_name` names it in messages, and its relative paths (target,
+// floor plan image) are relative to `base_dir`.
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
+                                const std::filesystem::path& base_dir);
 
 }  // namespace camnet

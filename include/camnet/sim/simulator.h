@@ -99,6 +99,8 @@ class Simulator {
   const std::vector<ObservationRequest>& images() const { return images_; }
   // The observations with at least one tag, in time order.
   const std::vector<ImageObservation>& observations() const { return observations_; }
+  // The odometry records so far (the first, at the start, with a zero increment), in time order.
+  const std::vector<OdometryRecord>& odometry() const { return odometry_; }
 
   // The run so far as a dataset with detections and ground truth (no image
   // files: images stays empty). `target_config` is the target YAML to store.

@@ -1,0 +1,99 @@
+// `camnet explore --world FILE.yaml --strategy depth|nearest|origin --backend ekf|smoother
+// --seed N --out DIR`: one closed-loop exploration in simulation (docs/exploration.md). Writes
+// DIR/ the results folder `camnet map` writes (the back-end's trajectory and camera map with
+// covariances), DIR/explore.json (distance, uncertainty, errors against the truth, every
+// decision) and DIR/dataset/ (the run with its ground truth, for `camnet eval`). Progress on
+// stderr.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "camnet/commands.h"
+#include "camnet/experiment/exploration_run.h"
+#include "camnet/io/atomic_file.h"
+#include "camnet/io/dataset.h"
+#include "camnet/pipeline/pipeline_config.h"
+#include "camnet/pipeline/results_folder.h"
+#include "camnet/sim/scenario.h"
+
+namespace camnet::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExploreArgs {
+  std::string world;
+  std::string strategy = "depth";
+  std::string backend = "ekf";
+  std::string config;
+  std::uint64_t seed = 1;
+  std::string out;
+  double max_distance_m = 1.0e7;
+  bool quiet = false;
+};
+
+int RunExplore(const ExploreArgs& args) {
+  const ExplorationWorld world = MakeExplorationWorld(LoadScenario(args.world));
+  ExploreOptions options;
+  options.strategy = args.strategy;
+  options.backend = ParseBackend(args.backend);
+  if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
+  options.loop.max_distance_m = args.max_distance_m;
+  const ExploreOutcome o =
+      RunExploration(world, options, args.seed, [&](const DecisionRecord& d) {
+        if (args.quiet) return;
+        std::fprintf(stderr, "decision %3d at node %3d: %-40s %6.1f m, %d camera(s), %.1f m driven\n",
+                     d.index, d.node, d.reason.c_str(), d.route_m, d.cameras_mapped, d.distance_m);
+      });
+  ReplaceFolder(args.out, [&](const fs::path& dir) {
+    WriteResults(dir, {options.backend}, o.results);
+    WriteFileAtomically(dir / "explore.json", ExploreJson(o));
+    Dataset truth = o.truth;
+    WriteDataset(dir / "dataset", truth);
+  });
+  for (const std::string& w : o.run.warnings) std::cout << "warning: " << w << "\n";
+  std::printf(
+      "explore %s, %s, %s back-end, seed %llu: %d of %d cameras mapped in %zu decisions, %.1f m "
+      "driven\n  mean camera 3-sigma area %.4f m^2, camera position RMSE %.3f m (aligned %.3f m), "
+      "planner %.3g s per decision\n  results in %s\n",
+      o.world.c_str(), o.strategy.c_str(), o.backend.c_str(),
+      static_cast<unsigned long long>(o.seed), static_cast<int>(o.cameras.size()), o.cameras_total,
+      o.run.decisions.size(), o.distance_m, o.camera_sigma3_area_m2_mean,
+      o.metrics.camera_position_rmse_m, o.metrics.camera_position_rmse_aligned_m,
+      o.planner_seconds_mean, args.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void AddExploreCommand(CLI::App& app) {
+  auto args = std::make_shared<ExploreArgs>();
+  auto* cmd = app.add_subcommand(
+      "explore",
+      "Explore a simulated camera network in a closed loop: the strategy decides, the robot "
+      "drives and calibrates each camera it finds, the session maps it (docs/exploration.md)");
+  cmd->add_option("--world", args->world,
+                  "Scenario YAML of the world (random_graph, floor_plan or waypoints)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--strategy", args->strategy, "depth, nearest or origin")
+      ->check(CLI::IsMember({"depth", "nearest", "origin"}))
+      ->capture_default_str();
+  cmd->add_option("--backend", args->backend, "ekf or smoother: whose map is scored")
+      ->check(CLI::IsMember({"ekf", "smoother"}))
+      ->capture_default_str();
+  cmd->add_option("--config", args->config, "Mapping config YAML (as camnet map --config)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seed", args->seed, "Seed of the odometry and corner noise")
+      ->capture_default_str();
+  cmd->add_option("--max-distance", args->max_distance_m, "Stop after driving this far (m)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args] { SetExitCode(RunExplore(*args)); });
+}
+
+}  // namespace camnet::cli

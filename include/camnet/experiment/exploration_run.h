@@ -1,0 +1,65 @@
+#pragma once
+// One exploration in simulation (`camnet explore`, docs/exploration.md): a world, a strategy, a
+// back-end and a seed; the closed loop run to its end; the back-end's map scored against the
+// simulator's truth.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "camnet/eval/metrics.h"
+#include "camnet/experiment/exploration_world.h"
+#include "camnet/explore/exploration_loop.h"
+#include "camnet/pipeline/backend.h"
+#include "camnet/pipeline/mapping_session.h"
+
+namespace camnet {
+
+struct ExploreOptions {
+  std::string strategy = "depth";  // MakeHeuristicStrategy's names
+  Backend backend = Backend::kEkf;  // whose map is scored (and, for a strategy that reads
+                                    // covariances, whose belief it decides on)
+  MappingConfig config;             // pipeline, EKF and smoother settings
+  ExplorationOptions loop;
+};
+
+struct CameraOutcome {
+  int cam = 0;
+  int node = 0;                 // where the robot found it
+  double sigma3_area_m2 = 0.0;  // 3-sigma x-y ellipse of its position (box-plus tangent)
+  double position_error_m = 0.0;
+  Pose3 T_world_cam = Pose3::Identity();
+  Mat6 covariance = Mat6::Zero();
+};
+
+struct ExploreOutcome {
+  std::string world;  // the scenario's name
+  std::string strategy;
+  std::string backend;
+  std::uint64_t seed = 0;
+  ExplorationRun run;
+  SessionResults results;  // the session's Finish (the smoother's refinement for kSmoother)
+  Dataset truth;           // the run with ground truth
+  MapMetrics metrics;      // of the back-end's map
+  std::vector<CameraOutcome> cameras;
+  int cameras_total = 0;  // in the world
+  double distance_m = 0.0;
+  double camera_sigma3_area_m2_mean = 0.0;  // NaN with no camera mapped
+  double planner_seconds_mean = 0.0;        // per decision
+  double planner_seconds_max = 0.0;
+  double seconds = 0.0;  // the whole run
+  // The map the back-end gave (results.ekf's or results.smoother's).
+  const MappingResults& MapResults() const;
+};
+
+// Throws what the loop and the session throw; std::invalid_argument for an unknown strategy.
+ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOptions& options,
+                              std::uint64_t seed,
+                              const std::function<void(const DecisionRecord&)>& on_decision = {});
+
+// explore.json: the run's numbers, every camera, every decision (keys in docs/exploration.md).
+// Without the timing fields (with_timing false) the same seed gives the same bytes.
+std::string ExploreJson(const ExploreOutcome& outcome, bool with_timing = true);
+
+}  // namespace camnet

@@ -1,0 +1,55 @@
+#pragma once
+// The closed loop of exploration (docs/exploration.md): the strategy decides, the robot drives
+// (and calibrates each new camera it finds with the configured manoeuvre), the mapping session
+// calibrates, maps and updates the estimator, the strategy decides again. The robot starts in
+// view of its first camera, which fixes the map's frame.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "camnet/explore/exploration_robot.h"
+#include "camnet/explore/strategy.h"
+#include "camnet/pipeline/mapping_session.h"
+
+namespace camnet {
+
+struct ExplorationOptions {
+  // Decide on the live smoother's belief (the session must keep one; it is re-solved before
+  // each decision of a strategy that reads covariances) instead of the EKF's.
+  bool smoother_belief = false;
+  int max_decisions = 100000;      // >= 1
+  double max_distance_m = 1.0e7;   // > 0: stop once the robot has driven this far
+  void Validate() const;           // std::invalid_argument naming the field
+};
+
+struct DecisionRecord {
+  int index = 0;
+  int node = 0;            // where it was taken
+  std::string reason;      // the plan's
+  int edges = 0;           // in its route
+  double route_m = 0.0;    // the route's length
+  double planner_s = 0.0;  // time the strategy took to decide (smoother re-solve excluded)
+  double resolve_s = 0.0;  // time the belief's refresh took (0 when none)
+  int cameras_mapped = 0;  // after driving it
+  double distance_m = 0.0;
+};
+
+struct ExplorationRun {
+  std::vector<DecisionRecord> decisions;
+  int origin_node = 0;
+  std::map<int, int> camera_node;  // mapped camera -> node it was found at
+  std::vector<std::string> warnings;  // cameras that could not be calibrated or mapped
+  bool stopped_by_limit = false;
+};
+
+// Runs the loop to the end (every camera of the network found, or the strategy has no plan
+// left) or a limit. `on_decision` (optional)
+// is called after each decision is driven. Throws std::runtime_error when no camera can be
+// mapped where the robot starts, and what the robot and the session throw.
+ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strategy& strategy,
+                       const ExplorationOptions& options,
+                       const std::function<void(const DecisionRecord&)>& on_decision = {});
+
+}  // namespace camnet

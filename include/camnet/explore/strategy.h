@@ -1,0 +1,58 @@
+#pragma once
+// Where the robot goes next (docs/exploration.md). A strategy sees what the robot knows (the
+// exploration graph, where it is, which cameras the map holds and where each was first seen)
+// and the estimator's belief through the Estimator seam, never which back-end that is, and
+// never the simulator's truth.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camnet/estimation/estimator.h"
+#include "camnet/explore/exploration_graph.h"
+
+namespace camnet {
+
+struct ExplorationState {
+  ExplorationGraph graph;
+  int node = 0;         // where the robot is
+  int origin_node = 0;  // where the first camera was mapped (the robot starts in its view)
+  std::map<int, int> camera_node;  // mapped camera -> the node it was first seen from
+  // The camera mapped at the latest arrival (the moment the paper's strategies return).
+  std::optional<int> new_camera;
+  int decisions = 0;
+  double distance_m = 0.0;  // the robot's odometer
+};
+
+// A decision: drive `route` (known edges, then at most one unexplored edge at its end).
+struct Plan {
+  Route route;
+  std::string reason;  // a few words for the log ("explore edge 12", "return to camera 3")
+};
+
+class Strategy {
+ public:
+  virtual ~Strategy() = default;
+  virtual std::string name() const = 0;
+  // True when Next reads the belief's covariances (the loop then refreshes the smoother's
+  // marginals before each decision).
+  virtual bool NeedsBelief() const { return false; }
+  // The next plan, or nullopt when the exploration is over.
+  virtual std::optional<Plan> Next(const ExplorationState& state, const Estimator& belief) = 0;
+};
+
+// The paper's three strategies by name: "depth", "nearest", "origin" (std::invalid_argument
+// listing the names otherwise).
+std::unique_ptr<Strategy> MakeHeuristicStrategy(const std::string& name);
+const std::vector<std::string>& HeuristicStrategyNames();
+
+// The frontier nearest to `anchor` (by distance over explored edges; the anchor itself first),
+// the route there from where the robot is, and the frontier's shortest unexplored edge
+// appended: where exploration goes on. The paper's strategies explore in the same order
+// (anchor = the node of the latest discovery) and differ only in their returns. nullopt when
+// no frontier is reachable.
+std::optional<Plan> PlanToNearestFrontier(const ExplorationState& state, int anchor);
+
+}  // namespace camnet

@@ -1,0 +1,145 @@
+#include "camnet/experiment/exploration_run.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "camnet/eval/nees.h"
+#include "camnet/experiment/sim_exploration_robot.h"
+#include "camnet/experiment/study_statistics.h"
+#include "camnet/target/target_config.h"
+
+namespace camnet {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+
+}  // namespace
+
+const MappingResults& ExploreOutcome::MapResults() const {
+  return results.smoother ? results.smoother->run.results : results.ekf.results;
+}
+
+ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOptions& options,
+                              std::uint64_t seed,
+                              const std::function<void(const DecisionRecord&)>& on_decision) {
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<Strategy> strategy = MakeHeuristicStrategy(options.strategy);
+  const bool smoother = options.backend == Backend::kSmoother;
+
+  SessionSetup setup;
+  setup.name = world.scenario.name;
+  setup.target = std::make_shared<const TargetModel>(LoadTarget(world.scenario.target_config));
+  setup.initial_pose = world.start;
+  setup.odometry_noise = world.scenario.options.odometry_noise;
+  setup.pixel_sigma = world.scenario.options.observation.pixel_sigma;
+  std::map<int, ImageSize> sizes;
+  for (const WorldCamera& c : world.scenario.cameras) {
+    sizes[c.id] = ImageSize{c.camera.width, c.camera.height};
+  }
+  // A camera's image size, as its images would tell it (the fast path has no image files).
+  setup.image_size = [sizes](int cam) { return sizes.at(cam); };
+  SessionOptions session_options;
+  session_options.config = options.config;
+  // The belief a covariance-reading strategy decides on; the paper's three read none, so the
+  // live smoother runs only for such a strategy (the map scored is the final refinement).
+  session_options.live_smoother = smoother && strategy->NeedsBelief();
+  MappingSession session(std::move(setup), session_options);
+
+  SimExplorationRobot robot(world, seed);
+  robot.Flush(session);
+  ExploreOptions run_options = options;
+  run_options.loop.smoother_belief = session_options.live_smoother;
+
+  ExploreOutcome out;
+  out.world = world.scenario.name;
+  out.strategy = strategy->name();
+  out.backend = BackendName(options.backend);
+  out.seed = seed;
+  out.run = Explore(robot, session, *strategy, run_options.loop, on_decision);
+  out.results = session.Finish(smoother);
+  out.truth = robot.Truth();
+  out.cameras_total = static_cast<int>(world.scenario.cameras.size());
+  out.distance_m = robot.DistanceDriven();
+  const MapEstimate& map = out.MapResults().estimate;
+  out.metrics = ComputeMapMetrics(*out.truth.groundtruth, map, &out.truth.odometry);
+  std::vector<double> areas;
+  for (const CameraMetrics& m : out.metrics.cameras) {
+    CameraOutcome c;
+    c.cam = m.cam;
+    c.node = out.run.camera_node.count(m.cam) ? out.run.camera_node.at(m.cam) : -1;
+    c.sigma3_area_m2 = m.ellipse_area_3sigma_m2;
+    c.position_error_m = m.position_error_m;
+    const CameraPoseEstimate* estimate = map.FindCamera(m.cam);
+    c.T_world_cam = estimate->T_world_cam;
+    c.covariance = estimate->covariance;
+    out.cameras.push_back(c);
+    areas.push_back(c.sigma3_area_m2);
+  }
+  out.camera_sigma3_area_m2_mean = FiniteMean(areas);
+  std::vector<double> planner;
+  for (const DecisionRecord& d : out.run.decisions) planner.push_back(d.planner_s);
+  out.planner_seconds_mean = FiniteMean(planner);
+  out.planner_seconds_max = planner.empty() ? 0.0 : *std::max_element(planner.begin(), planner.end());
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
+  Json j;
+  j["format"] = "camnet-explore";
+  j["version"] = 1;
+  j["world"] = o.world;
+  j["strategy"] = o.strategy;
+  j["backend"] = o.backend;
+  j["seed"] = o.seed;
+  j["distance_m"] = o.distance_m;
+  j["camera_sigma3_area_m2_mean"] = Number(o.camera_sigma3_area_m2_mean);
+  j["camera_position_rmse_m"] = Number(o.metrics.camera_position_rmse_m);
+  j["camera_position_rmse_aligned_m"] = Number(o.metrics.camera_position_rmse_aligned_m);
+  j["camera_position_max_m"] = Number(o.metrics.camera_position_max_m);
+  j["robot_ate_m"] = Number(o.metrics.robot.ate_rmse_m);
+  j["robot_ate_aligned_m"] = Number(o.metrics.robot.ate_aligned_rmse_m);
+  j["cameras_mapped"] = o.cameras.size();
+  j["cameras_total"] = o.cameras_total;
+  j["decisions"] = o.run.decisions.size();
+  j["origin_node"] = o.run.origin_node;
+  j["stopped_by_limit"] = o.run.stopped_by_limit;
+  if (with_timing) {
+    j["planner_seconds_per_decision_mean"] = Number(o.planner_seconds_mean);
+    j["planner_seconds_per_decision_max"] = o.planner_seconds_max;
+    j["run_time_s"] = o.seconds;
+  }
+  Json cameras = Json::array();
+  for (const CameraOutcome& c : o.cameras) {
+    const Eigen::Vector3d t = c.T_world_cam.translation();
+    cameras.push_back({{"cam", c.cam},
+                       {"node", c.node},
+                       {"position", {t.x(), t.y(), t.z()}},
+                       {"covariance_xy", {c.covariance(0, 0), c.covariance(0, 1), c.covariance(1, 1)}},
+                       {"sigma3_area_m2", Number(c.sigma3_area_m2)},
+                       {"position_error_m", Number(c.position_error_m)}});
+  }
+  j["cameras"] = cameras;
+  Json decisions = Json::array();
+  for (const DecisionRecord& d : o.run.decisions) {
+    Json r{{"node", d.node},
+           {"reason", d.reason},
+           {"edges", d.edges},
+           {"route_m", d.route_m},
+           {"cameras_mapped", d.cameras_mapped},
+           {"distance_m", d.distance_m}};
+    if (with_timing) r["planner_s"] = d.planner_s;
+    decisions.push_back(r);
+  }
+  j["decision_log"] = decisions;
+  j["warnings"] = o.run.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace camnet

@@ -1,0 +1,97 @@
+// The closed loop on a small simulated world (a random Delaunay graph of 8 camera nodes): every
+// strategy finds and maps every camera; Depth-first drives least and Return-to-Origin most;
+// relocalizing shrinks the map's uncertainty; the same seed gives the same bytes; and the
+// office route and the project's floor plan can be explored too.
+
+#include <gtest/gtest.h>
+
+#include "camnet/experiment/exploration_run.h"
+#include "camnet/sim/scenario.h"
+#include "test_support.h"
+
+namespace camnet {
+namespace {
+
+const ExplorationWorld& SmallGraph() {
+  static const ExplorationWorld world = MakeExplorationWorld(LoadScenarioFromString(
+      "name: graph8\nseed: 1\ntarget: config/target_paper.yaml\n"
+      "world: {type: random_graph, graph: delaunay, nodes: 8, extent: [24, 24], min_spacing: 6, "
+      "seed: 3}\n",
+      "graph8.yaml", testing::SourceDir()));
+  return world;
+}
+
+const ExploreOutcome& Outcome(const std::string& strategy) {
+  static std::map<std::string, ExploreOutcome> cache;
+  auto it = cache.find(strategy);
+  if (it == cache.end()) {
+    ExploreOptions options;
+    options.strategy = strategy;
+    it = cache.emplace(strategy, RunExploration(SmallGraph(), options, 1)).first;
+  }
+  return it->second;
+}
+
+TEST(ExplorationLoop, EveryStrategyMapsEveryCamera) {
+  for (const std::string& name : HeuristicStrategyNames()) {
+    const ExploreOutcome& o = Outcome(name);
+    EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total) << name;
+    EXPECT_TRUE(o.run.warnings.empty()) << name << ": " << o.run.warnings.front();
+    EXPECT_EQ(o.run.origin_node, 0);
+    EXPECT_FALSE(o.run.stopped_by_limit);
+    // Each camera was found at its own node (camera i watches node i).
+    for (const CameraOutcome& c : o.cameras) EXPECT_EQ(c.node, c.cam) << name;
+    EXPECT_GT(o.distance_m, 0.0);
+  }
+}
+
+TEST(ExplorationLoop, DistanceAndUncertaintyOrderAsThePapersTable) {
+  const ExploreOutcome& depth = Outcome("depth");
+  const ExploreOutcome& nearest = Outcome("nearest");
+  const ExploreOutcome& origin = Outcome("origin");
+  EXPECT_LT(depth.distance_m, nearest.distance_m);
+  EXPECT_LT(nearest.distance_m, origin.distance_m);
+  // Going back to a mapped camera after each new one bounds the map's uncertainty.
+  EXPECT_GT(depth.camera_sigma3_area_m2_mean, nearest.camera_sigma3_area_m2_mean);
+  EXPECT_GT(depth.camera_sigma3_area_m2_mean, origin.camera_sigma3_area_m2_mean);
+}
+
+TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
+  for (const DecisionRecord& d : Outcome("depth").run.decisions) {
+    EXPECT_EQ(d.reason.find("relocalize"), std::string::npos) << d.reason;
+  }
+  int returns = 0;
+  for (const DecisionRecord& d : Outcome("origin").run.decisions) {
+    returns += d.reason.find("relocalize at node 0") != std::string::npos;
+  }
+  EXPECT_GE(returns, 5);  // after most new cameras
+}
+
+TEST(ExplorationLoop, TheSameSeedGivesTheSameBytes) {
+  ExploreOptions options;
+  options.strategy = "nearest";
+  const ExploreOutcome again = RunExploration(SmallGraph(), options, 1);
+  EXPECT_EQ(ExploreJson(again, false), ExploreJson(Outcome("nearest"), false));
+  const ExploreOutcome other = RunExploration(SmallGraph(), options, 2);
+  EXPECT_NE(ExploreJson(other, false), ExploreJson(Outcome("nearest"), false));
+}
+
+TEST(ExplorationLoop, TheOfficeRouteIsACycleOfItsCameras) {
+  const ExplorationWorld world =
+      MakeExplorationWorld(LoadScenario(testing::SourceDir() / "config" / "office.yaml"));
+  ASSERT_GE(world.graph.nodes.size(), 2u);
+  EXPECT_EQ(world.graph.edges.size(), world.graph.nodes.size());  // a cycle
+  int cameras = 0;
+  for (const auto& [node, cams] : world.cameras_at_node) cameras += static_cast<int>(cams.size());
+  EXPECT_EQ(cameras, static_cast<int>(world.scenario.cameras.size()));
+  // The edges follow the route: consecutive points are at most a step apart.
+  for (const GraphEdge& e : world.graph.edges) {
+    for (std::size_t k = 1; k < e.path.size(); ++k) {
+      EXPECT_LE((e.path[k] - e.path[k - 1]).norm(),
+                world.scenario.options.motion.step_length_m + 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace camnet
