@@ -27,5 +27,7 @@ void AddExploreCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);
+// `camnet experiment explore` and `explore-merge`.
+void AddExperimentExploreCommand(CLI::App& experiment);
 
 }  // namespace camnet::cli

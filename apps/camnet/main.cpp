@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   camnet::cli::AddPosegraphCommand(app);
   camnet::cli::AddExperimentCommand(app);
   camnet::cli::AddExperimentCompareCommand(*app.get_subcommand("experiment"));
+  camnet::cli::AddExperimentExploreCommand(*app.get_subcommand("experiment"));
 
   try {
     app.parse(argc, argv);

@@ -11,6 +11,7 @@
 #include "camnet/experiment/sim_exploration_robot.h"
 #include "camnet/experiment/study_statistics.h"
 #include "camnet/target/target_config.h"
+#include "camnet/world/grid_planner.h"
 
 namespace camnet {
 namespace {
@@ -18,6 +19,40 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+
+// Shortest path over the world's graph (Dijkstra), as node ids from `from` to `to`.
+std::vector<int> WorldPath(const CameraGraph& graph, int from, int to) {
+  return graph.ShortestPath(from, to);
+}
+
+NavigationOutcome Navigate(const ExplorationWorld& world, double path_m, int origin,
+                           SimExplorationRobot* robot, MappingSession* session) {
+  const CameraGraph& graph = world.graph;
+  // Back to the origin first (not part of the test).
+  if (robot->Node() != origin) {
+    robot->DriveThrough(graph.Polyline(WorldPath(graph, robot->Node(), origin)), *session);
+  }
+  // The goal: the node whose distance from the origin is closest to path_m.
+  NavigationOutcome out;
+  double best = std::numeric_limits<double>::infinity();
+  for (int node = 0; node < static_cast<int>(graph.nodes.size()); ++node) {
+    const std::vector<int> path = WorldPath(graph, origin, node);
+    if (path.size() < 2) continue;
+    const double length = PolylineLength(graph.Polyline(path));
+    if (std::abs(length - path_m) < best) {
+      best = std::abs(length - path_m);
+      out.goal_node = node;
+      out.path_m = length;
+    }
+  }
+  const std::vector<Eigen::Vector2d> polyline = graph.Polyline(WorldPath(graph, origin, out.goal_node));
+  robot->DriveThrough(std::vector<Eigen::Vector2d>(polyline.begin() + 1, polyline.end()), *session);
+  const Estimator& ekf = session->Filter();
+  const Pose2 truth = robot->simulator().pose();
+  out.final_error_m = std::hypot(ekf.RobotPose().x - truth.x, ekf.RobotPose().y - truth.y);
+  out.final_sigma3_area_m2 = EllipseArea3Sigma(ekf.RobotCovariance());
+  return out;
+}
 
 }  // namespace
 
@@ -64,6 +99,9 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.run = Explore(robot, session, *strategy, run_options.loop, on_decision);
   out.results = session.Finish(smoother);
   out.truth = robot.Truth();
+  if (options.navigation_m > 0.0) {
+    out.navigation = Navigate(world, options.navigation_m, out.run.origin_node, &robot, &session);
+  }
   out.cameras_total = static_cast<int>(world.scenario.cameras.size());
   out.distance_m = robot.DistanceDriven();
   const MapEstimate& map = out.MapResults().estimate;
@@ -138,6 +176,12 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
     decisions.push_back(r);
   }
   j["decision_log"] = decisions;
+  if (o.navigation) {
+    j["navigation"] = {{"path_m", o.navigation->path_m},
+                       {"goal_node", o.navigation->goal_node},
+                       {"final_error_m", o.navigation->final_error_m},
+                       {"final_sigma3_area_m2", o.navigation->final_sigma3_area_m2}};
+  }
   j["warnings"] = o.run.warnings;
   return j.dump(2) + "\n";
 }

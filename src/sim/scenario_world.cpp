@@ -59,11 +59,12 @@ CameraGraph MakeGraph(const ConfigNode& world, const std::vector<Eigen::Vector2d
   world["graph"].Fail("unknown graph '" + name + "' (expected delaunay or complete)");
 }
 
-// Nodes in free space of the inflated plan, with clearance, spacing, and
-// reachable from the first node.
+// Nodes in free space of the inflated plan, with clearance, spacing, and reachable from the
+// `region` point (default: the first node), so they all lie in one connected part of the
+// building (a plan's outside is free space too).
 std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const FloorPlan& inflated) {
   node.ExpectMap();
-  node.ExpectKeys({"count", "min_spacing", "min_clearance", "seed"});
+  node.ExpectKeys({"count", "min_spacing", "min_clearance", "seed", "region"});
   const int count = node.Get<int>("count");
   node["count"].Check(count >= 2 && count <= limits::kMaxCameras,
                       "count must be in [2, " + std::to_string(limits::kMaxCameras) + "]");
@@ -73,6 +74,12 @@ std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const Floor
   const Eigen::Vector2d size = inflated.size_m();
   std::uniform_real_distribution<double> ux(0.0, size.x());
   std::uniform_real_distribution<double> uy(0.0, size.y());
+  std::vector<std::uint8_t> reachable;
+  if (node.Has("region")) {
+    const Eigen::Vector2d region = Pair(node["region"]);
+    node["region"].Check(inflated.IsFree(region), "region point is not in free space");
+    reachable = inflated.ReachableFrom(region);
+  }
   std::vector<Eigen::Vector2d> nodes;
   for (int attempt = 0; attempt < 2000 * count && static_cast<int>(nodes.size()) < count;
        ++attempt) {
@@ -82,7 +89,10 @@ std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const Floor
                     [&](const Eigen::Vector2d& q) { return (p - q).norm() < spacing; })) {
       continue;
     }
-    if (!nodes.empty() && !PlanGridPath(inflated, nodes.front(), p)) continue;
+    if (reachable.empty()) reachable = inflated.ReachableFrom(p);  // the first node's part
+    int col = 0, row = 0;
+    inflated.CellOf(p, &col, &row);
+    if (!reachable[static_cast<std::size_t>(row) * inflated.width() + col]) continue;
     nodes.push_back(p);
   }
   node.Check(static_cast<int>(nodes.size()) == count,
@@ -193,9 +203,11 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
     s->graph = MakeGraph(world, nodes);
   } else {
     world.ExpectKeys({"type", "image", "metres_per_pixel", "origin", "robot_radius", "threshold",
-                      "nodes", "random_nodes", "graph", "seed"});
+                      "coarsen", "nodes", "random_nodes", "graph", "seed"});
     const ConfigNode image = world["image"];
-    const std::filesystem::path file = s->source.parent_path() / image.As<std::string>();
+    const std::filesystem::path image_path = image.As<std::string>();
+    const std::filesystem::path file =
+        image_path.is_absolute() ? image_path : s->source.parent_path() / image_path;
     image.Check(std::filesystem::is_regular_file(file), "image '" + file.string() + "' not found");
     s->inputs.push_back(file);
     const Eigen::Vector2d mpp = Pair(world["metres_per_pixel"]);
@@ -204,7 +216,10 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
         world.Has("origin") ? Pair(world["origin"]) : Eigen::Vector2d::Zero();
     const int threshold = world.Get<int>("threshold", 128);
     world.Check(threshold >= 1 && threshold <= 255, "threshold must be 1..255");
-    plan = std::make_shared<FloorPlan>(FloorPlan::Load(file, mpp, origin, threshold));
+    const int coarsen = world.Get<int>("coarsen", 1);
+    world.Check(coarsen >= 1 && coarsen <= 16, "coarsen must be 1..16");
+    plan = std::make_shared<FloorPlan>(
+        FloorPlan::Load(file, mpp, origin, threshold).Coarsened(coarsen));
     const double radius = world.Get<double>("robot_radius", 0.3);
     world.Check(radius >= 0.0, "robot_radius must be >= 0");
     const FloorPlan inflated = plan->Inflated(radius);

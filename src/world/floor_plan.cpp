@@ -153,6 +153,47 @@ FloorPlan FloorPlan::Inflated(double radius_m) const {
   return FloorPlan(width_, height_, std::move(occupied), mpp_, origin_);
 }
 
+FloorPlan FloorPlan::Coarsened(int factor) const {
+  if (factor < 1) throw std::invalid_argument("FloorPlan::Coarsened: factor must be >= 1");
+  if (factor == 1) return *this;
+  const int w = (width_ + factor - 1) / factor;
+  const int h = (height_ + factor - 1) / factor;
+  std::vector<std::uint8_t> occupied(static_cast<std::size_t>(w) * h, 0);
+  for (int r = 0; r < height_; ++r) {
+    for (int c = 0; c < width_; ++c) {
+      if (Occupied(c, r)) occupied[static_cast<std::size_t>(r / factor) * w + c / factor] = 1;
+    }
+  }
+  // The merged image keeps its top-left corner; the world origin is its bottom-left one.
+  const Eigen::Vector2d mpp = mpp_ * factor;
+  const Eigen::Vector2d origin(origin_.x(), origin_.y() + height_ * mpp_.y() - h * mpp.y());
+  return FloorPlan(w, h, std::move(occupied), mpp, origin);
+}
+
+std::vector<std::uint8_t> FloorPlan::ReachableFrom(const Eigen::Vector2d& p) const {
+  std::vector<std::uint8_t> reach(static_cast<std::size_t>(width_) * height_, 0);
+  int c0 = 0, r0 = 0;
+  CellOf(p, &c0, &r0);
+  if (Occupied(c0, r0)) return reach;
+  std::vector<std::pair<int, int>> stack = {{c0, r0}};
+  reach[static_cast<std::size_t>(r0) * width_ + c0] = 1;
+  while (!stack.empty()) {
+    const auto [c, r] = stack.back();
+    stack.pop_back();
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int nc = c + dc, nr = r + dr;
+        if (Occupied(nc, nr)) continue;
+        std::uint8_t& seen = reach[static_cast<std::size_t>(nr) * width_ + nc];
+        if (seen) continue;
+        seen = 1;
+        stack.push_back({nc, nr});
+      }
+    }
+  }
+  return reach;
+}
+
 double FloorPlan::Clearance(const Eigen::Vector2d& p, double max_m) const {
   int col = 0, row = 0;
   CellOf(p, &col, &row);

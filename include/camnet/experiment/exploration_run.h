@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,18 @@ struct ExploreOptions {
                                     // covariances, whose belief it decides on)
   MappingConfig config;             // pipeline, EKF and smoother settings
   ExplorationOptions loop;
+  // After the exploration (and the map's scoring), drive back to the origin and then a fixed
+  // path of about this many metres through the world's graph (from the origin to the node
+  // whose distance from it is closest), localizing with the EKF in the map just built; 0: no.
+  double navigation_m = 0.0;
+};
+
+// The navigation test's result (the paper's Fig. 10a-c).
+struct NavigationOutcome {
+  double path_m = 0.0;              // length of the fixed path
+  int goal_node = 0;
+  double final_error_m = 0.0;       // |EKF position - truth| at its end
+  double final_sigma3_area_m2 = 0.0;  // the robot's 3-sigma x-y ellipse there
 };
 
 struct CameraOutcome {
@@ -49,6 +62,7 @@ struct ExploreOutcome {
   double planner_seconds_mean = 0.0;        // per decision
   double planner_seconds_max = 0.0;
   double seconds = 0.0;  // the whole run
+  std::optional<NavigationOutcome> navigation;
   // The map the back-end gave (results.ekf's or results.smoother's).
   const MappingResults& MapResults() const;
 };

@@ -18,8 +18,10 @@
 //     type: waypoints            #   cameras: [...] listed, route: {laps, waypoints}
 //     type: random_graph         #   graph: delaunay|complete, nodes, extent, min_spacing, seed
 //     type: floor_plan           #   image, metres_per_pixel, origin, robot_radius, threshold,
+//                                #   coarsen (merge k x k pixels, a wall if any is),
 //                                #   nodes: [[x, y], ...] or random_nodes: {count,
-//                                #   min_spacing, min_clearance, seed}, graph, seed
+//                                #   min_spacing, min_clearance, seed, region: [x, y] (the
+//                                #   nodes are reachable from this point)}, graph, seed
 //   camera_defaults: {resolution, intrinsics: [fx, fy, cx, cy], distortion: [k1 k2 p1 p2 k3]}
 //   cameras: [{id, position, look_at, roll_deg, resolution, intrinsics, distortion}]
 //   camera_placement: {height: [lo, hi], standoff: [lo, hi]}   # generated worlds

@@ -56,6 +56,13 @@ class FloorPlan : public Occluder {
   // axes differ): the free cells are where a robot of that radius fits.
   FloorPlan Inflated(double radius_m) const;
 
+  // A plan with factor x factor cells merged into one, a wall when any of them is: thin walls
+  // stay closed, the grid shrinks factor^2 times (path planning over a large building map).
+  // Throws std::invalid_argument for factor < 1.
+  FloorPlan Coarsened(int factor) const;
+  // The free cells reachable from `p` by 8-connected moves (row-major, width * height; 1 =
+  // reachable). All zero when p is in a wall.
+  std::vector<std::uint8_t> ReachableFrom(const Eigen::Vector2d& p) const;
   // Distance in metres from the cell centre to the nearest wall cell centre,
   // capped at `max_m` (for placing nodes with clearance).
   double Clearance(const Eigen::Vector2d& p, double max_m) const;

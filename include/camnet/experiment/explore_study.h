@@ -1,0 +1,141 @@
+#pragma once
+// The exploration study (`camnet experiment explore`, docs/exploration.md): the paper's Table 2
+// and Fig. 9 / 10 over many worlds. Every (size, seed, strategy) is one closed-loop exploration
+// of a world drawn for that size and seed; each is scored for every back-end asked for (for a
+// strategy that does not read covariances the run is the same for both, so it is run once and
+// both maps are scored). Jobs can be split into shards (`--shard i/n`) and the shards' JSON
+// merged, so a cluster scheduler can spread a large sweep.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "camnet/eval/mean_interval.h"
+#include "camnet/experiment/exploration_run.h"
+#include "camnet/pipeline/pipeline_config.h"
+
+namespace camnet {
+
+// The worlds: "delaunay" and "complete" (random camera graphs of `size` nodes, about 50 m^2
+// per node), "hospital" (the Stage hospital floor plan, `size` cameras at random free points of
+// the building with clearance, its Delaunay graph routed by A*; needs the external data),
+// "small_office" (the project's own floor plan in datasets/, its 6 cameras; size ignored) and
+// "office" (config/office.yaml's cycle of cameras; size ignored).
+const std::vector<std::string>& ExploreWorldClasses();
+
+struct ExploreStudyOptions {
+  std::string world_class = "delaunay";
+  std::vector<int> sizes = {30};
+  int seeds = 20;  // the world (graph, camera placement) and the noise both follow the seed
+  int first_seed = 1;
+  std::vector<std::string> strategies = {"depth", "nearest", "origin"};
+  std::vector<Backend> backends = {Backend::kEkf};
+  MappingConfig config;
+  double navigation_m = 0.0;  // the navigation test after each mapping (0: none)
+  int threads = 2;
+  int shard_index = 0;  // this process runs the jobs with index % shard_count == shard_index
+  int shard_count = 1;
+  std::filesystem::path source_dir;  // the checkout (config/, datasets/)
+  std::filesystem::path shared_data;  // ../shared/data, for the hospital (may be empty)
+  void Validate() const;              // std::invalid_argument naming the field
+};
+
+// The scenario YAML of a world of the class (std::invalid_argument for an unknown class, and
+// ConfigError-free paths: the hospital's needs shared_data).
+std::string ExploreWorldYaml(const ExploreStudyOptions& options, int size, int seed);
+
+struct ExploreStudyCamera {
+  int cam = 0;
+  double x = 0.0, y = 0.0;              // estimated position
+  double truth_x = 0.0, truth_y = 0.0;  // true position
+  double cov_xx = 0.0, cov_xy = 0.0, cov_yy = 0.0;
+  double error_m = 0.0;  // position error, world frame
+};
+
+// One back-end's map of one run.
+struct ExploreStudyScore {
+  int cameras_mapped = 0;
+  double sigma3_area_m2_mean = 0.0;
+  double camera_error_mean_m = 0.0;  // mean over cameras of the position error, world frame
+  double camera_error_max_m = 0.0;
+  double camera_rmse_m = 0.0;
+  double camera_rmse_aligned_m = 0.0;
+  double navigation_error_m = 0.0;        // NaN without the navigation test (EKF only)
+  double navigation_sigma3_area_m2 = 0.0;
+  std::vector<ExploreStudyCamera> cameras;
+};
+
+struct ExploreStudyRun {
+  std::string world_class;
+  int size = 0;
+  int seed = 0;
+  std::string strategy;
+  int cameras_total = 0;
+  int decisions = 0;
+  double distance_m = 0.0;
+  double planner_seconds_mean = 0.0;
+  double planner_seconds_max = 0.0;
+  double run_seconds = 0.0;
+  std::map<std::string, ExploreStudyScore> scores;  // by back-end name
+  // The world's graph (for drawing Fig. 9): node positions and edges (node pairs).
+  std::vector<std::array<double, 2>> nodes;
+  std::vector<std::array<int, 2>> edges;
+};
+
+// Runs this shard's jobs on options.threads workers, in job order. `progress(done, total)` after
+// each. Throws what a job throws (with its size, seed and strategy).
+std::vector<ExploreStudyRun> RunExploreStudy(const ExploreStudyOptions& options,
+                                             const std::function<void(int, int)>& progress = {});
+
+// The summary of runs of one (world class, size, strategy, back-end).
+struct ExploreCell {
+  std::string world_class;
+  int size = 0;
+  std::string strategy;
+  std::string backend;
+  int runs = 0;
+  MeanInterval area;      // of the runs' mean camera 3-sigma area (m^2)
+  MeanInterval distance;  // m
+  MeanInterval error;     // of the runs' mean camera position error (m, world frame)
+  double error_min_m = 0.0;  // over runs of the mean error
+  double error_max_m = 0.0;
+  MeanInterval rmse_aligned;
+  MeanInterval navigation_error;  // when the runs have the navigation test
+  MeanInterval navigation_area;
+};
+
+// Least squares of the runs' mean camera error against the world size, per strategy and
+// back-end (Fig. 10d): the slope with its 95 % interval (Student t, n - 2 dof).
+struct ErrorGrowth {
+  std::string world_class;
+  std::string strategy;
+  std::string backend;
+  int runs = 0;
+  double slope_m_per_node = 0.0;
+  double slope_lower = 0.0;
+  double slope_upper = 0.0;
+  double intercept_m = 0.0;
+};
+
+struct ExploreStudySummary {
+  std::vector<ExploreCell> cells;
+  std::vector<ErrorGrowth> growth;  // with two sizes or more
+};
+
+ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& runs);
+
+// The study's JSON: the options, the summary and every run. Without timing (with_timing
+// false) the same options give the same bytes.
+std::string ExploreStudyJson(const ExploreStudyOptions& options,
+                             const std::vector<ExploreStudyRun>& runs, bool with_timing = true);
+// The runs of a study JSON file (ConfigError "file: ..." for one that is not).
+std::vector<ExploreStudyRun> ReadExploreStudyRuns(const std::filesystem::path& file);
+// Several shards' runs as one study (duplicates, the same job twice, are an error:
+// std::invalid_argument naming it), ordered as one process would have run them.
+std::vector<ExploreStudyRun> MergeExploreStudyRuns(std::vector<std::vector<ExploreStudyRun>> shards);
+
+}  // namespace camnet

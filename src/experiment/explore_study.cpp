@@ -1,0 +1,497 @@
+#include "camnet/experiment/explore_study.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "camnet/config/config_error.h"
+#include "camnet/eval/mean_interval.h"
+#include "camnet/experiment/seed_runner.h"
+#include "camnet/experiment/study_statistics.h"
+#include "camnet/sim/scenario.h"
+
+namespace camnet {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+double ReadNumber(const Json& j) { return j.is_null() ? kNaN : j.get<double>(); }
+
+// Mean and 95 % interval of the finite values (the interval collapses to the mean below two).
+MeanInterval Interval(const std::vector<double>& values) {
+  std::vector<double> v;
+  for (double x : values) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  MeanInterval out;
+  out.count = static_cast<int>(v.size());
+  if (v.empty()) {
+    out.mean = out.lower = out.upper = kNaN;
+    return out;
+  }
+  if (v.size() < 2) {
+    out.mean = out.lower = out.upper = v.front();
+    return out;
+  }
+  return StudentTMeanInterval(v);
+}
+
+ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map,
+                        const GroundTruth& truth) {
+  ExploreStudyScore s;
+  const MapMetrics m = ComputeMapMetrics(truth, map, &o.truth.odometry);
+  s.cameras_mapped = static_cast<int>(m.cameras.size());
+  std::vector<double> areas, errors;
+  for (const CameraMetrics& c : m.cameras) {
+    const CameraPoseEstimate* estimate = map.FindCamera(c.cam);
+    const CameraTruth* t = truth.FindCamera(c.cam);
+    ExploreStudyCamera cam;
+    cam.cam = c.cam;
+    cam.x = estimate->T_world_cam.translation().x();
+    cam.y = estimate->T_world_cam.translation().y();
+    cam.truth_x = t->T_world_cam.translation().x();
+    cam.truth_y = t->T_world_cam.translation().y();
+    cam.cov_xx = estimate->covariance(0, 0);
+    cam.cov_xy = estimate->covariance(0, 1);
+    cam.cov_yy = estimate->covariance(1, 1);
+    cam.error_m = c.position_error_m;
+    s.cameras.push_back(cam);
+    areas.push_back(c.ellipse_area_3sigma_m2);
+    errors.push_back(c.position_error_m);
+  }
+  s.sigma3_area_m2_mean = FiniteMean(areas);
+  s.camera_error_mean_m = FiniteMean(errors);
+  s.camera_error_max_m = errors.empty() ? kNaN : *std::max_element(errors.begin(), errors.end());
+  s.camera_rmse_m = m.camera_position_rmse_m;
+  s.camera_rmse_aligned_m = m.camera_position_rmse_aligned_m;
+  s.navigation_error_m = kNaN;
+  s.navigation_sigma3_area_m2 = kNaN;
+  return s;
+}
+
+// The folder the world's relative paths resolve against (the scenario file's own, for the two
+// worlds read from the checkout).
+std::filesystem::path WorldBaseDir(const ExploreStudyOptions& options) {
+  if (options.world_class == "office") return options.source_dir / "config";
+  if (options.world_class == "small_office") return options.source_dir / "datasets" / "small_office";
+  return options.source_dir;
+}
+
+// The runs of one (size, seed): every strategy on the same world.
+std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size, int seed) {
+  const std::string name = options.world_class + std::to_string(size) + "_seed" +
+                           std::to_string(seed) + ".yaml";
+  const ExplorationWorld world = MakeExplorationWorld(LoadScenarioFromString(
+      ExploreWorldYaml(options, size, seed), name, WorldBaseDir(options)));
+  const bool smoother = std::find(options.backends.begin(), options.backends.end(),
+                                  Backend::kSmoother) != options.backends.end();
+  const bool ekf = std::find(options.backends.begin(), options.backends.end(), Backend::kEkf) !=
+                   options.backends.end();
+  std::vector<ExploreStudyRun> runs;
+  for (const std::string& strategy : options.strategies) {
+    ExploreOptions explore;
+    explore.strategy = strategy;
+    explore.config = options.config;
+    explore.navigation_m = options.navigation_m;
+    // The paper's strategies read no covariance: one run serves both back-ends (its EKF map
+    // and, with the smoother, the session's final refinement of the same run).
+    explore.backend = smoother ? Backend::kSmoother : Backend::kEkf;
+    const ExploreOutcome o = RunExploration(world, explore, static_cast<std::uint64_t>(seed));
+    ExploreStudyRun run;
+    run.world_class = options.world_class;
+    run.size = size;
+    run.seed = seed;
+    run.strategy = o.strategy;
+    run.cameras_total = o.cameras_total;
+    run.decisions = static_cast<int>(o.run.decisions.size());
+    run.distance_m = o.distance_m;
+    run.planner_seconds_mean = o.planner_seconds_mean;
+    run.planner_seconds_max = o.planner_seconds_max;
+    run.run_seconds = o.seconds;
+    const GroundTruth& truth = *o.truth.groundtruth;
+    if (ekf) {
+      ExploreStudyScore s = Score(o, o.results.ekf.results.estimate, truth);
+      if (o.navigation) {
+        s.navigation_error_m = o.navigation->final_error_m;
+        s.navigation_sigma3_area_m2 = o.navigation->final_sigma3_area_m2;
+      }
+      run.scores["ekf"] = s;
+    }
+    if (smoother) run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate, truth);
+    if (seed == options.first_seed) {
+      for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
+      for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});
+    }
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+Json ScoreJson(const ExploreStudyScore& s) {
+  Json cameras = Json::array();
+  for (const ExploreStudyCamera& c : s.cameras) {
+    cameras.push_back({c.cam, c.x, c.y, c.truth_x, c.truth_y, c.cov_xx, c.cov_xy, c.cov_yy,
+                       Number(c.error_m)});
+  }
+  return Json{{"cameras_mapped", s.cameras_mapped},
+              {"sigma3_area_m2_mean", Number(s.sigma3_area_m2_mean)},
+              {"camera_error_mean_m", Number(s.camera_error_mean_m)},
+              {"camera_error_max_m", Number(s.camera_error_max_m)},
+              {"camera_position_rmse_m", Number(s.camera_rmse_m)},
+              {"camera_position_rmse_aligned_m", Number(s.camera_rmse_aligned_m)},
+              {"navigation_error_m", Number(s.navigation_error_m)},
+              {"navigation_sigma3_area_m2", Number(s.navigation_sigma3_area_m2)},
+              {"cameras", cameras}};
+}
+
+ExploreStudyScore ScoreFrom(const Json& j) {
+  ExploreStudyScore s;
+  s.cameras_mapped = j.at("cameras_mapped").get<int>();
+  s.sigma3_area_m2_mean = ReadNumber(j.at("sigma3_area_m2_mean"));
+  s.camera_error_mean_m = ReadNumber(j.at("camera_error_mean_m"));
+  s.camera_error_max_m = ReadNumber(j.at("camera_error_max_m"));
+  s.camera_rmse_m = ReadNumber(j.at("camera_position_rmse_m"));
+  s.camera_rmse_aligned_m = ReadNumber(j.at("camera_position_rmse_aligned_m"));
+  s.navigation_error_m = ReadNumber(j.at("navigation_error_m"));
+  s.navigation_sigma3_area_m2 = ReadNumber(j.at("navigation_sigma3_area_m2"));
+  for (const Json& c : j.at("cameras")) {
+    s.cameras.push_back({c.at(0).get<int>(), c.at(1).get<double>(), c.at(2).get<double>(),
+                         c.at(3).get<double>(), c.at(4).get<double>(), c.at(5).get<double>(),
+                         c.at(6).get<double>(), c.at(7).get<double>(), ReadNumber(c.at(8))});
+  }
+  return s;
+}
+
+Json RunJson(const ExploreStudyRun& r, bool with_timing) {
+  Json j{{"world_class", r.world_class}, {"size", r.size},         {"seed", r.seed},
+         {"strategy", r.strategy},       {"cameras_total", r.cameras_total},
+         {"decisions", r.decisions},     {"distance_m", r.distance_m}};
+  if (with_timing) {
+    j["planner_seconds_mean"] = Number(r.planner_seconds_mean);
+    j["planner_seconds_max"] = r.planner_seconds_max;
+    j["run_seconds"] = r.run_seconds;
+  }
+  for (const auto& [backend, score] : r.scores) j["scores"][backend] = ScoreJson(score);
+  if (!r.nodes.empty()) {
+    j["nodes"] = r.nodes;
+    j["edges"] = r.edges;
+  }
+  return j;
+}
+
+ExploreStudyRun RunFrom(const Json& j) {
+  ExploreStudyRun r;
+  r.world_class = j.at("world_class").get<std::string>();
+  r.size = j.at("size").get<int>();
+  r.seed = j.at("seed").get<int>();
+  r.strategy = j.at("strategy").get<std::string>();
+  r.cameras_total = j.at("cameras_total").get<int>();
+  r.decisions = j.at("decisions").get<int>();
+  r.distance_m = j.at("distance_m").get<double>();
+  r.planner_seconds_mean = j.contains("planner_seconds_mean")
+                               ? ReadNumber(j["planner_seconds_mean"])
+                               : kNaN;
+  r.planner_seconds_max = j.value("planner_seconds_max", kNaN);
+  r.run_seconds = j.value("run_seconds", kNaN);
+  for (const auto& [backend, score] : j.at("scores").items()) r.scores[backend] = ScoreFrom(score);
+  if (j.contains("nodes")) {
+    r.nodes = j["nodes"].get<std::vector<std::array<double, 2>>>();
+    r.edges = j["edges"].get<std::vector<std::array<int, 2>>>();
+  }
+  return r;
+}
+
+Json IntervalJson(const MeanInterval& m) {
+  return Json{{"mean", Number(m.mean)}, {"lower", Number(m.lower)}, {"upper", Number(m.upper)},
+              {"n", m.count}};
+}
+
+// Order of a job as one process runs them: size, seed, then the strategies' order.
+auto JobKey(const ExploreStudyRun& r, const std::vector<std::string>& strategies) {
+  const auto it = std::find(strategies.begin(), strategies.end(), r.strategy);
+  return std::make_tuple(r.size, r.seed, static_cast<int>(it - strategies.begin()));
+}
+
+}  // namespace
+
+const std::vector<std::string>& ExploreWorldClasses() {
+  static const std::vector<std::string> names = {"delaunay", "complete", "hospital",
+                                                 "small_office", "office"};
+  return names;
+}
+
+void ExploreStudyOptions::Validate() const {
+  if (std::find(ExploreWorldClasses().begin(), ExploreWorldClasses().end(), world_class) ==
+      ExploreWorldClasses().end()) {
+    throw std::invalid_argument("unknown world class '" + world_class +
+                                "' (known: delaunay, complete, hospital, small_office, office)");
+  }
+  if (sizes.empty()) throw std::invalid_argument("no sizes given");
+  for (int n : sizes) {
+    if (n < 2 || n > 200) throw std::invalid_argument("size " + std::to_string(n) + " not in 2..200");
+  }
+  if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
+  if (strategies.empty()) throw std::invalid_argument("no strategies given");
+  for (const std::string& s : strategies) MakeHeuristicStrategy(s);  // throws for unknown names
+  if (backends.empty()) throw std::invalid_argument("no back-ends given");
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+    throw std::invalid_argument("shard " + std::to_string(shard_index) + "/" +
+                                std::to_string(shard_count) + " is not i/n with 0 <= i < n");
+  }
+  if (!(navigation_m >= 0.0)) throw std::invalid_argument("navigation_m must be >= 0");
+  if (world_class == "hospital" &&
+      !std::filesystem::is_regular_file(shared_data / "stage_hospital" / "hospital.png")) {
+    throw std::invalid_argument("the hospital world needs the Stage map: " +
+                                (shared_data / "stage_hospital" / "hospital.png").string() +
+                                " not found (set CAMNET_SHARED_DATA)");
+  }
+}
+
+std::string ExploreWorldYaml(const ExploreStudyOptions& options, int size, int seed) {
+  const std::string target = (options.source_dir / "config" / "target_paper.yaml").string();
+  std::ostringstream y;
+  y.precision(17);
+  const std::string& c = options.world_class;
+  if (c == "delaunay" || c == "complete") {
+    const double extent = std::sqrt(50.0 * size);  // m: about 50 m^2 per node
+    y << "name: " << c << size << "_seed" << seed << "\nseed: " << seed << "\ntarget: " << target
+      << "\nworld:\n  type: random_graph\n  graph: " << c << "\n  nodes: " << size
+      << "\n  extent: [" << extent << ", " << extent << "]\n  min_spacing: 5.0\n  seed: " << seed
+      << "\n";
+    return y.str();
+  }
+  if (c == "hospital") {
+    // hospital.png scaled as Stage's benchmark world ([140 60] m: 0.04493 x 0.05051 m/px),
+    // 3 x 3 pixels merged for the path planner; the nodes reachable from the main corridor.
+    y << "name: hospital" << size << "_seed" << seed << "\nseed: " << seed << "\ntarget: " << target
+      << "\nworld:\n  type: floor_plan\n  image: "
+      << (options.shared_data / "stage_hospital" / "hospital.png").string()
+      << "\n  metres_per_pixel: [0.04493, 0.05051]\n  coarsen: 3\n  robot_radius: 0.3\n"
+      << "  random_nodes: {count: " << size << ", min_spacing: 5.0, min_clearance: 0.8, seed: "
+      << seed << ", region: [45.0, 15.3]}\n  graph: delaunay\n  seed: " << seed << "\n";
+    return y.str();
+  }
+  if (c == "small_office" || c == "office") {
+    const std::filesystem::path file = c == "office"
+                                           ? options.source_dir / "config" / "office.yaml"
+                                           : options.source_dir / "datasets" / "small_office" /
+                                                 "scenario.yaml";
+    std::ifstream in(file);
+    if (!in) throw std::invalid_argument("cannot read " + file.string());
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();  // parsed with its own folder as the base (WorldBaseDir)
+  }
+  throw std::invalid_argument("unknown world class '" + c + "'");
+}
+
+std::vector<ExploreStudyRun> RunExploreStudy(const ExploreStudyOptions& options,
+                                             const std::function<void(int, int)>& progress) {
+  options.Validate();
+  std::vector<std::pair<int, int>> jobs;  // (size, seed) of this shard
+  int index = 0;
+  for (int size : options.sizes) {
+    for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
+      if (index++ % options.shard_count == options.shard_index) jobs.push_back({size, seed});
+    }
+  }
+  const std::vector<std::vector<ExploreStudyRun>> per_job =
+      RunSeeds<std::vector<ExploreStudyRun>>(
+          static_cast<int>(jobs.size()), 0, options.threads,
+          [&](int j) {
+            try {
+              return RunJob(options, jobs[j].first, jobs[j].second);
+            } catch (const std::exception& e) {
+              throw std::runtime_error("size " + std::to_string(jobs[j].first) + ", seed " +
+                                       std::to_string(jobs[j].second) + ": " + e.what());
+            }
+          },
+          progress);
+  std::vector<ExploreStudyRun> runs;
+  for (const auto& job : per_job) runs.insert(runs.end(), job.begin(), job.end());
+  return runs;
+}
+
+ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& runs) {
+  ExploreStudySummary summary;
+  // (world class, size, strategy, back-end) -> runs, in first-seen order.
+  using Key = std::tuple<std::string, int, std::string, std::string>;
+  std::vector<Key> order;
+  std::map<Key, std::vector<const ExploreStudyRun*>> groups;
+  for (const ExploreStudyRun& r : runs) {
+    for (const auto& [backend, score] : r.scores) {
+      const Key key{r.world_class, r.size, r.strategy, backend};
+      if (groups.count(key) == 0) order.push_back(key);
+      groups[key].push_back(&r);
+    }
+  }
+  std::sort(order.begin(), order.end());
+  for (const Key& key : order) {
+    ExploreCell cell;
+    std::tie(cell.world_class, cell.size, cell.strategy, cell.backend) = key;
+    std::vector<double> area, distance, error, aligned, nav_error, nav_area;
+    for (const ExploreStudyRun* r : groups.at(key)) {
+      const ExploreStudyScore& s = r->scores.at(cell.backend);
+      area.push_back(s.sigma3_area_m2_mean);
+      distance.push_back(r->distance_m);
+      error.push_back(s.camera_error_mean_m);
+      aligned.push_back(s.camera_rmse_aligned_m);
+      nav_error.push_back(s.navigation_error_m);
+      nav_area.push_back(s.navigation_sigma3_area_m2);
+    }
+    cell.runs = static_cast<int>(groups.at(key).size());
+    cell.area = Interval(area);
+    cell.distance = Interval(distance);
+    cell.error = Interval(error);
+    cell.error_min_m = *std::min_element(error.begin(), error.end());
+    cell.error_max_m = *std::max_element(error.begin(), error.end());
+    cell.rmse_aligned = Interval(aligned);
+    cell.navigation_error = Interval(nav_error);
+    cell.navigation_area = Interval(nav_area);
+    summary.cells.push_back(cell);
+  }
+  // Fig. 10d: the error's growth with the size, per (world class, strategy, back-end).
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::pair<double, double>>>
+      points;
+  std::map<std::tuple<std::string, std::string, std::string>, std::set<int>> sizes;
+  for (const ExploreStudyRun& r : runs) {
+    for (const auto& [backend, score] : r.scores) {
+      if (!std::isfinite(score.camera_error_mean_m)) continue;
+      const auto key = std::make_tuple(r.world_class, r.strategy, backend);
+      points[key].push_back({static_cast<double>(r.size), score.camera_error_mean_m});
+      sizes[key].insert(r.size);
+    }
+  }
+  for (const auto& [key, xy] : points) {
+    if (sizes.at(key).size() < 2 || xy.size() < 3) continue;
+    const double n = static_cast<double>(xy.size());
+    double mx = 0.0, my = 0.0;
+    for (const auto& [x, y] : xy) {
+      mx += x / n;
+      my += y / n;
+    }
+    double sxx = 0.0, sxy = 0.0;
+    for (const auto& [x, y] : xy) {
+      sxx += (x - mx) * (x - mx);
+      sxy += (x - mx) * (y - my);
+    }
+    ErrorGrowth g;
+    std::tie(g.world_class, g.strategy, g.backend) = key;
+    g.runs = static_cast<int>(xy.size());
+    g.slope_m_per_node = sxy / sxx;
+    g.intercept_m = my - g.slope_m_per_node * mx;
+    double sse = 0.0;
+    for (const auto& [x, y] : xy) {
+      const double e = y - (g.intercept_m + g.slope_m_per_node * x);
+      sse += e * e;
+    }
+    const double se = std::sqrt(sse / (n - 2.0) / sxx);
+    const double t = StudentTQuantile(0.975, n - 2.0);
+    g.slope_lower = g.slope_m_per_node - t * se;
+    g.slope_upper = g.slope_m_per_node + t * se;
+    summary.growth.push_back(g);
+  }
+  return summary;
+}
+
+std::string ExploreStudyJson(const ExploreStudyOptions& options,
+                             const std::vector<ExploreStudyRun>& runs, bool with_timing) {
+  Json j;
+  j["format"] = "camnet-explore-study";
+  j["version"] = 1;
+  std::vector<std::string> backends;
+  for (Backend b : options.backends) backends.push_back(BackendName(b));
+  j["options"] = {{"world_class", options.world_class},
+                  {"sizes", options.sizes},
+                  {"seeds", options.seeds},
+                  {"first_seed", options.first_seed},
+                  {"strategies", options.strategies},
+                  {"backends", backends},
+                  {"navigation_m", options.navigation_m},
+                  {"shard", std::to_string(options.shard_index) + "/" +
+                                std::to_string(options.shard_count)}};
+  const ExploreStudySummary summary = SummarizeExploreStudy(runs);
+  Json cells = Json::array();
+  for (const ExploreCell& c : summary.cells) {
+    cells.push_back({{"world_class", c.world_class},
+                     {"size", c.size},
+                     {"strategy", c.strategy},
+                     {"backend", c.backend},
+                     {"runs", c.runs},
+                     {"sigma3_area_m2", IntervalJson(c.area)},
+                     {"distance_m", IntervalJson(c.distance)},
+                     {"camera_error_m", IntervalJson(c.error)},
+                     {"camera_error_min_m", Number(c.error_min_m)},
+                     {"camera_error_max_m", Number(c.error_max_m)},
+                     {"camera_rmse_aligned_m", IntervalJson(c.rmse_aligned)},
+                     {"navigation_error_m", IntervalJson(c.navigation_error)},
+                     {"navigation_sigma3_area_m2", IntervalJson(c.navigation_area)}});
+  }
+  j["summary"]["cells"] = cells;
+  Json growth = Json::array();
+  for (const ErrorGrowth& g : summary.growth) {
+    growth.push_back({{"world_class", g.world_class},
+                      {"strategy", g.strategy},
+                      {"backend", g.backend},
+                      {"runs", g.runs},
+                      {"slope_m_per_node", g.slope_m_per_node},
+                      {"slope_interval", {g.slope_lower, g.slope_upper}},
+                      {"intercept_m", g.intercept_m}});
+  }
+  j["summary"]["error_growth"] = growth;
+  Json all = Json::array();
+  for (const ExploreStudyRun& r : runs) all.push_back(RunJson(r, with_timing));
+  j["runs"] = all;
+  return j.dump(1) + "\n";
+}
+
+std::vector<ExploreStudyRun> ReadExploreStudyRuns(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot open file");
+  try {
+    const Json j = Json::parse(in);
+    if (j.value("format", "") != "camnet-explore-study") {
+      throw ConfigError(file.string() + ": not a camnet explore study (format)");
+    }
+    std::vector<ExploreStudyRun> runs;
+    for (const Json& r : j.at("runs")) runs.push_back(RunFrom(r));
+    return runs;
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  }
+}
+
+std::vector<ExploreStudyRun> MergeExploreStudyRuns(std::vector<std::vector<ExploreStudyRun>> shards) {
+  std::vector<ExploreStudyRun> runs;
+  std::vector<std::string> strategies;
+  std::set<std::tuple<std::string, int, int, std::string>> seen;
+  for (auto& shard : shards) {
+    for (ExploreStudyRun& r : shard) {
+      const auto key = std::make_tuple(r.world_class, r.size, r.seed, r.strategy);
+      if (!seen.insert(key).second) {
+        throw std::invalid_argument("the run of " + r.world_class + " size " +
+                                    std::to_string(r.size) + ", seed " + std::to_string(r.seed) +
+                                    ", " + r.strategy + " is in two shards");
+      }
+      if (std::find(strategies.begin(), strategies.end(), r.strategy) == strategies.end()) {
+        strategies.push_back(r.strategy);
+      }
+      runs.push_back(std::move(r));
+    }
+  }
+  std::stable_sort(runs.begin(), runs.end(), [&](const ExploreStudyRun& a, const ExploreStudyRun& b) {
+    return JobKey(a, strategies) < JobKey(b, strategies);
+  });
+  return runs;
+}
+
+}  // namespace camnet
