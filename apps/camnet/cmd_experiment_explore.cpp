@@ -83,6 +83,7 @@ int RunStudy(const ExploreStudyArgs& args) {
   options.strategies = SplitList(args.strategies);
   options.backends = ParseBackendList(args.backend);
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
+  options.config_file = args.config;
   options.navigation_m = args.navigation_m;
   options.threads = args.threads;
   if (std::sscanf(args.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2) {
@@ -141,13 +142,16 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
       ->required()
       ->check(CLI::ExistingFile);
   merge->callback([files, merged] {
-    std::vector<std::vector<ExploreStudyRun>> shards;
-    for (const std::string& f : *files) shards.push_back(ReadExploreStudyRuns(f));
-    const std::vector<ExploreStudyRun> runs = MergeExploreStudyRuns(std::move(shards));
-    ExploreStudyOptions options;  // what the merged file records of the options
-    options.world_class = runs.empty() ? "delaunay" : runs.front().world_class;
-    PrintSummary(runs);
-    WriteFileAtomically(*merged, ExploreStudyJson(options, runs));
+    std::vector<ExploreStudyFile> shards;
+    for (const std::string& f : *files) {
+      if (fs::exists(*merged) && fs::equivalent(f, *merged)) {
+        throw CLI::ValidationError("--out", *merged + " is one of the shards it would replace");
+      }
+      shards.push_back(ReadExploreStudy(f));
+    }
+    const ExploreStudyFile study = MergeExploreStudyShards(shards);
+    PrintSummary(study.runs);
+    WriteFileAtomically(*merged, ExploreStudyJson(study.options, study.runs));
     SetExitCode(0);
   });
 }

@@ -416,6 +416,7 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
                   {"first_seed", options.first_seed},
                   {"strategies", options.strategies},
                   {"backends", backends},
+                  {"config_file", options.config_file},
                   {"navigation_m", options.navigation_m},
                   {"shard", std::to_string(options.shard_index) + "/" +
                                 std::to_string(options.shard_count)}};
@@ -454,44 +455,115 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
   return j.dump(1) + "\n";
 }
 
-std::vector<ExploreStudyRun> ReadExploreStudyRuns(const std::filesystem::path& file) {
+ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file.string() + ": cannot open file");
   try {
     const Json j = Json::parse(in);
-    if (j.value("format", "") != "camnet-explore-study") {
-      throw ConfigError(file.string() + ": not a camnet explore study (format)");
+    if (!j.is_object() || j.value("format", "") != "camnet-explore-study") {
+      throw ConfigError(file.string() + ": not a camnet explore study (key 'format')");
     }
-    std::vector<ExploreStudyRun> runs;
-    for (const Json& r : j.at("runs")) runs.push_back(RunFrom(r));
-    return runs;
+    ExploreStudyFile study;
+    study.file = file;
+    const Json& o = j.at("options");
+    ExploreStudyOptions& options = study.options;
+    options.world_class = o.at("world_class").get<std::string>();
+    options.sizes = o.at("sizes").get<std::vector<int>>();
+    options.seeds = o.at("seeds").get<int>();
+    options.first_seed = o.at("first_seed").get<int>();
+    options.strategies = o.at("strategies").get<std::vector<std::string>>();
+    options.backends.clear();
+    for (const std::string& b : o.at("backends").get<std::vector<std::string>>()) {
+      options.backends.push_back(ParseBackend(b));
+    }
+    options.config_file = o.at("config_file").get<std::string>();
+    options.navigation_m = o.at("navigation_m").get<double>();
+    const std::string shard = o.at("shard").get<std::string>();
+    char slash = 0;
+    std::istringstream shard_in(shard);
+    if (!(shard_in >> options.shard_index >> slash >> options.shard_count) || slash != '/' ||
+        options.shard_count < 1 || options.shard_index < 0 ||
+        options.shard_index >= options.shard_count) {
+      throw ConfigError(file.string() + ": options.shard '" + shard + "' is not i/n");
+    }
+    for (const Json& r : j.at("runs")) study.runs.push_back(RunFrom(r));
+    return study;
   } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
     throw ConfigError(file.string() + ": " + e.what());
   }
 }
 
-std::vector<ExploreStudyRun> MergeExploreStudyRuns(std::vector<std::vector<ExploreStudyRun>> shards) {
-  std::vector<ExploreStudyRun> runs;
-  std::vector<std::string> strategies;
-  std::set<std::tuple<std::string, int, int, std::string>> seen;
-  for (auto& shard : shards) {
-    for (ExploreStudyRun& r : shard) {
-      const auto key = std::make_tuple(r.world_class, r.size, r.seed, r.strategy);
-      if (!seen.insert(key).second) {
-        throw std::invalid_argument("the run of " + r.world_class + " size " +
-                                    std::to_string(r.size) + ", seed " + std::to_string(r.seed) +
-                                    ", " + r.strategy + " is in two shards");
-      }
-      if (std::find(strategies.begin(), strategies.end(), r.strategy) == strategies.end()) {
-        strategies.push_back(r.strategy);
-      }
-      runs.push_back(std::move(r));
+ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& shards) {
+  if (shards.empty()) throw std::invalid_argument("no shards to merge");
+  const ExploreStudyOptions& first = shards.front().options;
+  const auto same_study = [&](const ExploreStudyOptions& o) {
+    return o.world_class == first.world_class && o.sizes == first.sizes &&
+           o.seeds == first.seeds && o.first_seed == first.first_seed &&
+           o.strategies == first.strategies && o.backends == first.backends &&
+           o.config_file == first.config_file && o.navigation_m == first.navigation_m &&
+           o.shard_count == first.shard_count;
+  };
+  // The job index of a (size, seed), as RunExploreStudy numbers them.
+  std::map<std::pair<int, int>, int> job_index;
+  int index = 0;
+  for (int size : first.sizes) {
+    for (int seed = first.first_seed; seed < first.first_seed + first.seeds; ++seed) {
+      job_index[{size, seed}] = index++;
     }
   }
-  std::stable_sort(runs.begin(), runs.end(), [&](const ExploreStudyRun& a, const ExploreStudyRun& b) {
-    return JobKey(a, strategies) < JobKey(b, strategies);
-  });
-  return runs;
+  std::set<int> shard_seen;
+  std::set<std::tuple<int, int, std::string>> run_seen;
+  ExploreStudyFile merged;
+  merged.file = "merged";
+  merged.options = first;
+  merged.options.shard_index = 0;
+  merged.options.shard_count = 1;
+  for (const ExploreStudyFile& shard : shards) {
+    const std::string name = shard.file.string();
+    if (!same_study(shard.options)) {
+      throw std::invalid_argument(name + ": its options differ from " +
+                                  shards.front().file.string() + "'s: not a shard of the same study");
+    }
+    if (!shard_seen.insert(shard.options.shard_index).second) {
+      throw std::invalid_argument(name + ": shard " + std::to_string(shard.options.shard_index) +
+                                  "/" + std::to_string(first.shard_count) + " given twice");
+    }
+    for (const ExploreStudyRun& r : shard.runs) {
+      const auto job = job_index.find({r.size, r.seed});
+      const bool known = job != job_index.end() && r.world_class == first.world_class &&
+                         std::find(first.strategies.begin(), first.strategies.end(),
+                                   r.strategy) != first.strategies.end();
+      if (!known || job->second % first.shard_count != shard.options.shard_index) {
+        throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
+                                    ", seed " + std::to_string(r.seed) + ", " + r.strategy +
+                                    " is not a job of this shard");
+      }
+      if (!run_seen.insert({r.size, r.seed, r.strategy}).second) {
+        throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
+                                    ", seed " + std::to_string(r.seed) + ", " + r.strategy +
+                                    " appears twice");
+      }
+      merged.runs.push_back(r);
+    }
+  }
+  for (int i = 0; i < first.shard_count; ++i) {
+    if (shard_seen.count(i) == 0) {
+      throw std::invalid_argument("shard " + std::to_string(i) + "/" +
+                                  std::to_string(first.shard_count) + " is missing");
+    }
+  }
+  const std::size_t expected = job_index.size() * first.strategies.size();
+  if (merged.runs.size() != expected) {
+    throw std::invalid_argument("the shards hold " + std::to_string(merged.runs.size()) +
+                                " runs of the study's " + std::to_string(expected));
+  }
+  std::stable_sort(merged.runs.begin(), merged.runs.end(),
+                   [&](const ExploreStudyRun& a, const ExploreStudyRun& b) {
+                     return JobKey(a, first.strategies) < JobKey(b, first.strategies);
+                   });
+  return merged;
 }
 
 }  // namespace camnet

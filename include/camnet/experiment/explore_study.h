@@ -35,6 +35,7 @@ struct ExploreStudyOptions {
   std::vector<std::string> strategies = {"depth", "nearest", "origin"};
   std::vector<Backend> backends = {Backend::kEkf};
   MappingConfig config;
+  std::string config_file;    // where `config` was read from, for the record ("" = defaults)
   double navigation_m = 0.0;  // the navigation test after each mapping (0: none)
   int threads = 2;
   int shard_index = 0;  // this process runs the jobs with index % shard_count == shard_index
@@ -129,13 +130,24 @@ struct ExploreStudySummary {
 ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& runs);
 
 // The study's JSON: the options, the summary and every run. Without timing (with_timing
-// false) the same options give the same bytes.
+// false) the same options give the same bytes, and so do the merged shards of that study.
 std::string ExploreStudyJson(const ExploreStudyOptions& options,
                              const std::vector<ExploreStudyRun>& runs, bool with_timing = true);
-// The runs of a study JSON file (ConfigError "file: ..." for one that is not).
-std::vector<ExploreStudyRun> ReadExploreStudyRuns(const std::filesystem::path& file);
-// Several shards' runs as one study (duplicates, the same job twice, are an error:
-// std::invalid_argument naming it), ordered as one process would have run them.
-std::vector<ExploreStudyRun> MergeExploreStudyRuns(std::vector<std::vector<ExploreStudyRun>> shards);
+
+// A study JSON read back: its options (all but `config`, of which only config_file is
+// recorded) and its runs.
+struct ExploreStudyFile {
+  std::filesystem::path file;
+  ExploreStudyOptions options;
+  std::vector<ExploreStudyRun> runs;
+};
+// ConfigError "file: ..." for a file that is not a study.
+ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file);
+
+// The shards of one study (`--shard i/n`, i = 0..n-1) as the study one process would have
+// written: its options with the shard 0/1 and its runs in the order one process runs them.
+// std::invalid_argument naming the file for shards of different studies (any option but the
+// shard differs), a shard given twice or missing, or a run that is not its shard's.
+ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& shards);
 
 }  // namespace camnet

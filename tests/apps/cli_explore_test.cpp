@@ -1,0 +1,162 @@
+// `camnet explore` and `camnet experiment explore` as a user runs them: the results folder
+// `camnet map` writes plus explore.json, scored by `camnet eval` against the run's truth; the
+// same seed gives the same bytes; shards run apart and merged give the study run at once.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+
+#include "camnet/io/results.h"
+#include "cli_support.h"
+
+namespace camnet {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunCamnet;
+
+std::string Cat(std::initializer_list<std::string> pieces) {
+  std::string out;
+  for (const std::string& p : pieces) out += p;
+  return out;
+}
+
+std::string Quoted(const fs::path& p) { return Cat({"'", p.string(), "'"}); }
+
+fs::path Workspace() {
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::path(::testing::TempDir()) / Cat({"camnet_cli_explore_", test->name()});
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+// The JSON without its timing fields (wall-clock time differs between runs).
+nlohmann::json WithoutTiming(nlohmann::json j) {
+  for (const char* key : {"planner_seconds_per_decision_mean", "planner_seconds_per_decision_max",
+                          "run_time_s", "planner_seconds_mean", "planner_seconds_max",
+                          "run_seconds", "planner_s"}) {
+    if (j.is_object()) j.erase(key);
+  }
+  for (auto& [key, value] : j.items()) {
+    if (value.is_structured()) value = WithoutTiming(value);
+  }
+  return j;
+}
+
+std::string GraphWorld(const fs::path& dir) {
+  const fs::path file = dir / "graph6.yaml";
+  std::ofstream(file) << "name: graph6\nseed: 4\ntarget: " << CAMNET_SOURCE_DIR
+                      << "/config/target_paper.yaml\nworld: {type: random_graph, graph: delaunay,"
+                         " nodes: 6, extent: [20, 20], min_spacing: 6, seed: 4}\n";
+  return Quoted(file);
+}
+
+TEST(CamnetExplore, WritesTheMapsResultsFolderAndExploreJson) {
+  const fs::path d = Workspace();
+  const std::string world = GraphWorld(d);
+  for (const char* backend : {"ekf", "smoother"}) {
+    const fs::path out = d / backend;
+    const auto r = RunCamnet(Cat({"explore -q --world ", world, " --strategy nearest --backend ",
+                                  backend, " --seed 3 --out ", Quoted(out)}));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json j = ReadJson(out / "explore.json");
+    EXPECT_EQ(j.at("cameras_mapped").get<int>(), 6) << backend;
+    EXPECT_EQ(j.at("backend"), backend);
+    for (const char* key : {"distance_m", "camera_sigma3_area_m2_mean", "camera_position_rmse_m",
+                            "camera_position_rmse_aligned_m", "decisions",
+                            "planner_seconds_per_decision_mean"}) {
+      EXPECT_TRUE(j.at(key).is_number()) << key;
+    }
+    EXPECT_GT(j.at("distance_m").get<double>(), 0.0);
+    const MappingResults results = ReadMappingResults(out);
+    EXPECT_EQ(results.estimate.cameras.size(), 6u);
+    // The run's own truth scores the folder as `camnet map`'s would be.
+    const auto e = RunCamnet(Cat({"eval --dataset ", Quoted(out / "dataset"), " --results ",
+                                  Quoted(out)}));
+    EXPECT_EQ(e.exit_code, 0) << e.output;
+  }
+}
+
+TEST(CamnetExplore, TheSameSeedGivesTheSameBytes) {
+  const fs::path d = Workspace();
+  const std::string world = GraphWorld(d);
+  for (const char* run : {"a", "b"}) {
+    ASSERT_EQ(RunCamnet(Cat({"explore -q --world ", world, " --strategy depth --seed 5 --out ",
+                             Quoted(d / run)}))
+                  .exit_code,
+              0);
+  }
+  EXPECT_EQ(WithoutTiming(ReadJson(d / "a" / "explore.json")),
+            WithoutTiming(ReadJson(d / "b" / "explore.json")));
+  // Every other file, the dataset with its truth included, byte for byte.
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(d / "a")) {
+    const fs::path rel = fs::relative(entry.path(), d / "a");
+    if (!entry.is_regular_file() || rel == "explore.json") continue;
+    std::ifstream a(entry.path(), std::ios::binary), b(d / "b" / rel, std::ios::binary);
+    ASSERT_TRUE(b) << rel;
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str()) << rel;
+    ++files;
+  }
+  EXPECT_GT(files, 8);
+}
+
+TEST(CamnetExplore, MistakesFailWithAMessage) {
+  const fs::path d = Workspace();
+  auto r = RunCamnet(Cat({"explore --world ", GraphWorld(d), " --strategy sideways --out ",
+                          Quoted(d / "x")}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("strategy"), std::string::npos) << r.output;
+  std::ofstream(d / "bad.yaml") << "name: bad\nworld: {type: random_graph, nodes: -3}\n";
+  r = RunCamnet(Cat({"explore --world ", Quoted(d / "bad.yaml"), " --out ", Quoted(d / "y")}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "y"));
+}
+
+TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
+  const fs::path d = Workspace();
+  const std::string study =
+      "experiment explore --world-class delaunay --sizes 4,5 --seeds 2 --strategies depth,origin "
+      "--threads 1";
+  ASSERT_EQ(RunCamnet(Cat({study, " --out ", Quoted(d / "all.json")})).exit_code, 0);
+  for (const char* shard : {"0", "1"}) {
+    const auto r = RunCamnet(Cat({study, " --shard ", shard, "/2 --out ",
+                                  Quoted(d / Cat({"s", shard, ".json"}))}));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  auto r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "merged.json"), " ",
+                          Quoted(d / "s1.json"), " ", Quoted(d / "s0.json")}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json all = WithoutTiming(ReadJson(d / "all.json"));
+  EXPECT_EQ(all.at("runs").size(), 8u);
+  EXPECT_EQ(all, WithoutTiming(ReadJson(d / "merged.json")));
+  // One shard alone is not the study; the merge names what is missing and writes nothing.
+  r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "half.json"), " ",
+                     Quoted(d / "s0.json")}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "half.json"));
+  // Nor may the merge replace one of its inputs.
+  r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "s0.json"), " ",
+                     Quoted(d / "s0.json"), " ", Quoted(d / "s1.json")}));
+  EXPECT_NE(r.exit_code, 0);
+}
+
+}  // namespace
+}  // namespace camnet
