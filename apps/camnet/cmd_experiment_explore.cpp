@@ -36,6 +36,7 @@ struct ExploreStudyArgs {
   int threads = 2;
   std::string shard = "0/1";
   std::string out;
+  std::string knowledge = "map";
 };
 
 std::vector<std::string> SplitList(const std::string& list) {
@@ -58,13 +59,14 @@ fs::path SharedData() {
 void PrintSummary(const std::vector<ExploreStudyRun>& runs) {
   const ExploreStudySummary s = SummarizeExploreStudy(runs);
   std::printf("%-12s %4s %-8s %-8s %4s | %22s | %20s | %18s\n", "world", "size", "strategy",
-              "backend", "runs", "3-sigma area m^2 (95%)", "distance m (95%)",
-              "camera error m");
+              "backend", "runs", "3-sigma area m^2 (95%)", "distance m (95%)", "camera error m");
   for (const ExploreCell& c : s.cells) {
-    std::printf("%-12s %4d %-8s %-8s %4d | %8.4f [%5.3f, %5.3f] | %7.1f [%5.0f, %5.0f] | %6.3f (%5.3f-%5.3f)\n",
-                c.world_class.c_str(), c.size, c.strategy.c_str(), c.backend.c_str(), c.runs,
-                c.area.mean, c.area.lower, c.area.upper, c.distance.mean, c.distance.lower,
-                c.distance.upper, c.error.mean, c.error_min_m, c.error_max_m);
+    std::printf(
+        "%-12s %4d %-8s %-8s %4d | %8.4f [%5.3f, %5.3f] | %7.1f [%5.0f, %5.0f] | %6.3f "
+        "(%5.3f-%5.3f)\n",
+        c.world_class.c_str(), c.size, c.strategy.c_str(), c.backend.c_str(), c.runs, c.area.mean,
+        c.area.lower, c.area.upper, c.distance.mean, c.distance.lower, c.distance.upper,
+        c.error.mean, c.error_min_m, c.error_max_m);
   }
   for (const ErrorGrowth& g : s.growth) {
     std::printf("error growth %s %s %s: %.4f m per node, 95%% [%.4f, %.4f] over %d runs\n",
@@ -85,6 +87,7 @@ int RunStudy(const ExploreStudyArgs& args) {
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
   options.config_file = args.config;
   options.navigation_m = args.navigation_m;
+  options.building_map = args.knowledge == "map";
   options.threads = args.threads;
   if (std::sscanf(args.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2) {
     throw CLI::ValidationError("--shard", "expected i/n, got '" + args.shard + "'");
@@ -129,6 +132,12 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "Run slice i of n of the jobs (i/n)")
+      ->capture_default_str();
+  cmd->add_option("--knowledge", args->knowledge,
+                  "What the robot knows of the structure: 'edges' (at a node, the edges leaving "
+                  "it; where one leads is learned by driving it) or 'map' (a building map: "
+                  "every edge's ends, not the cameras)")
+      ->check(CLI::IsMember({"edges", "map"}))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Write the study as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });

@@ -31,6 +31,7 @@ struct ExploreArgs {
   std::string config;
   std::uint64_t seed = 1;
   std::string out;
+  std::string knowledge = "map";
   double max_distance_m = 1.0e7;
   bool quiet = false;
 };
@@ -39,15 +40,15 @@ int RunExplore(const ExploreArgs& args) {
   const ExplorationWorld world = MakeExplorationWorld(LoadScenario(args.world));
   ExploreOptions options;
   options.strategy = args.strategy;
+  options.building_map = args.knowledge == "map";
   options.backend = ParseBackend(args.backend);
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
   options.loop.max_distance_m = args.max_distance_m;
-  const ExploreOutcome o =
-      RunExploration(world, options, args.seed, [&](const DecisionRecord& d) {
-        if (args.quiet) return;
-        std::fprintf(stderr, "decision %3d at node %3d: %-40s %6.1f m, %d camera(s), %.1f m driven\n",
-                     d.index, d.node, d.reason.c_str(), d.route_m, d.cameras_mapped, d.distance_m);
-      });
+  const ExploreOutcome o = RunExploration(world, options, args.seed, [&](const DecisionRecord& d) {
+    if (args.quiet) return;
+    std::fprintf(stderr, "decision %3d at node %3d: %-40s %6.1f m, %d camera(s), %.1f m driven\n",
+                 d.index, d.node, d.reason.c_str(), d.route_m, d.cameras_mapped, d.distance_m);
+  });
   ReplaceFolder(args.out, [&](const fs::path& dir) {
     WriteResults(dir, {options.backend}, o.results);
     WriteFileAtomically(dir / "explore.json", ExploreJson(o));
@@ -91,6 +92,12 @@ void AddExploreCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-distance", args->max_distance_m, "Stop after driving this far (m)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--knowledge", args->knowledge,
+                  "What the robot knows of the structure: 'edges' (at a node, the edges leaving "
+                  "it; where one leads is learned by driving it) or 'map' (a building map: "
+                  "every edge's ends, not the cameras)")
+      ->check(CLI::IsMember({"edges", "map"}))
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args] { SetExitCode(RunExplore(*args)); });

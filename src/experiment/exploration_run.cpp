@@ -45,7 +45,8 @@ NavigationOutcome Navigate(const ExplorationWorld& world, double path_m, int ori
       out.path_m = length;
     }
   }
-  const std::vector<Eigen::Vector2d> polyline = graph.Polyline(WorldPath(graph, origin, out.goal_node));
+  const std::vector<Eigen::Vector2d> polyline =
+      graph.Polyline(WorldPath(graph, origin, out.goal_node));
   robot->DriveThrough(std::vector<Eigen::Vector2d>(polyline.begin() + 1, polyline.end()), *session);
   const Estimator& ekf = session->Filter();
   const Pose2 truth = robot->simulator().pose();
@@ -86,7 +87,7 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   session_options.live_smoother = smoother && strategy->NeedsBelief();
   MappingSession session(std::move(setup), session_options);
 
-  SimExplorationRobot robot(world, seed);
+  SimExplorationRobot robot(world, seed, options.building_map);
   robot.Flush(session);
   ExploreOptions run_options = options;
   run_options.loop.smoother_belief = session_options.live_smoother;
@@ -96,6 +97,7 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.strategy = strategy->name();
   out.backend = BackendName(options.backend);
   out.seed = seed;
+  out.knowledge = options.building_map ? "map" : "edges";
   out.run = Explore(robot, session, *strategy, run_options.loop, on_decision);
   out.results = session.Finish(smoother);
   out.truth = robot.Truth();
@@ -123,7 +125,8 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   std::vector<double> planner;
   for (const DecisionRecord& d : out.run.decisions) planner.push_back(d.planner_s);
   out.planner_seconds_mean = FiniteMean(planner);
-  out.planner_seconds_max = planner.empty() ? 0.0 : *std::max_element(planner.begin(), planner.end());
+  out.planner_seconds_max =
+      planner.empty() ? 0.0 : *std::max_element(planner.begin(), planner.end());
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -136,6 +139,7 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   j["strategy"] = o.strategy;
   j["backend"] = o.backend;
   j["seed"] = o.seed;
+  j["knowledge"] = o.knowledge;
   j["distance_m"] = o.distance_m;
   j["camera_sigma3_area_m2_mean"] = Number(o.camera_sigma3_area_m2_mean);
   j["camera_position_rmse_m"] = Number(o.metrics.camera_position_rmse_m);
@@ -156,12 +160,13 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   Json cameras = Json::array();
   for (const CameraOutcome& c : o.cameras) {
     const Eigen::Vector3d t = c.T_world_cam.translation();
-    cameras.push_back({{"cam", c.cam},
-                       {"node", c.node},
-                       {"position", {t.x(), t.y(), t.z()}},
-                       {"covariance_xy", {c.covariance(0, 0), c.covariance(0, 1), c.covariance(1, 1)}},
-                       {"sigma3_area_m2", Number(c.sigma3_area_m2)},
-                       {"position_error_m", Number(c.position_error_m)}});
+    cameras.push_back(
+        {{"cam", c.cam},
+         {"node", c.node},
+         {"position", {t.x(), t.y(), t.z()}},
+         {"covariance_xy", {c.covariance(0, 0), c.covariance(0, 1), c.covariance(1, 1)}},
+         {"sigma3_area_m2", Number(c.sigma3_area_m2)},
+         {"position_error_m", Number(c.position_error_m)}});
   }
   j["cameras"] = cameras;
   Json decisions = Json::array();

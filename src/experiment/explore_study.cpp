@@ -45,8 +45,7 @@ MeanInterval Interval(const std::vector<double>& values) {
   return StudentTMeanInterval(v);
 }
 
-ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map,
-                        const GroundTruth& truth) {
+ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map, const GroundTruth& truth) {
   ExploreStudyScore s;
   const MapMetrics m = ComputeMapMetrics(truth, map, &o.truth.odometry);
   s.cameras_mapped = static_cast<int>(m.cameras.size());
@@ -82,16 +81,17 @@ ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map,
 // worlds read from the checkout).
 std::filesystem::path WorldBaseDir(const ExploreStudyOptions& options) {
   if (options.world_class == "office") return options.source_dir / "config";
-  if (options.world_class == "small_office") return options.source_dir / "datasets" / "small_office";
+  if (options.world_class == "small_office")
+    return options.source_dir / "datasets" / "small_office";
   return options.source_dir;
 }
 
 // The runs of one (size, seed): every strategy on the same world.
 std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size, int seed) {
-  const std::string name = options.world_class + std::to_string(size) + "_seed" +
-                           std::to_string(seed) + ".yaml";
-  const ExplorationWorld world = MakeExplorationWorld(LoadScenarioFromString(
-      ExploreWorldYaml(options, size, seed), name, WorldBaseDir(options)));
+  const std::string name =
+      options.world_class + std::to_string(size) + "_seed" + std::to_string(seed) + ".yaml";
+  const ExplorationWorld world = MakeExplorationWorld(
+      LoadScenarioFromString(ExploreWorldYaml(options, size, seed), name, WorldBaseDir(options)));
   const bool smoother = std::find(options.backends.begin(), options.backends.end(),
                                   Backend::kSmoother) != options.backends.end();
   const bool ekf = std::find(options.backends.begin(), options.backends.end(), Backend::kEkf) !=
@@ -102,6 +102,7 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
     explore.strategy = strategy;
     explore.config = options.config;
     explore.navigation_m = options.navigation_m;
+    explore.building_map = options.building_map;
     // The paper's strategies read no covariance: one run serves both back-ends (its EKF map
     // and, with the smoother, the session's final refinement of the same run).
     explore.backend = smoother ? Backend::kSmoother : Backend::kEkf;
@@ -126,7 +127,8 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
       }
       run.scores["ekf"] = s;
     }
-    if (smoother) run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate, truth);
+    if (smoother)
+      run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate, truth);
     if (seed == options.first_seed) {
       for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
       for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});
@@ -139,8 +141,8 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
 Json ScoreJson(const ExploreStudyScore& s) {
   Json cameras = Json::array();
   for (const ExploreStudyCamera& c : s.cameras) {
-    cameras.push_back({c.cam, c.x, c.y, c.truth_x, c.truth_y, c.cov_xx, c.cov_xy, c.cov_yy,
-                       Number(c.error_m)});
+    cameras.push_back(
+        {c.cam, c.x, c.y, c.truth_x, c.truth_y, c.cov_xx, c.cov_xy, c.cov_yy, Number(c.error_m)});
   }
   return Json{{"cameras_mapped", s.cameras_mapped},
               {"sigma3_area_m2_mean", Number(s.sigma3_area_m2_mean)},
@@ -172,9 +174,13 @@ ExploreStudyScore ScoreFrom(const Json& j) {
 }
 
 Json RunJson(const ExploreStudyRun& r, bool with_timing) {
-  Json j{{"world_class", r.world_class}, {"size", r.size},         {"seed", r.seed},
-         {"strategy", r.strategy},       {"cameras_total", r.cameras_total},
-         {"decisions", r.decisions},     {"distance_m", r.distance_m}};
+  Json j{{"world_class", r.world_class},
+         {"size", r.size},
+         {"seed", r.seed},
+         {"strategy", r.strategy},
+         {"cameras_total", r.cameras_total},
+         {"decisions", r.decisions},
+         {"distance_m", r.distance_m}};
   if (with_timing) {
     j["planner_seconds_mean"] = Number(r.planner_seconds_mean);
     j["planner_seconds_max"] = r.planner_seconds_max;
@@ -197,9 +203,8 @@ ExploreStudyRun RunFrom(const Json& j) {
   r.cameras_total = j.at("cameras_total").get<int>();
   r.decisions = j.at("decisions").get<int>();
   r.distance_m = j.at("distance_m").get<double>();
-  r.planner_seconds_mean = j.contains("planner_seconds_mean")
-                               ? ReadNumber(j["planner_seconds_mean"])
-                               : kNaN;
+  r.planner_seconds_mean =
+      j.contains("planner_seconds_mean") ? ReadNumber(j["planner_seconds_mean"]) : kNaN;
   r.planner_seconds_max = j.value("planner_seconds_max", kNaN);
   r.run_seconds = j.value("run_seconds", kNaN);
   for (const auto& [backend, score] : j.at("scores").items()) r.scores[backend] = ScoreFrom(score);
@@ -211,7 +216,9 @@ ExploreStudyRun RunFrom(const Json& j) {
 }
 
 Json IntervalJson(const MeanInterval& m) {
-  return Json{{"mean", Number(m.mean)}, {"lower", Number(m.lower)}, {"upper", Number(m.upper)},
+  return Json{{"mean", Number(m.mean)},
+              {"lower", Number(m.lower)},
+              {"upper", Number(m.upper)},
               {"n", m.count}};
 }
 
@@ -224,8 +231,8 @@ auto JobKey(const ExploreStudyRun& r, const std::vector<std::string>& strategies
 }  // namespace
 
 const std::vector<std::string>& ExploreWorldClasses() {
-  static const std::vector<std::string> names = {"delaunay", "complete", "hospital",
-                                                 "small_office", "office"};
+  static const std::vector<std::string> names = {"delaunay", "complete", "hospital", "small_office",
+                                                 "office"};
   return names;
 }
 
@@ -237,7 +244,8 @@ void ExploreStudyOptions::Validate() const {
   }
   if (sizes.empty()) throw std::invalid_argument("no sizes given");
   for (int n : sizes) {
-    if (n < 2 || n > 200) throw std::invalid_argument("size " + std::to_string(n) + " not in 2..200");
+    if (n < 2 || n > 200)
+      throw std::invalid_argument("size " + std::to_string(n) + " not in 2..200");
   }
   if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
   if (strategies.empty()) throw std::invalid_argument("no strategies given");
@@ -276,15 +284,15 @@ std::string ExploreWorldYaml(const ExploreStudyOptions& options, int size, int s
       << "\nworld:\n  type: floor_plan\n  image: "
       << (options.shared_data / "stage_hospital" / "hospital.png").string()
       << "\n  metres_per_pixel: [0.04493, 0.05051]\n  coarsen: 3\n  robot_radius: 0.3\n"
-      << "  random_nodes: {count: " << size << ", min_spacing: 5.0, min_clearance: 0.8, seed: "
-      << seed << ", region: [45.0, 15.3]}\n  graph: delaunay\n  seed: " << seed << "\n";
+      << "  random_nodes: {count: " << size
+      << ", min_spacing: 5.0, min_clearance: 0.8, seed: " << seed
+      << ", region: [45.0, 15.3]}\n  graph: delaunay\n  seed: " << seed << "\n";
     return y.str();
   }
   if (c == "small_office" || c == "office") {
-    const std::filesystem::path file = c == "office"
-                                           ? options.source_dir / "config" / "office.yaml"
-                                           : options.source_dir / "datasets" / "small_office" /
-                                                 "scenario.yaml";
+    const std::filesystem::path file =
+        c == "office" ? options.source_dir / "config" / "office.yaml"
+                      : options.source_dir / "datasets" / "small_office" / "scenario.yaml";
     std::ifstream in(file);
     if (!in) throw std::invalid_argument("cannot read " + file.string());
     std::ostringstream text;
@@ -304,18 +312,17 @@ std::vector<ExploreStudyRun> RunExploreStudy(const ExploreStudyOptions& options,
       if (index++ % options.shard_count == options.shard_index) jobs.push_back({size, seed});
     }
   }
-  const std::vector<std::vector<ExploreStudyRun>> per_job =
-      RunSeeds<std::vector<ExploreStudyRun>>(
-          static_cast<int>(jobs.size()), 0, options.threads,
-          [&](int j) {
-            try {
-              return RunJob(options, jobs[j].first, jobs[j].second);
-            } catch (const std::exception& e) {
-              throw std::runtime_error("size " + std::to_string(jobs[j].first) + ", seed " +
-                                       std::to_string(jobs[j].second) + ": " + e.what());
-            }
-          },
-          progress);
+  const std::vector<std::vector<ExploreStudyRun>> per_job = RunSeeds<std::vector<ExploreStudyRun>>(
+      static_cast<int>(jobs.size()), 0, options.threads,
+      [&](int j) {
+        try {
+          return RunJob(options, jobs[j].first, jobs[j].second);
+        } catch (const std::exception& e) {
+          throw std::runtime_error("size " + std::to_string(jobs[j].first) + ", seed " +
+                                   std::to_string(jobs[j].second) + ": " + e.what());
+        }
+      },
+      progress);
   std::vector<ExploreStudyRun> runs;
   for (const auto& job : per_job) runs.insert(runs.end(), job.begin(), job.end());
   return runs;
@@ -360,7 +367,8 @@ ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& ru
     summary.cells.push_back(cell);
   }
   // Fig. 10d: the error's growth with the size, per (world class, strategy, back-end).
-  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::pair<double, double>>>
+  std::map<std::tuple<std::string, std::string, std::string>,
+           std::vector<std::pair<double, double>>>
       points;
   std::map<std::tuple<std::string, std::string, std::string>, std::set<int>> sizes;
   for (const ExploreStudyRun& r : runs) {
@@ -410,16 +418,17 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
   j["version"] = 1;
   std::vector<std::string> backends;
   for (Backend b : options.backends) backends.push_back(BackendName(b));
-  j["options"] = {{"world_class", options.world_class},
-                  {"sizes", options.sizes},
-                  {"seeds", options.seeds},
-                  {"first_seed", options.first_seed},
-                  {"strategies", options.strategies},
-                  {"backends", backends},
-                  {"config_file", options.config_file},
-                  {"navigation_m", options.navigation_m},
-                  {"shard", std::to_string(options.shard_index) + "/" +
-                                std::to_string(options.shard_count)}};
+  j["options"] = {
+      {"world_class", options.world_class},
+      {"sizes", options.sizes},
+      {"seeds", options.seeds},
+      {"first_seed", options.first_seed},
+      {"strategies", options.strategies},
+      {"backends", backends},
+      {"config_file", options.config_file},
+      {"knowledge", options.building_map ? "map" : "edges"},
+      {"navigation_m", options.navigation_m},
+      {"shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)}};
   const ExploreStudySummary summary = SummarizeExploreStudy(runs);
   Json cells = Json::array();
   for (const ExploreCell& c : summary.cells) {
@@ -477,6 +486,12 @@ ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
       options.backends.push_back(ParseBackend(b));
     }
     options.config_file = o.at("config_file").get<std::string>();
+    const std::string knowledge = o.at("knowledge").get<std::string>();
+    if (knowledge != "map" && knowledge != "edges") {
+      throw ConfigError(file.string() + ": options.knowledge '" + knowledge +
+                        "' is neither 'map' nor 'edges'");
+    }
+    options.building_map = knowledge == "map";
     options.navigation_m = o.at("navigation_m").get<double>();
     const std::string shard = o.at("shard").get<std::string>();
     char slash = 0;
@@ -499,10 +514,10 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
   if (shards.empty()) throw std::invalid_argument("no shards to merge");
   const ExploreStudyOptions& first = shards.front().options;
   const auto same_study = [&](const ExploreStudyOptions& o) {
-    return o.world_class == first.world_class && o.sizes == first.sizes &&
-           o.seeds == first.seeds && o.first_seed == first.first_seed &&
-           o.strategies == first.strategies && o.backends == first.backends &&
-           o.config_file == first.config_file && o.navigation_m == first.navigation_m &&
+    return o.world_class == first.world_class && o.sizes == first.sizes && o.seeds == first.seeds &&
+           o.first_seed == first.first_seed && o.strategies == first.strategies &&
+           o.backends == first.backends && o.config_file == first.config_file &&
+           o.building_map == first.building_map && o.navigation_m == first.navigation_m &&
            o.shard_count == first.shard_count;
   };
   // The job index of a (size, seed), as RunExploreStudy numbers them.
@@ -524,7 +539,8 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
     const std::string name = shard.file.string();
     if (!same_study(shard.options)) {
       throw std::invalid_argument(name + ": its options differ from " +
-                                  shards.front().file.string() + "'s: not a shard of the same study");
+                                  shards.front().file.string() +
+                                  "'s: not a shard of the same study");
     }
     if (!shard_seen.insert(shard.options.shard_index).second) {
       throw std::invalid_argument(name + ": shard " + std::to_string(shard.options.shard_index) +
@@ -533,8 +549,8 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
     for (const ExploreStudyRun& r : shard.runs) {
       const auto job = job_index.find({r.size, r.seed});
       const bool known = job != job_index.end() && r.world_class == first.world_class &&
-                         std::find(first.strategies.begin(), first.strategies.end(),
-                                   r.strategy) != first.strategies.end();
+                         std::find(first.strategies.begin(), first.strategies.end(), r.strategy) !=
+                             first.strategies.end();
       if (!known || job->second % first.shard_count != shard.options.shard_index) {
         throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
                                     ", seed " + std::to_string(r.seed) + ", " + r.strategy +

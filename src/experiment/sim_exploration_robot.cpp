@@ -7,12 +7,12 @@
 
 namespace camnet {
 
-SimExplorationRobot::SimExplorationRobot(const ExplorationWorld& world, std::uint64_t seed)
-    : world_(&world), node_(world.start_node) {
+SimExplorationRobot::SimExplorationRobot(const ExplorationWorld& world, std::uint64_t seed,
+                                         bool building_map)
+    : world_(&world), node_(world.start_node), building_map_(building_map) {
   const TargetModel target = LoadTarget(world.scenario.target_config);
-  simulator_ = std::make_unique<Simulator>(world.scenario.cameras, target,
-                                           world.scenario.options, world.start, seed,
-                                           world.scenario.floor_plan);
+  simulator_ = std::make_unique<Simulator>(world.scenario.cameras, target, world.scenario.options,
+                                           world.start, seed, world.scenario.floor_plan);
 }
 
 int SimExplorationRobot::NetworkSize() const {
@@ -22,7 +22,9 @@ int SimExplorationRobot::NetworkSize() const {
 std::vector<EdgeAtNode> SimExplorationRobot::EdgesHere() const {
   std::vector<EdgeAtNode> edges;
   for (int e : world_->graph.EdgesOf(node_)) {
-    edges.push_back(EdgeAtNode{e, world_->graph.edges[e].length});
+    const GraphEdge& edge = world_->graph.edges[e];
+    const int to = edge.a == node_ ? edge.b : edge.a;
+    edges.push_back(EdgeAtNode{e, edge.length, building_map_ ? to : -1});
   }
   return edges;
 }

@@ -21,11 +21,12 @@ void ExplorationGraph::Visit(int node, const std::vector<EdgeAtNode>& edges) {
   }
   const auto it = edges_at_.find(node);
   if (it != edges_at_.end()) {
-    const bool same = it->second.size() == sorted.size() &&
-                      std::equal(sorted.begin(), sorted.end(), it->second.begin(),
-                                 [](const EdgeAtNode& a, const EdgeAtNode& b) {
-                                   return a.edge == b.edge && a.length_m == b.length_m;
-                                 });
+    const bool same =
+        it->second.size() == sorted.size() &&
+        std::equal(sorted.begin(), sorted.end(), it->second.begin(),
+                   [](const EdgeAtNode& a, const EdgeAtNode& b) {
+                     return a.edge == b.edge && a.length_m == b.length_m && a.to == b.to;
+                   });
     if (!same) {
       throw std::invalid_argument("ExplorationGraph: node " + std::to_string(node) +
                                   " shows other edges than at its first visit");
@@ -33,7 +34,15 @@ void ExplorationGraph::Visit(int node, const std::vector<EdgeAtNode>& edges) {
     return;
   }
   edges_at_[node] = sorted;
-  for (const EdgeAtNode& e : sorted) length_[e.edge] = e.length_m;
+  for (const EdgeAtNode& e : sorted) {
+    length_[e.edge] = e.length_m;
+    if (e.to >= 0) ends_[e.edge] = {std::min(node, e.to), std::max(node, e.to)};
+  }
+}
+
+bool ExplorationGraph::Explored(int edge) const {
+  const auto it = ends_.find(edge);
+  return it != ends_.end() && Visited(it->second.first) && Visited(it->second.second);
 }
 
 void ExplorationGraph::Drove(int edge, int from, int to) {
@@ -81,7 +90,7 @@ int ExplorationGraph::OtherEnd(int edge, int node) const {
   const auto it = ends_.find(edge);
   if (it == ends_.end()) {
     throw std::invalid_argument("ExplorationGraph: edge " + std::to_string(edge) +
-                                " has not been explored");
+                                " leads to an unknown node");
   }
   return it->second.first == node ? it->second.second : it->second.first;
 }

@@ -97,13 +97,49 @@ TEST(ExplorationGraph, OnlyDrivenEdgesCarryRoutes) {
   EXPECT_TRUE(g.ShortestRoute(1, 1)->edges.empty());
 }
 
+// With a building map the edges come with their far ends: an edge is a frontier while it leads
+// to a place not yet visited, and one between two visited places carries routes undriven.
+std::vector<EdgeAtNode> MappedEdgesAt(int node) {
+  std::vector<EdgeAtNode> out = EdgesAt(node);
+  for (EdgeAtNode& e : out) e.to = kEnds[e.edge][0] == node ? kEnds[e.edge][1] : kEnds[e.edge][0];
+  return out;
+}
+
+TEST(ExplorationGraph, ABuildingMapTellsWhereEdgesLead) {
+  ExplorationGraph g;
+  g.Visit(0, MappedEdgesAt(0));
+  EXPECT_EQ(g.UnexploredEdges(0).size(), 3u);  // 1, 3 and 2 not visited yet
+  g.Visit(1, MappedEdgesAt(1));
+  g.Drove(0, 0, 1);
+  g.Visit(2, MappedEdgesAt(2));
+  g.Drove(1, 1, 2);
+  // The diagonal 0-2 was never driven but joins two visited places: no frontier, a route.
+  EXPECT_TRUE(g.Explored(4));
+  EXPECT_EQ(g.ShortestRoute(2, 0)->edges, (std::vector<int>{4}));
+  EXPECT_DOUBLE_EQ(g.DistancesFrom(2).at(0), 5.0);
+  // Only the edges to node 3 may lead somewhere new.
+  EXPECT_EQ(g.Frontiers(), (std::vector<int>{0, 2}));
+  ASSERT_EQ(g.UnexploredEdges(2).size(), 1u);
+  EXPECT_EQ(g.UnexploredEdges(2).front().edge, 2);
+  EXPECT_FALSE(g.Explored(2));
+  EXPECT_EQ(g.OtherEnd(2, 2), 3);  // known from the map, though 3 is not visited
+  EXPECT_THROW(g.OtherEnd(7, 2), std::invalid_argument);  // edge 7 unknown
+  g.Visit(3, MappedEdgesAt(3));
+  EXPECT_TRUE(g.Frontiers().empty());
+  // Without the map the same visits leave the undriven edges open.
+  const ExplorationGraph driven = Drive({0, 1});
+  EXPECT_FALSE(driven.Explored(4));
+  EXPECT_EQ(driven.Frontiers(), (std::vector<int>{0, 2}));
+  EXPECT_EQ(driven.UnexploredEdges(0).size(), 2u);
+}
+
 TEST(ExplorationGraph, RefusesWhatContradictsItself) {
   ExplorationGraph g;
   g.Visit(0, EdgesAt(0));
   EXPECT_THROW(g.Visit(0, EdgesAt(1)), std::invalid_argument);  // other edges at a second visit
   g.Visit(1, EdgesAt(1));
-  EXPECT_THROW(g.Drove(2, 0, 1), std::invalid_argument);  // edge 2 does not leave node 0
-  EXPECT_THROW(g.Drove(0, 0, 5), std::invalid_argument);  // node 5 not visited
+  EXPECT_THROW(g.Drove(2, 0, 1), std::invalid_argument);        // edge 2 does not leave node 0
+  EXPECT_THROW(g.Drove(0, 0, 5), std::invalid_argument);        // node 5 not visited
   EXPECT_THROW(g.Visit(7, {{9, 0.0}}), std::invalid_argument);  // no length
 }
 

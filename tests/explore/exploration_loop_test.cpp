@@ -56,6 +56,19 @@ TEST(ExplorationLoop, DistanceAndUncertaintyOrderAsThePapersTable) {
   EXPECT_GT(depth.camera_sigma3_area_m2_mean, origin.camera_sigma3_area_m2_mean);
 }
 
+// Without a building map the robot learns where an edge leads by driving it: it drives edges
+// that close loops to places it knows, so it drives at least as far to find every camera.
+TEST(ExplorationLoop, WithoutABuildingMapEdgesAreLearnedByDriving) {
+  ExploreOptions options;
+  options.strategy = "depth";
+  options.building_map = false;
+  const ExploreOutcome o = RunExploration(SmallGraph(), options, 1);
+  EXPECT_EQ(o.knowledge, "edges");
+  EXPECT_EQ(Outcome("depth").knowledge, "map");
+  EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
+  EXPECT_GE(o.distance_m, Outcome("depth").distance_m);
+}
+
 TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
   for (const DecisionRecord& d : Outcome("depth").run.decisions) {
     EXPECT_EQ(d.reason.find("relocalize"), std::string::npos) << d.reason;

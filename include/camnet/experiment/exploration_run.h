@@ -18,11 +18,16 @@
 namespace camnet {
 
 struct ExploreOptions {
-  std::string strategy = "depth";  // MakeHeuristicStrategy's names
+  std::string strategy = "depth";   // MakeHeuristicStrategy's names
   Backend backend = Backend::kEkf;  // whose map is scored (and, for a strategy that reads
                                     // covariances, whose belief it decides on)
   MappingConfig config;             // pipeline, EKF and smoother settings
   ExplorationOptions loop;
+  // What the robot knows of the structure (docs/exploration.md): true, a building map of the
+  // corridors (every edge's ends, not the cameras: the paper's setting, whose distances it
+  // reproduces); false, at a node the edges leaving it, each one's far end learned by
+  // driving it.
+  bool building_map = true;
   // After the exploration (and the map's scoring), drive back to the origin and then a fixed
   // path of about this many metres through the world's graph (from the origin to the node
   // whose distance from it is closest), localizing with the EKF in the map just built; 0: no.
@@ -31,9 +36,9 @@ struct ExploreOptions {
 
 // The navigation test's result (the paper's Fig. 10a-c).
 struct NavigationOutcome {
-  double path_m = 0.0;              // length of the fixed path
+  double path_m = 0.0;  // length of the fixed path
   int goal_node = 0;
-  double final_error_m = 0.0;       // |EKF position - truth| at its end
+  double final_error_m = 0.0;         // |EKF position - truth| at its end
   double final_sigma3_area_m2 = 0.0;  // the robot's 3-sigma x-y ellipse there
 };
 
@@ -51,6 +56,7 @@ struct ExploreOutcome {
   std::string strategy;
   std::string backend;
   std::uint64_t seed = 0;
+  std::string knowledge;  // "edges" or "map" (ExploreOptions::building_map)
   ExplorationRun run;
   SessionResults results;  // the session's Finish (the smoother's refinement for kSmoother)
   Dataset truth;           // the run with ground truth

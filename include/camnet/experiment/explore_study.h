@@ -36,11 +36,12 @@ struct ExploreStudyOptions {
   std::vector<Backend> backends = {Backend::kEkf};
   MappingConfig config;
   std::string config_file;    // where `config` was read from, for the record ("" = defaults)
+  bool building_map = true;   // ExploreOptions::building_map ("knowledge": "map" or "edges")
   double navigation_m = 0.0;  // the navigation test after each mapping (0: none)
   int threads = 2;
   int shard_index = 0;  // this process runs the jobs with index % shard_count == shard_index
   int shard_count = 1;
-  std::filesystem::path source_dir;  // the checkout (config/, datasets/)
+  std::filesystem::path source_dir;   // the checkout (config/, datasets/)
   std::filesystem::path shared_data;  // ../shared/data, for the hospital (may be empty)
   void Validate() const;              // std::invalid_argument naming the field
 };
@@ -65,7 +66,7 @@ struct ExploreStudyScore {
   double camera_error_max_m = 0.0;
   double camera_rmse_m = 0.0;
   double camera_rmse_aligned_m = 0.0;
-  double navigation_error_m = 0.0;        // NaN without the navigation test (EKF only)
+  double navigation_error_m = 0.0;  // NaN without the navigation test (EKF only)
   double navigation_sigma3_area_m2 = 0.0;
   std::vector<ExploreStudyCamera> cameras;
 };
@@ -99,9 +100,9 @@ struct ExploreCell {
   std::string strategy;
   std::string backend;
   int runs = 0;
-  MeanInterval area;      // of the runs' mean camera 3-sigma area (m^2)
-  MeanInterval distance;  // m
-  MeanInterval error;     // of the runs' mean camera position error (m, world frame)
+  MeanInterval area;         // of the runs' mean camera 3-sigma area (m^2)
+  MeanInterval distance;     // m
+  MeanInterval error;        // of the runs' mean camera position error (m, world frame)
   double error_min_m = 0.0;  // over runs of the mean error
   double error_max_m = 0.0;
   MeanInterval rmse_aligned;

@@ -20,7 +20,9 @@ namespace camnet {
 class SimExplorationRobot final : public ExplorationRobot {
  public:
   // `world` must outlive the robot. `seed` draws the odometry and corner noise.
-  SimExplorationRobot(const ExplorationWorld& world, std::uint64_t seed);
+  // With `building_map` the robot knows where every edge leads (a building's map of its
+  // corridors, without the cameras); without, an edge's far end is learned by driving it.
+  SimExplorationRobot(const ExplorationWorld& world, std::uint64_t seed, bool building_map = false);
 
   int Node() const override { return node_; }
   std::vector<EdgeAtNode> EdgesHere() const override;
@@ -45,6 +47,7 @@ class SimExplorationRobot final : public ExplorationRobot {
   const ExplorationWorld* world_;
   std::unique_ptr<Simulator> simulator_;
   int node_ = 0;
+  bool building_map_ = false;
   std::size_t next_odometry_ = 0;
   std::size_t next_observation_ = 0;
 };

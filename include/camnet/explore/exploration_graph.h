@@ -16,6 +16,8 @@ namespace camnet {
 struct EdgeAtNode {
   int edge = 0;
   double length_m = 0.0;  // travel distance along it
+  // The node it leads to when a building map tells (-1: unknown until driven).
+  int to = -1;
 };
 
 // A way through known edges: the edges to drive in order, from `from` to `to`.
@@ -37,9 +39,11 @@ class ExplorationGraph {
 
   bool Visited(int node) const { return edges_at_.count(node) != 0; }
   std::vector<int> VisitedNodes() const;  // ascending
-  // Driven at least once (both ends known).
-  bool Explored(int edge) const { return ends_.count(edge) != 0; }
-  // The edges leaving a visited node that have not been driven, shortest first (then by id).
+  // Known to join two visited places (driven, or given by a building map with both ends
+  // visited): an edge that can lead nowhere new.
+  bool Explored(int edge) const;
+  // The edges leaving a visited node that may lead somewhere new (not Explored), shortest
+  // first (then by id).
   std::vector<EdgeAtNode> UnexploredEdges(int node) const;
   // Nodes with unexplored edges (frontiers), ascending.
   std::vector<int> Frontiers() const;
@@ -55,7 +59,7 @@ class ExplorationGraph {
 
  private:
   std::map<int, std::vector<EdgeAtNode>> edges_at_;  // visited node -> edges leaving it
-  std::map<int, std::pair<int, int>> ends_;          // explored edge -> (a, b)
+  std::map<int, std::pair<int, int>> ends_;          // edge with known ends -> (a, b)
   std::map<int, double> length_;                     // every edge seen
 };
 

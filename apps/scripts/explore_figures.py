@@ -1,0 +1,202 @@
+#!/usr/bin/python3
+"""Figures and tables of exploration studies (`camnet experiment explore --out STUDY.json`).
+
+Usage: explore_figures.py [--backend ekf|smoother] [--out DIR] STUDY.json [STUDY.json ...]
+
+Writes into DIR (default: the working folder):
+  table2.md          per world class and strategy: the mean camera 3-sigma area and the distance
+                     (means with 95 % intervals), their ratios to Return-to-Nearest's, and the
+                     paper's ratios beside them (Rekleitis, Meger & Dudek 2006, Table 2)
+  fig9_<world>.png   for each study holding a world of 30 nodes (else its largest), the first
+                     seed's world: the graph, the true cameras and each strategy's final
+                     estimates with their 3-sigma ellipses
+  fig10d_<world>.png for each world class with two sizes or more: the mean camera position
+                     error against the size per strategy (mean over the runs, bars from the
+                     lowest to the highest run), and the fitted slope with its interval
+Every number printed comes from the JSON; docs/exploration.md gives the commands.
+Exits non-zero with a message naming the file when an input is missing or malformed.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Ellipse  # noqa: E402
+
+# The paper's Table 2: 3-sigma uncertainty and distance per strategy, its units unclear.
+PAPER = {
+    "graph": {"origin": (0.209, 1210.0), "nearest": (0.114, 578.0), "depth": (3.05, 243.0)},
+    "hospital": {"origin": (0.524, 2125.0), "nearest": (0.482, 322.0), "depth": (6.065, 115.0)},
+}
+ORDER = ["depth", "nearest", "origin"]
+COLOURS = {"depth": "tab:red", "nearest": "tab:blue", "origin": "tab:green"}
+
+
+def fail(message):
+    print(f"explore_figures: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            study = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        fail(f"{path}: {e}")
+    if not isinstance(study, dict) or study.get("format") != "camnet-explore-study":
+        fail(f"{path}: not a camnet explore study (key 'format')")
+    for key in ("summary", "runs", "options"):
+        if key not in study:
+            fail(f"{path}: key '{key}' missing")
+    return study
+
+
+def strategies(cells):
+    found = {c["strategy"] for c in cells}
+    return [s for s in ORDER if s in found] + sorted(found - set(ORDER))
+
+
+def fmt(interval, digits):
+    m, lo, hi = interval["mean"], interval["lower"], interval["upper"]
+    if m is None:
+        return "-"
+    return f"{m:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def table2(studies, backend):
+    lines = [
+        f"Back-end: {backend}. Means over the runs with 95 % intervals; ratios are to "
+        "Return-to-Nearest's mean; the paper's ratios from its Table 2.",
+        "",
+        "| world | size | strategy | runs | 3σ area m² | distance m | area / nearest | "
+        "paper | distance / nearest | paper |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for path, study in studies:
+        cells = [c for c in study["summary"]["cells"] if c["backend"] == backend]
+        sizes = sorted({c["size"] for c in cells})
+        for size in sizes:
+            at = {c["strategy"]: c for c in cells if c["size"] == size}
+            if not at:
+                continue
+            ref = at.get("nearest")
+            wc = next(iter(at.values()))["world_class"]
+            paper = PAPER["hospital" if wc == "hospital" else "graph"]
+            for s in strategies(list(at.values())):
+                c = at[s]
+                ra = rd = pa = pd = "-"
+                if ref and ref["sigma3_area_m2"]["mean"] and c["sigma3_area_m2"]["mean"] is not None:
+                    ra = f"{c['sigma3_area_m2']['mean'] / ref['sigma3_area_m2']['mean']:.2f}"
+                    rd = f"{c['distance_m']['mean'] / ref['distance_m']['mean']:.2f}"
+                if s in paper:
+                    pa = f"{paper[s][0] / paper['nearest'][0]:.2f}"
+                    pd = f"{paper[s][1] / paper['nearest'][1]:.2f}"
+                lines.append(
+                    f"| {wc} | {size} | {s} | {c['runs']} | {fmt(c['sigma3_area_m2'], 3)} | "
+                    f"{fmt(c['distance_m'], 0)} | {ra} | {pa} | {rd} | {pd} |"
+                )
+    return "\n".join(lines) + "\n"
+
+
+def ellipse(ax, x, y, cxx, cxy, cyy, colour):
+    # 3-sigma ellipse of the 2x2 covariance: axes along its eigenvectors.
+    tr, det = cxx + cyy, cxx * cyy - cxy * cxy
+    disc = math.sqrt(max(tr * tr / 4.0 - det, 0.0))
+    l1, l2 = tr / 2.0 + disc, max(tr / 2.0 - disc, 0.0)
+    angle = math.degrees(math.atan2(l1 - cxx, cxy)) if abs(cxy) > 1e-15 else (0.0 if cxx >= cyy else 90.0)
+    ax.add_patch(Ellipse((x, y), 6.0 * math.sqrt(l1), 6.0 * math.sqrt(l2), angle=angle,
+                         fill=False, color=colour, lw=0.8))
+
+
+def fig9(path, study, backend, out_dir):
+    runs = [r for r in study["runs"] if backend in r["scores"]]
+    if not runs:
+        return None
+    sizes = sorted({r["size"] for r in runs})
+    size = 30 if 30 in sizes else sizes[-1]
+    seed = min(r["seed"] for r in runs if r["size"] == size)
+    chosen = [r for r in runs if r["size"] == size and r["seed"] == seed]
+    world = next((r for r in chosen if "nodes" in r), None)
+    names = strategies([{"strategy": r["strategy"]} for r in chosen])
+    fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 5), squeeze=False)
+    for ax, name in zip(axes[0], names):
+        run = next(r for r in chosen if r["strategy"] == name)
+        score = run["scores"][backend]
+        if world is not None:
+            nodes = world["nodes"]
+            for a, b in world["edges"]:
+                ax.plot([nodes[a][0], nodes[b][0]], [nodes[a][1], nodes[b][1]], color="0.85", lw=0.6)
+        for cam in score["cameras"]:
+            _, x, y, tx, ty, cxx, cxy, cyy, _ = cam
+            ax.plot(tx, ty, "k+", ms=5)
+            ax.plot(x, y, ".", color=COLOURS.get(name, "k"), ms=3)
+            ellipse(ax, x, y, cxx, cxy, cyy, COLOURS.get(name, "k"))
+        area = score["sigma3_area_m2_mean"]
+        ax.set_title(f"{name}: {run['distance_m']:.0f} m, mean 3σ area "
+                     f"{area if area is None else round(area, 3)} m²", fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+    fig.suptitle(f"{study['options']['world_class']} {size}, seed {seed}, {backend}: "
+                 "truth (+), estimates and 3σ ellipses", fontsize=10)
+    fig.tight_layout()
+    target = os.path.join(out_dir, f"fig9_{study['options']['world_class']}_{backend}.png")
+    fig.savefig(target, dpi=110)
+    plt.close(fig)
+    return target
+
+
+def fig10d(path, study, backend, out_dir):
+    cells = [c for c in study["summary"]["cells"] if c["backend"] == backend]
+    if len({c["size"] for c in cells}) < 2:
+        return None
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for i, s in enumerate(strategies(cells)):
+        pts = sorted((c["size"], c) for c in cells if c["strategy"] == s)
+        xs = [p[0] + 0.4 * (i - 1) for p in pts]
+        ys = [p[1]["camera_error_m"]["mean"] for p in pts]
+        lo = [y - p[1]["camera_error_min_m"] for y, p in zip(ys, pts)]
+        hi = [p[1]["camera_error_max_m"] - y for y, p in zip(ys, pts)]
+        label = s
+        for g in study["summary"]["error_growth"]:
+            if g["strategy"] == s and g["backend"] == backend:
+                label += (f" (slope {1000 * g['slope_m_per_node']:.1f} mm/node, 95 % "
+                          f"[{1000 * g['slope_interval'][0]:.1f}, {1000 * g['slope_interval'][1]:.1f}])")
+        ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, color=COLOURS.get(s), label=label)
+    ax.set_xlabel("cameras (graph nodes)")
+    ax.set_ylabel("mean camera position error (m)")
+    ax.set_title(f"{study['options']['world_class']}, {backend}: mean, min and max over runs", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    target = os.path.join(out_dir, f"fig10d_{study['options']['world_class']}_{backend}.png")
+    fig.savefig(target, dpi=110)
+    plt.close(fig)
+    return target
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--backend", default="ekf", choices=["ekf", "smoother"])
+    parser.add_argument("--out", default=".")
+    parser.add_argument("studies", nargs="+")
+    args = parser.parse_args()
+    studies = [(p, load(p)) for p in args.studies]
+    os.makedirs(args.out, exist_ok=True)
+    table = table2(studies, args.backend)
+    with open(os.path.join(args.out, "table2.md"), "w") as f:
+        f.write(table)
+    print(table)
+    for path, study in studies:
+        for made in (fig9(path, study, args.backend, args.out), fig10d(path, study, args.backend, args.out)):
+            if made:
+                print(f"wrote {made}")
+
+
+if __name__ == "__main__":
+    main()
