@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "camnet/eval/nees.h"
+#include "camnet/eval/origin_frame.h"
 #include "camnet/experiment/sim_exploration_robot.h"
 #include "camnet/experiment/study_statistics.h"
 #include "camnet/target/target_config.h"
@@ -57,6 +58,33 @@ NavigationOutcome Navigate(const ExplorationWorld& world, double path_m, int ori
 
 }  // namespace
 
+int FirstMappedCamera(const MapEstimate& map) {
+  int first = -1;
+  std::int64_t t = 0;
+  for (const CameraPoseEstimate& c : map.cameras) {
+    if (first < 0 || c.t_added_ns < t) {
+      first = c.cam;
+      t = c.t_added_ns;
+    }
+  }
+  return first;
+}
+
+OriginFrameMetrics OriginFrameOf(const GroundTruth& truth, const MapEstimate& map,
+                                 const Eigen::MatrixXd& joint) {
+  OriginFrameMetrics none;
+  none.sigma3_area_m2_mean = none.position_rmse_m = std::numeric_limits<double>::quiet_NaN();
+  if (map.cameras.empty() || joint.rows() != 6 * static_cast<int>(map.cameras.size())) {
+    return none;  // no camera, or the covariances could not be computed
+  }
+  return ComputeOriginFrameMetrics(truth, map, joint, FirstMappedCamera(map));
+}
+
+const Eigen::MatrixXd& ExploreOutcome::MapJointCovariance() const {
+  return results.smoother ? results.smoother->camera_joint_covariance
+                          : results.ekf_camera_joint_covariance;
+}
+
 const MappingResults& ExploreOutcome::MapResults() const {
   return results.smoother ? results.smoother->run.results : results.ekf.results;
 }
@@ -82,6 +110,9 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   setup.image_size = [sizes](int cam) { return sizes.at(cam); };
   SessionOptions session_options;
   session_options.config = options.config;
+  // The joint covariance of the cameras, for the map in the frame of its first camera.
+  session_options.config.smoothing.joint_camera_covariance = true;
+  session_options.ekf_joint_camera_covariance = true;
   // The belief a covariance-reading strategy decides on; the paper's three read none, so the
   // live smoother runs only for such a strategy (the map scored is the final refinement).
   session_options.live_smoother = smoother && strategy->NeedsBelief();
@@ -108,6 +139,7 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.distance_m = robot.DistanceDriven();
   const MapEstimate& map = out.MapResults().estimate;
   out.metrics = ComputeMapMetrics(*out.truth.groundtruth, map, &out.truth.odometry);
+  out.origin_frame = OriginFrameOf(*out.truth.groundtruth, map, out.MapJointCovariance());
   std::vector<double> areas;
   for (const CameraMetrics& m : out.metrics.cameras) {
     CameraOutcome c;
@@ -144,6 +176,9 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   j["camera_sigma3_area_m2_mean"] = Number(o.camera_sigma3_area_m2_mean);
   j["camera_position_rmse_m"] = Number(o.metrics.camera_position_rmse_m);
   j["camera_position_rmse_aligned_m"] = Number(o.metrics.camera_position_rmse_aligned_m);
+  j["camera_sigma3_area_origin_frame_m2_mean"] = Number(o.origin_frame.sigma3_area_m2_mean);
+  j["camera_position_rmse_origin_frame_m"] = Number(o.origin_frame.position_rmse_m);
+  j["origin_camera"] = o.origin_frame.origin_cam;
   j["camera_position_max_m"] = Number(o.metrics.camera_position_max_m);
   j["robot_ate_m"] = Number(o.metrics.robot.ate_rmse_m);
   j["robot_ate_aligned_m"] = Number(o.metrics.robot.ate_aligned_rmse_m);
@@ -160,13 +195,18 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   Json cameras = Json::array();
   for (const CameraOutcome& c : o.cameras) {
     const Eigen::Vector3d t = c.T_world_cam.translation();
-    cameras.push_back(
-        {{"cam", c.cam},
-         {"node", c.node},
-         {"position", {t.x(), t.y(), t.z()}},
-         {"covariance_xy", {c.covariance(0, 0), c.covariance(0, 1), c.covariance(1, 1)}},
-         {"sigma3_area_m2", Number(c.sigma3_area_m2)},
-         {"position_error_m", Number(c.position_error_m)}});
+    Json cam{{"cam", c.cam},
+             {"node", c.node},
+             {"position", {t.x(), t.y(), t.z()}},
+             {"covariance_xy", {c.covariance(0, 0), c.covariance(0, 1), c.covariance(1, 1)}},
+             {"sigma3_area_m2", Number(c.sigma3_area_m2)},
+             {"position_error_m", Number(c.position_error_m)}};
+    for (const OriginFrameCamera& r : o.origin_frame.cameras) {
+      if (r.cam != c.cam) continue;
+      cam["sigma3_area_origin_frame_m2"] = Number(r.sigma3_area_m2);
+      cam["position_error_origin_frame_m"] = Number(r.position_error_m);
+    }
+    cameras.push_back(cam);
   }
   j["cameras"] = cameras;
   Json decisions = Json::array();

@@ -26,6 +26,22 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 double ReadNumber(const Json& j) { return j.is_null() ? kNaN : j.get<double>(); }
 
+double FiniteMin(const std::vector<double>& v) {
+  double m = kNaN;
+  for (double x : v) {
+    if (std::isfinite(x) && !(x >= m)) m = x;
+  }
+  return m;
+}
+
+double FiniteMax(const std::vector<double>& v) {
+  double m = kNaN;
+  for (double x : v) {
+    if (std::isfinite(x) && !(x <= m)) m = x;
+  }
+  return m;
+}
+
 // Mean and 95 % interval of the finite values (the interval collapses to the mean below two).
 MeanInterval Interval(const std::vector<double>& values) {
   std::vector<double> v;
@@ -72,6 +88,11 @@ ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map, const G
   s.camera_error_max_m = errors.empty() ? kNaN : *std::max_element(errors.begin(), errors.end());
   s.camera_rmse_m = m.camera_position_rmse_m;
   s.camera_rmse_aligned_m = m.camera_position_rmse_aligned_m;
+  const OriginFrameMetrics origin = OriginFrameOf(truth, map, joint);
+  s.sigma3_area_origin_m2_mean = origin.sigma3_area_m2_mean;
+  std::vector<double> origin_errors;
+  for (const OriginFrameCamera& c : origin.cameras) origin_errors.push_back(c.position_error_m);
+  s.camera_error_origin_mean_m = FiniteMean(origin_errors);
   s.navigation_error_m = kNaN;
   s.navigation_sigma3_area_m2 = kNaN;
   return s;
@@ -120,7 +141,8 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
     run.run_seconds = o.seconds;
     const GroundTruth& truth = *o.truth.groundtruth;
     if (ekf) {
-      ExploreStudyScore s = Score(o, o.results.ekf.results.estimate, truth);
+      ExploreStudyScore s =
+          Score(o, o.results.ekf.results.estimate, o.results.ekf_camera_joint_covariance, truth);
       if (o.navigation) {
         s.navigation_error_m = o.navigation->final_error_m;
         s.navigation_sigma3_area_m2 = o.navigation->final_sigma3_area_m2;
@@ -150,6 +172,8 @@ Json ScoreJson(const ExploreStudyScore& s) {
               {"camera_error_max_m", Number(s.camera_error_max_m)},
               {"camera_position_rmse_m", Number(s.camera_rmse_m)},
               {"camera_position_rmse_aligned_m", Number(s.camera_rmse_aligned_m)},
+              {"sigma3_area_origin_frame_m2_mean", Number(s.sigma3_area_origin_m2_mean)},
+              {"camera_error_origin_frame_mean_m", Number(s.camera_error_origin_mean_m)},
               {"navigation_error_m", Number(s.navigation_error_m)},
               {"navigation_sigma3_area_m2", Number(s.navigation_sigma3_area_m2)},
               {"cameras", cameras}};
@@ -163,6 +187,8 @@ ExploreStudyScore ScoreFrom(const Json& j) {
   s.camera_error_max_m = ReadNumber(j.at("camera_error_max_m"));
   s.camera_rmse_m = ReadNumber(j.at("camera_position_rmse_m"));
   s.camera_rmse_aligned_m = ReadNumber(j.at("camera_position_rmse_aligned_m"));
+  s.sigma3_area_origin_m2_mean = ReadNumber(j.at("sigma3_area_origin_frame_m2_mean"));
+  s.camera_error_origin_mean_m = ReadNumber(j.at("camera_error_origin_frame_mean_m"));
   s.navigation_error_m = ReadNumber(j.at("navigation_error_m"));
   s.navigation_sigma3_area_m2 = ReadNumber(j.at("navigation_sigma3_area_m2"));
   for (const Json& c : j.at("cameras")) {
@@ -345,13 +371,15 @@ ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& ru
   for (const Key& key : order) {
     ExploreCell cell;
     std::tie(cell.world_class, cell.size, cell.strategy, cell.backend) = key;
-    std::vector<double> area, distance, error, aligned, nav_error, nav_area;
+    std::vector<double> area, distance, error, aligned, nav_error, nav_area, area_o, error_o;
     for (const ExploreStudyRun* r : groups.at(key)) {
       const ExploreStudyScore& s = r->scores.at(cell.backend);
       area.push_back(s.sigma3_area_m2_mean);
       distance.push_back(r->distance_m);
       error.push_back(s.camera_error_mean_m);
       aligned.push_back(s.camera_rmse_aligned_m);
+      area_o.push_back(s.sigma3_area_origin_m2_mean);
+      error_o.push_back(s.camera_error_origin_mean_m);
       nav_error.push_back(s.navigation_error_m);
       nav_area.push_back(s.navigation_sigma3_area_m2);
     }
@@ -362,6 +390,10 @@ ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& ru
     cell.error_min_m = *std::min_element(error.begin(), error.end());
     cell.error_max_m = *std::max_element(error.begin(), error.end());
     cell.rmse_aligned = Interval(aligned);
+    cell.area_origin = Interval(area_o);
+    cell.error_origin = Interval(error_o);
+    cell.error_origin_min_m = FiniteMin(error_o);
+    cell.error_origin_max_m = FiniteMax(error_o);
     cell.navigation_error = Interval(nav_error);
     cell.navigation_area = Interval(nav_area);
     summary.cells.push_back(cell);
@@ -373,9 +405,9 @@ ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& ru
   std::map<std::tuple<std::string, std::string, std::string>, std::set<int>> sizes;
   for (const ExploreStudyRun& r : runs) {
     for (const auto& [backend, score] : r.scores) {
-      if (!std::isfinite(score.camera_error_mean_m)) continue;
+      if (!std::isfinite(score.camera_error_origin_mean_m)) continue;
       const auto key = std::make_tuple(r.world_class, r.strategy, backend);
-      points[key].push_back({static_cast<double>(r.size), score.camera_error_mean_m});
+      points[key].push_back({static_cast<double>(r.size), score.camera_error_origin_mean_m});
       sizes[key].insert(r.size);
     }
   }
@@ -443,6 +475,10 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
                      {"camera_error_min_m", Number(c.error_min_m)},
                      {"camera_error_max_m", Number(c.error_max_m)},
                      {"camera_rmse_aligned_m", IntervalJson(c.rmse_aligned)},
+                     {"sigma3_area_origin_frame_m2", IntervalJson(c.area_origin)},
+                     {"camera_error_origin_frame_m", IntervalJson(c.error_origin)},
+                     {"camera_error_origin_frame_min_m", Number(c.error_origin_min_m)},
+                     {"camera_error_origin_frame_max_m", Number(c.error_origin_max_m)},
                      {"navigation_error_m", IntervalJson(c.navigation_error)},
                      {"navigation_sigma3_area_m2", IntervalJson(c.navigation_area)}});
   }

@@ -133,7 +133,7 @@ TEST(ExploreStudy, ErrorGrowthIsTheLeastSquaresSlope) {
       r.size = size;
       r.seed = seed;
       r.strategy = "depth";
-      r.scores["ekf"].camera_error_mean_m = 0.05 + 0.002 * size;
+      r.scores["ekf"].camera_error_origin_mean_m = 0.05 + 0.002 * size;
       runs.push_back(r);
     }
   }
@@ -142,7 +142,7 @@ TEST(ExploreStudy, ErrorGrowthIsTheLeastSquaresSlope) {
   EXPECT_NEAR(s.growth[0].slope_m_per_node, 0.002, 1e-12);
   EXPECT_NEAR(s.growth[0].intercept_m, 0.05, 1e-12);
   EXPECT_NEAR(s.growth[0].slope_upper - s.growth[0].slope_lower, 0.0, 1e-9);
-  runs[0].scores["ekf"].camera_error_mean_m += 0.01;  // noise widens the interval
+  runs[0].scores["ekf"].camera_error_origin_mean_m += 0.01;  // noise widens the interval
   const ExploreStudySummary noisy = SummarizeExploreStudy(runs);
   EXPECT_LT(noisy.growth[0].slope_lower, noisy.growth[0].slope_m_per_node);
   EXPECT_GT(noisy.growth[0].slope_upper, noisy.growth[0].slope_m_per_node);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "camnet/eval/metrics.h"
+#include "camnet/eval/origin_frame.h"
 #include "camnet/experiment/exploration_world.h"
 #include "camnet/explore/exploration_loop.h"
 #include "camnet/pipeline/backend.h"
@@ -61,6 +62,9 @@ struct ExploreOutcome {
   SessionResults results;  // the session's Finish (the smoother's refinement for kSmoother)
   Dataset truth;           // the run with ground truth
   MapMetrics metrics;      // of the back-end's map
+  // The same map in the frame of its first camera (docs/exploration.md): what the exploration
+  // left, without the first camera's own yaw error that turns the whole map.
+  OriginFrameMetrics origin_frame;
   std::vector<CameraOutcome> cameras;
   int cameras_total = 0;  // in the world
   double distance_m = 0.0;
@@ -69,9 +73,16 @@ struct ExploreOutcome {
   double planner_seconds_max = 0.0;
   double seconds = 0.0;  // the whole run
   std::optional<NavigationOutcome> navigation;
-  // The map the back-end gave (results.ekf's or results.smoother's).
+  // The map the back-end gave (results.ekf's or results.smoother's), and the joint covariance
+  // of its cameras (empty when it could not be computed).
   const MappingResults& MapResults() const;
+  const Eigen::MatrixXd& MapJointCovariance() const;
 };
+
+// The map's metrics in the frame of its first mapped camera (the earliest t_added_ns); NaN
+// when the map is empty or `joint` does not match it.
+OriginFrameMetrics OriginFrameOf(const GroundTruth& truth, const MapEstimate& map,
+                                 const Eigen::MatrixXd& joint);
 
 // Throws what the loop and the session throw; std::invalid_argument for an unknown strategy.
 ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOptions& options,

@@ -66,6 +66,10 @@ struct ExploreStudyScore {
   double camera_error_max_m = 0.0;
   double camera_rmse_m = 0.0;
   double camera_rmse_aligned_m = 0.0;
+  // In the frame of the first mapped camera (camnet/eval/origin_frame.h): the mean 3-sigma
+  // area and the mean position error over the other cameras.
+  double sigma3_area_origin_m2_mean = 0.0;
+  double camera_error_origin_mean_m = 0.0;
   double navigation_error_m = 0.0;  // NaN without the navigation test (EKF only)
   double navigation_sigma3_area_m2 = 0.0;
   std::vector<ExploreStudyCamera> cameras;
@@ -106,12 +110,17 @@ struct ExploreCell {
   double error_min_m = 0.0;  // over runs of the mean error
   double error_max_m = 0.0;
   MeanInterval rmse_aligned;
+  MeanInterval area_origin;   // of the runs' mean 3-sigma area in the first camera's frame
+  MeanInterval error_origin;  // of the runs' mean position error in that frame (m)
+  double error_origin_min_m = 0.0;
+  double error_origin_max_m = 0.0;
   MeanInterval navigation_error;  // when the runs have the navigation test
   MeanInterval navigation_area;
 };
 
-// Least squares of the runs' mean camera error against the world size, per strategy and
-// back-end (Fig. 10d): the slope with its 95 % interval (Student t, n - 2 dof).
+// Least squares of the runs' mean camera error in the first camera's frame against the world
+// size, per strategy and back-end (Fig. 10d): the slope with its 95 % interval (Student t,
+// n - 2 dof).
 struct ErrorGrowth {
   std::string world_class;
   std::string strategy;
