@@ -61,7 +61,8 @@ MeanInterval Interval(const std::vector<double>& values) {
   return StudentTMeanInterval(v);
 }
 
-ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map, const GroundTruth& truth) {
+ExploreStudyScore Score(const ExploreOutcome& o, const MapEstimate& map,
+                        const Eigen::MatrixXd& joint, const GroundTruth& truth) {
   ExploreStudyScore s;
   const MapMetrics m = ComputeMapMetrics(truth, map, &o.truth.odometry);
   s.cameras_mapped = static_cast<int>(m.cameras.size());
@@ -149,8 +150,10 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
       }
       run.scores["ekf"] = s;
     }
-    if (smoother)
-      run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate, truth);
+    if (smoother) {
+      run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate,
+                                     o.results.smoother->camera_joint_covariance, truth);
+    }
     if (seed == options.first_seed) {
       for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
       for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});

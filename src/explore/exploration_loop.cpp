@@ -64,15 +64,17 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
                        const std::function<void(const DecisionRecord&)>& on_decision) {
   options.Validate();
   if (options.smoother_belief && session.LiveSmoother() == nullptr) {
-    throw std::invalid_argument("Explore: deciding on the smoother needs the session's live smoother");
+    throw std::invalid_argument(
+        "Explore: deciding on the smoother needs the session's live smoother");
   }
   ExplorationRun run;
   ExplorationState state;
   Arrive(robot, session, &state, &run);
   if (!state.new_camera) {
-    throw std::runtime_error("exploration: no camera could be mapped where the robot starts (node " +
-                             std::to_string(state.node) + ")" +
-                             (run.warnings.empty() ? "" : ": " + run.warnings.front()));
+    throw std::runtime_error(
+        "exploration: no camera could be mapped where the robot starts (node " +
+        std::to_string(state.node) + ")" +
+        (run.warnings.empty() ? "" : ": " + run.warnings.front()));
   }
   state.origin_node = state.node;
   run.origin_node = state.node;

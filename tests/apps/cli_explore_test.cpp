@@ -44,9 +44,9 @@ nlohmann::json ReadJson(const fs::path& file) {
 
 // The JSON without its timing fields (wall-clock time differs between runs).
 nlohmann::json WithoutTiming(nlohmann::json j) {
-  for (const char* key : {"planner_seconds_per_decision_mean", "planner_seconds_per_decision_max",
-                          "run_time_s", "planner_seconds_mean", "planner_seconds_max",
-                          "run_seconds", "planner_s"}) {
+  for (const char* key :
+       {"planner_seconds_per_decision_mean", "planner_seconds_per_decision_max", "run_time_s",
+        "planner_seconds_mean", "planner_seconds_max", "run_seconds", "planner_s"}) {
     if (j.is_object()) j.erase(key);
   }
   for (auto& [key, value] : j.items()) {
@@ -74,17 +74,17 @@ TEST(CamnetExplore, WritesTheMapsResultsFolderAndExploreJson) {
     const nlohmann::json j = ReadJson(out / "explore.json");
     EXPECT_EQ(j.at("cameras_mapped").get<int>(), 6) << backend;
     EXPECT_EQ(j.at("backend"), backend);
-    for (const char* key : {"distance_m", "camera_sigma3_area_m2_mean", "camera_position_rmse_m",
-                            "camera_position_rmse_aligned_m", "decisions",
-                            "planner_seconds_per_decision_mean"}) {
+    for (const char* key :
+         {"distance_m", "camera_sigma3_area_m2_mean", "camera_position_rmse_m",
+          "camera_position_rmse_aligned_m", "decisions", "planner_seconds_per_decision_mean"}) {
       EXPECT_TRUE(j.at(key).is_number()) << key;
     }
     EXPECT_GT(j.at("distance_m").get<double>(), 0.0);
     const MappingResults results = ReadMappingResults(out);
     EXPECT_EQ(results.estimate.cameras.size(), 6u);
     // The run's own truth scores the folder as `camnet map`'s would be.
-    const auto e = RunCamnet(Cat({"eval --dataset ", Quoted(out / "dataset"), " --results ",
-                                  Quoted(out)}));
+    const auto e =
+        RunCamnet(Cat({"eval --dataset ", Quoted(out / "dataset"), " --results ", Quoted(out)}));
     EXPECT_EQ(e.exit_code, 0) << e.output;
   }
 }
@@ -118,8 +118,8 @@ TEST(CamnetExplore, TheSameSeedGivesTheSameBytes) {
 
 TEST(CamnetExplore, MistakesFailWithAMessage) {
   const fs::path d = Workspace();
-  auto r = RunCamnet(Cat({"explore --world ", GraphWorld(d), " --strategy sideways --out ",
-                          Quoted(d / "x")}));
+  auto r = RunCamnet(
+      Cat({"explore --world ", GraphWorld(d), " --strategy sideways --out ", Quoted(d / "x")}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("strategy"), std::string::npos) << r.output;
   std::ofstream(d / "bad.yaml") << "name: bad\nworld: {type: random_graph, nodes: -3}\n";
@@ -136,8 +136,8 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
       "--threads 1";
   ASSERT_EQ(RunCamnet(Cat({study, " --out ", Quoted(d / "all.json")})).exit_code, 0);
   for (const char* shard : {"0", "1"}) {
-    const auto r = RunCamnet(Cat({study, " --shard ", shard, "/2 --out ",
-                                  Quoted(d / Cat({"s", shard, ".json"}))}));
+    const auto r = RunCamnet(
+        Cat({study, " --shard ", shard, "/2 --out ", Quoted(d / Cat({"s", shard, ".json"}))}));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   auto r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "merged.json"), " ",
@@ -147,8 +147,8 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
   EXPECT_EQ(all.at("runs").size(), 8u);
   EXPECT_EQ(all, WithoutTiming(ReadJson(d / "merged.json")));
   // One shard alone is not the study; the merge names what is missing and writes nothing.
-  r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "half.json"), " ",
-                     Quoted(d / "s0.json")}));
+  r = RunCamnet(Cat(
+      {"experiment explore-merge --out ", Quoted(d / "half.json"), " ", Quoted(d / "s0.json")}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "half.json"));

@@ -58,8 +58,8 @@ Fixture ThreeCameras() {
     shared.segment<3>(6 * c) = 0.01 * Vec3::UnitZ().cross(arm);
     shared(6 * c + 5) = 0.01;
   }
-  f.joint = A * A.transpose() + shared * shared.transpose() +
-            1e-6 * Eigen::MatrixXd::Identity(18, 18);
+  f.joint =
+      A * A.transpose() + shared * shared.transpose() + 1e-6 * Eigen::MatrixXd::Identity(18, 18);
   for (int c = 0; c < 3; ++c) f.map.cameras[c].covariance = f.joint.block<6, 6>(6 * c, 6 * c);
   return f;
 }
@@ -90,7 +90,8 @@ TEST(OriginFrame, LinearCovarianceMatchesExactDraws) {
       samples.push_back((w - w_hat).head<2>());
       mean += samples.back() / kDraws;
     }
-    for (const Eigen::Vector2d& s : samples) cov += (s - mean) * (s - mean).transpose() / (kDraws - 1);
+    for (const Eigen::Vector2d& s : samples)
+      cov += (s - mean) * (s - mean).transpose() / (kDraws - 1);
     const double area = 9.0 * M_PI * std::sqrt(cov.determinant());
     EXPECT_NEAR(m.cameras[k - 1].sigma3_area_m2 / area, 1.0, 0.05) << "camera " << k;
   }
@@ -102,8 +103,8 @@ TEST(OriginFrame, ATurnOfTheWholeMapIsNoUncertaintyInItsOwnFrame) {
   Fixture f = ThreeCameras();
   Eigen::VectorXd turn = Eigen::VectorXd::Zero(18);
   for (int c = 0; c < 3; ++c) {
-    const Vec3 arm = f.map.cameras[c].T_world_cam.translation() -
-                     f.map.cameras[0].T_world_cam.translation();
+    const Vec3 arm =
+        f.map.cameras[c].T_world_cam.translation() - f.map.cameras[0].T_world_cam.translation();
     turn.segment<3>(6 * c) = 0.05 * Vec3::UnitZ().cross(arm);
     turn(6 * c + 5) = 0.05;
   }

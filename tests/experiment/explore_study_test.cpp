@@ -67,15 +67,15 @@ TEST(ExploreStudy, EveryJobOnceInProcessOrder) {
 
 TEST(ExploreStudy, ShardsMergedAreTheStudyRunInOneProcess) {
   const std::string whole = ExploreStudyJson(SmallStudy(), WholeStudy(), false);
-  const ExploreStudyFile merged =
-      MergeExploreStudyShards({Shard(1, 3, "s1.json"), Shard(0, 3, "s0.json"), Shard(2, 3, "s2.json")});
+  const ExploreStudyFile merged = MergeExploreStudyShards(
+      {Shard(1, 3, "s1.json"), Shard(0, 3, "s0.json"), Shard(2, 3, "s2.json")});
   EXPECT_EQ(ExploreStudyJson(merged.options, merged.runs, false), whole);
 }
 
 TEST(ExploreStudy, TheMergeRefusesWhatIsNotOneStudy) {
   const ExploreStudyFile s0 = Shard(0, 2, "m0.json");
   const ExploreStudyFile s1 = Shard(1, 2, "m1.json");
-  EXPECT_THROW(MergeExploreStudyShards({s0}), std::invalid_argument);  // shard 1/2 missing
+  EXPECT_THROW(MergeExploreStudyShards({s0}), std::invalid_argument);      // shard 1/2 missing
   EXPECT_THROW(MergeExploreStudyShards({s0, s0}), std::invalid_argument);  // twice
   ExploreStudyFile other = s1;
   other.options.seeds = 3;  // another study's shard

@@ -21,8 +21,8 @@
 namespace camnet {
 
 struct ExplorationWorld {
-  Scenario scenario;  // cameras, floor plan, simulator options
-  CameraGraph graph;  // the places and the paths between them
+  Scenario scenario;                                // cameras, floor plan, simulator options
+  CameraGraph graph;                                // the places and the paths between them
   std::map<int, std::vector<int>> cameras_at_node;  // camera ids watching each node
   int start_node = 0;
   Pose2 start;  // the robot's pose at the start node

@@ -19,9 +19,9 @@ struct ExplorationOptions {
   // Decide on the live smoother's belief (the session must keep one; it is re-solved before
   // each decision of a strategy that reads covariances) instead of the EKF's.
   bool smoother_belief = false;
-  int max_decisions = 100000;      // >= 1
-  double max_distance_m = 1.0e7;   // > 0: stop once the robot has driven this far
-  void Validate() const;           // std::invalid_argument naming the field
+  int max_decisions = 100000;     // >= 1
+  double max_distance_m = 1.0e7;  // > 0: stop once the robot has driven this far
+  void Validate() const;          // std::invalid_argument naming the field
 };
 
 struct DecisionRecord {
@@ -39,7 +39,7 @@ struct DecisionRecord {
 struct ExplorationRun {
   std::vector<DecisionRecord> decisions;
   int origin_node = 0;
-  std::map<int, int> camera_node;  // mapped camera -> node it was found at
+  std::map<int, int> camera_node;     // mapped camera -> node it was found at
   std::vector<std::string> warnings;  // cameras that could not be calibrated or mapped
   bool stopped_by_limit = false;
 };
