@@ -4,14 +4,15 @@
 Usage: explore_figures.py [--backend ekf|smoother] [--out DIR] STUDY.json [STUDY.json ...]
 
 Writes into DIR (default: the working folder):
-  table2.md          per world class and strategy: the mean camera 3-sigma area and the distance
-                     (means with 95 % intervals), their ratios to Return-to-Nearest's, and the
-                     paper's ratios beside them (Rekleitis, Meger & Dudek 2006, Table 2)
+  table2.md          per world class and strategy: the mean camera 3-sigma area (world frame and
+                     the first camera's frame) and the distance (means with 95 % intervals),
+                     their ratios to Return-to-Nearest's, and the paper's ratios beside them
+                     (Rekleitis, Meger & Dudek 2006, Table 2)
   fig9_<world>.png   for each study holding a world of 30 nodes (else its largest), the first
                      seed's world: the graph, the true cameras and each strategy's final
                      estimates with their 3-sigma ellipses
   fig10d_<world>.png for each world class with two sizes or more: the mean camera position
-                     error against the size per strategy (mean over the runs, bars from the
+                     error in the first camera's frame against the size per strategy (mean over the runs, bars from the
                      lowest to the highest run), and the fitted slope with its interval
 Every number printed comes from the JSON; docs/exploration.md gives the commands.
 Exits non-zero with a message naming the file when an input is missing or malformed.
@@ -74,9 +75,9 @@ def table2(studies, backend):
         f"Back-end: {backend}. Means over the runs with 95 % intervals; ratios are to "
         "Return-to-Nearest's mean; the paper's ratios from its Table 2.",
         "",
-        "| world | size | strategy | runs | 3σ area m² | distance m | area / nearest | "
-        "paper | distance / nearest | paper |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| world | size | strategy | runs | 3σ area m², world | 3σ area m², first camera's frame | "
+        "distance m | area / nearest (world, own frame) | paper | distance / nearest | paper |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for path, study in studies:
         cells = [c for c in study["summary"]["cells"] if c["backend"] == backend]
@@ -91,14 +92,20 @@ def table2(studies, backend):
             for s in strategies(list(at.values())):
                 c = at[s]
                 ra = rd = pa = pd = "-"
-                if ref and ref["sigma3_area_m2"]["mean"] and c["sigma3_area_m2"]["mean"] is not None:
-                    ra = f"{c['sigma3_area_m2']['mean'] / ref['sigma3_area_m2']['mean']:.2f}"
-                    rd = f"{c['distance_m']['mean'] / ref['distance_m']['mean']:.2f}"
+
+                def ratio(key):
+                    a, b = c[key]["mean"], ref[key]["mean"] if ref else None
+                    return "-" if a is None or not b else f"{a / b:.2f}"
+
+                if ref:
+                    ra = f"{ratio('sigma3_area_m2')}, {ratio('sigma3_area_origin_frame_m2')}"
+                    rd = ratio("distance_m")
                 if s in paper:
                     pa = f"{paper[s][0] / paper['nearest'][0]:.2f}"
                     pd = f"{paper[s][1] / paper['nearest'][1]:.2f}"
                 lines.append(
                     f"| {wc} | {size} | {s} | {c['runs']} | {fmt(c['sigma3_area_m2'], 3)} | "
+                    f"{fmt(c['sigma3_area_origin_frame_m2'], 3)} | "
                     f"{fmt(c['distance_m'], 0)} | {ra} | {pa} | {rd} | {pd} |"
                 )
     return "\n".join(lines) + "\n"
@@ -160,9 +167,9 @@ def fig10d(path, study, backend, out_dir):
     for i, s in enumerate(strategies(cells)):
         pts = sorted((c["size"], c) for c in cells if c["strategy"] == s)
         xs = [p[0] + 0.4 * (i - 1) for p in pts]
-        ys = [p[1]["camera_error_m"]["mean"] for p in pts]
-        lo = [y - p[1]["camera_error_min_m"] for y, p in zip(ys, pts)]
-        hi = [p[1]["camera_error_max_m"] - y for y, p in zip(ys, pts)]
+        ys = [p[1]["camera_error_origin_frame_m"]["mean"] for p in pts]
+        lo = [y - p[1]["camera_error_origin_frame_min_m"] for y, p in zip(ys, pts)]
+        hi = [p[1]["camera_error_origin_frame_max_m"] - y for y, p in zip(ys, pts)]
         label = s
         for g in study["summary"]["error_growth"]:
             if g["strategy"] == s and g["backend"] == backend:
@@ -170,7 +177,7 @@ def fig10d(path, study, backend, out_dir):
                           f"[{1000 * g['slope_interval'][0]:.1f}, {1000 * g['slope_interval'][1]:.1f}])")
         ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, color=COLOURS.get(s), label=label)
     ax.set_xlabel("cameras (graph nodes)")
-    ax.set_ylabel("mean camera position error (m)")
+    ax.set_ylabel("mean camera position error,\nfirst camera's frame (m)")
     ax.set_title(f"{study['options']['world_class']}, {backend}: mean, min and max over runs", fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -193,7 +200,8 @@ def main():
         f.write(table)
     print(table)
     for path, study in studies:
-        for made in (fig9(path, study, args.backend, args.out), fig10d(path, study, args.backend, args.out)):
+        for made in (fig9(path, study, args.backend, args.out),
+                     fig10d(path, study, args.backend, args.out)):
             if made:
                 print(f"wrote {made}")
 

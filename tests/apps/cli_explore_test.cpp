@@ -152,6 +152,23 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "half.json"));
+  // The figures script reads the study: Table 2 with a row per strategy, Fig. 10d over the two
+  // sizes; a file that is no study is refused by name.
+  r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/explore_figures.py --out ",
+                                   Quoted(d / "figs"), " ", Quoted(d / "merged.json")}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream table(d / "figs" / "table2.md");
+  std::stringstream rows;
+  rows << table.rdbuf();
+  for (const char* row : {"| delaunay | 4 | depth | 2 |", "| delaunay | 5 | origin | 2 |"}) {
+    EXPECT_NE(rows.str().find(row), std::string::npos) << rows.str();
+  }
+  EXPECT_TRUE(fs::exists(d / "figs" / "fig10d_delaunay_ekf.png"));
+  EXPECT_TRUE(fs::exists(d / "figs" / "fig9_delaunay_ekf.png"));
+  r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/explore_figures.py --out ",
+                                   Quoted(d / "figs"), " ", Quoted(d / "s0.json.missing")}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("s0.json.missing"), std::string::npos) << r.output;
   // Nor may the merge replace one of its inputs.
   r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "s0.json"), " ",
                      Quoted(d / "s0.json"), " ", Quoted(d / "s1.json")}));
