@@ -26,22 +26,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 double ReadNumber(const Json& j) { return j.is_null() ? kNaN : j.get<double>(); }
 
-double FiniteMin(const std::vector<double>& v) {
-  double m = kNaN;
-  for (double x : v) {
-    if (std::isfinite(x) && !(x >= m)) m = x;
-  }
-  return m;
-}
-
-double FiniteMax(const std::vector<double>& v) {
-  double m = kNaN;
-  for (double x : v) {
-    if (std::isfinite(x) && !(x <= m)) m = x;
-  }
-  return m;
-}
-
 // Mean and 95 % interval of the finite values (the interval collapses to the mean below two).
 MeanInterval Interval(const std::vector<double>& values) {
   std::vector<double> v;
@@ -390,8 +374,8 @@ ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& ru
     cell.area = Interval(area);
     cell.distance = Interval(distance);
     cell.error = Interval(error);
-    cell.error_min_m = *std::min_element(error.begin(), error.end());
-    cell.error_max_m = *std::max_element(error.begin(), error.end());
+    cell.error_min_m = FiniteMin(error);
+    cell.error_max_m = FiniteMax(error);
     cell.rmse_aligned = Interval(aligned);
     cell.area_origin = Interval(area_o);
     cell.error_origin = Interval(error_o);

@@ -31,6 +31,16 @@ double FiniteMean(const std::vector<double>& values) {
   return n == 0 ? kNaN : sum / n;
 }
 
+double FiniteMin(const std::vector<double>& values) {
+  const std::vector<double> v = Finite(values);
+  return v.empty() ? kNaN : *std::min_element(v.begin(), v.end());
+}
+
+double FiniteMax(const std::vector<double>& values) {
+  const std::vector<double> v = Finite(values);
+  return v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
+}
+
 double FiniteMedian(const std::vector<double>& values) {
   std::vector<double> v = Finite(values);
   if (v.empty()) return kNaN;

@@ -22,6 +22,9 @@ TEST(StudyStatistics, MeansAndMediansSkipWhatIsNotANumber) {
   EXPECT_TRUE(std::isnan(FiniteMean({kNaN})));
   EXPECT_DOUBLE_EQ(FiniteMedian({5.0, kNaN, 1.0, 3.0}), 3.0);
   EXPECT_DOUBLE_EQ(FiniteMedian({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_DOUBLE_EQ(FiniteMin({5.0, kNaN, 1.0, -std::numeric_limits<double>::infinity()}), 1.0);
+  EXPECT_DOUBLE_EQ(FiniteMax({5.0, kNaN, 1.0}), 5.0);
+  EXPECT_TRUE(std::isnan(FiniteMax({kNaN})));
 }
 
 TEST(StudyStatistics, PooledNeesUsesTheBandOfItsAverage) {

@@ -19,6 +19,9 @@ namespace camnet {
 double FiniteMean(const std::vector<double>& values);
 // The median of the finite values (NaN when there are none).
 double FiniteMedian(const std::vector<double>& values);
+// The smallest and the largest of the finite values (NaN when there are none).
+double FiniteMin(const std::vector<double>& values);
+double FiniteMax(const std::vector<double>& values);
 
 // Every value as an independent d-dof NEES sample against the band of their average.
 struct PooledNees {
