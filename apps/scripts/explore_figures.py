@@ -108,6 +108,25 @@ def table2(studies, backend):
                     f"{fmt(c['sigma3_area_origin_frame_m2'], 3)} | "
                     f"{fmt(c['distance_m'], 0)} | {ra} | {pa} | {rd} | {pd} |"
                 )
+    growth = [g for _, st in studies for g in st["summary"]["error_growth"] if g["backend"] == backend]
+    if growth:
+        lines += ["", "Growth of the mean camera error (first camera's frame) with the size, least "
+                  "squares over every run, 95 % interval:", "",
+                  "| world | strategy | runs | slope mm/node | 95 % | intercept m |", "|---|---|---|---|---|---|"]
+        for g in growth:
+            lo, hi = g["slope_interval"]
+            lines.append(f"| {g['world_class']} | {g['strategy']} | {g['runs']} | "
+                         f"{1000 * g['slope_m_per_node']:.2f} | [{1000 * lo:.2f}, {1000 * hi:.2f}] | "
+                         f"{g['intercept_m']:.3f} |")
+    nav = [c for _, st in studies for c in st["summary"]["cells"]
+           if c["backend"] == backend and c["navigation_error_m"]["mean"] is not None]
+    if nav:
+        lines += ["", "The navigation test after each mapping (EKF, localizing in the map just built):", "",
+                  "| world | size | strategy | runs | final position error m | final robot 3σ area m² |",
+                  "|---|---|---|---|---|---|"]
+        for c in nav:
+            lines.append(f"| {c['world_class']} | {c['size']} | {c['strategy']} | {c['runs']} | "
+                         f"{fmt(c['navigation_error_m'], 3)} | {fmt(c['navigation_sigma3_area_m2'], 3)} |")
     return "\n".join(lines) + "\n"
 
 
