@@ -14,8 +14,10 @@
 #include <vector>
 
 #include "camnet/commands.h"
+#include "camnet/core/limits.h"
 #include "camnet/experiment/explore_study.h"
 #include "camnet/io/atomic_file.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/pipeline_config.h"
 
@@ -92,6 +94,10 @@ int RunStudy(const ExploreStudyArgs& args) {
   if (std::sscanf(args.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2) {
     throw CLI::ValidationError("--shard", "expected i/n, got '" + args.shard + "'");
   }
+  if (!args.out.empty()) {
+    CheckOutputPath(args.out, "--out", {{args.config, "--config"}});
+    CheckOutputFolderExists(args.out, "--out");
+  }
   options.source_dir = fs::current_path();
   options.shared_data = SharedData();
   options.Validate();
@@ -116,7 +122,7 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
   cmd->add_option("--sizes", args->sizes, "Comma-separated world sizes (camera nodes)")
       ->capture_default_str();
   cmd->add_option("--seeds", args->seeds, "Worlds (and noise draws) per size")
-      ->check(CLI::Range(1, 100000))
+      ->check(CLI::Range(1, limits::kMaxSeeds))
       ->capture_default_str();
   cmd->add_option("--first-seed", args->first_seed, "First seed")->capture_default_str();
   cmd->add_option("--strategies", args->strategies, "Comma-separated: depth, nearest, origin")
@@ -129,7 +135,7 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
                   "metres (EKF; 0: none)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", args->threads, "Jobs run in parallel")
-      ->check(CLI::Range(1, 64))
+      ->check(CLI::Range(1, limits::kMaxThreads))
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "Run slice i of n of the jobs (i/n)")
       ->capture_default_str();
@@ -151,13 +157,12 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
       ->required()
       ->check(CLI::ExistingFile);
   merge->callback([files, merged] {
+    std::vector<InputPath> inputs;
+    for (const std::string& f : *files) inputs.push_back({f, "shard"});
+    CheckOutputPath(*merged, "--out", inputs);
+    CheckOutputFolderExists(*merged, "--out");
     std::vector<ExploreStudyFile> shards;
-    for (const std::string& f : *files) {
-      if (fs::exists(*merged) && fs::equivalent(f, *merged)) {
-        throw CLI::ValidationError("--out", *merged + " is one of the shards it would replace");
-      }
-      shards.push_back(ReadExploreStudy(f));
-    }
+    for (const std::string& f : *files) shards.push_back(ReadExploreStudy(f));
     const ExploreStudyFile study = MergeExploreStudyShards(shards);
     PrintSummary(study.runs);
     WriteFileAtomically(*merged, ExploreStudyJson(study.options, study.runs));

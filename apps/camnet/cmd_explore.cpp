@@ -15,6 +15,7 @@
 #include "camnet/experiment/exploration_run.h"
 #include "camnet/io/atomic_file.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/output_guard.h"
 #include "camnet/pipeline/pipeline_config.h"
 #include "camnet/pipeline/results_folder.h"
 #include "camnet/sim/scenario.h"
@@ -37,6 +38,7 @@ struct ExploreArgs {
 };
 
 int RunExplore(const ExploreArgs& args) {
+  CheckResultsFolderPath(args.out, {{args.world, "--world"}, {args.config, "--config"}});
   const ExplorationWorld world = MakeExplorationWorld(LoadScenario(args.world));
   ExploreOptions options;
   options.strategy = args.strategy;

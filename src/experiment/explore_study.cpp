@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "camnet/config/config_error.h"
+#include "camnet/core/limits.h"
 #include "camnet/eval/mean_interval.h"
 #include "camnet/experiment/seed_runner.h"
 #include "camnet/experiment/study_statistics.h"
@@ -257,10 +258,10 @@ void ExploreStudyOptions::Validate() const {
   }
   if (sizes.empty()) throw std::invalid_argument("no sizes given");
   for (int n : sizes) {
-    if (n < 2 || n > 200)
-      throw std::invalid_argument("size " + std::to_string(n) + " not in 2..200");
+    limits::CheckRange("size", n, 2, limits::kMaxCameras, "cameras in a world");
   }
-  if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
+  limits::CheckRange("seeds", seeds, 1, limits::kMaxSeeds);
+  limits::CheckThreadCount("threads", threads);
   if (strategies.empty()) throw std::invalid_argument("no strategies given");
   for (const std::string& s : strategies) MakeHeuristicStrategy(s);  // throws for unknown names
   if (backends.empty()) throw std::invalid_argument("no back-ends given");

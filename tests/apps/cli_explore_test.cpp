@@ -127,6 +127,21 @@ TEST(CamnetExplore, MistakesFailWithAMessage) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "y"));
+  // An output that would replace the world file it reads is refused before anything runs.
+  const std::string world = GraphWorld(d);
+  const std::string before = [&] {
+    std::ifstream in(d / "graph6.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }();
+  r = RunCamnet(Cat({"explore --world ", world, " --out ", Quoted(d)}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("graph6.yaml"), std::string::npos) << r.output;
+  std::ifstream after(d / "graph6.yaml");
+  std::stringstream text;
+  text << after.rdbuf();
+  EXPECT_EQ(text.str(), before);
 }
 
 TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
