@@ -160,6 +160,21 @@ bool ComputeMarginals(SmootherProblem& problem, SmootherGraph& graph, int robot_
   return true;
 }
 
+// The parameter blocks of a joint covariance, nodes (3) first and then cameras (6), with
+// their tangent sizes.
+static void JointBlocks(SmootherGraph& graph, const std::vector<int>& nodes,
+                        const std::vector<int>& cameras, std::vector<const double*>* blocks,
+                        std::vector<int>* sizes) {
+  for (int n : nodes) {
+    blocks->push_back(NodeBlock(graph, n));
+    sizes->push_back(3);
+  }
+  for (int c : cameras) {
+    blocks->push_back(CameraBlock(graph, c));
+    sizes->push_back(6);
+  }
+}
+
 bool ComputeJointCovariance(SmootherProblem& problem, SmootherGraph& graph,
                             const std::vector<int>& nodes, const std::vector<int>& cameras,
                             const SmootherOptions& options, Eigen::MatrixXd* joint,
@@ -167,14 +182,7 @@ bool ComputeJointCovariance(SmootherProblem& problem, SmootherGraph& graph,
   ceres::Problem& p = problem.problem();
   std::vector<const double*> blocks;
   std::vector<int> sizes;
-  for (int n : nodes) {
-    blocks.push_back(NodeBlock(graph, n));
-    sizes.push_back(3);
-  }
-  for (int c : cameras) {
-    blocks.push_back(CameraBlock(graph, c));
-    sizes.push_back(6);
-  }
+  JointBlocks(graph, nodes, cameras, &blocks, &sizes);
   std::vector<const double*> variables;
   for (const double* b : blocks) {
     if (IsVariable(p, b)) variables.push_back(b);
@@ -206,14 +214,7 @@ Eigen::MatrixXd JointCovarianceFrom(const BlockMarginals& factored, SmootherGrap
   // A block that is not in the factorization is a constant one (the gauge node): zero rows.
   std::vector<const double*> blocks;
   std::vector<int> sizes;
-  for (int n : nodes) {
-    blocks.push_back(NodeBlock(graph, n));
-    sizes.push_back(3);
-  }
-  for (int c : cameras) {
-    blocks.push_back(CameraBlock(graph, c));
-    sizes.push_back(6);
-  }
+  JointBlocks(graph, nodes, cameras, &blocks, &sizes);
   int n = 0;
   std::vector<int> offsets;
   for (int size : sizes) {
