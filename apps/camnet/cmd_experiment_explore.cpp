@@ -139,12 +139,7 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "Run slice i of n of the jobs (i/n)")
       ->capture_default_str();
-  cmd->add_option("--knowledge", args->knowledge,
-                  "What the robot knows of the structure: 'edges' (at a node, the edges leaving "
-                  "it; where one leads is learned by driving it) or 'map' (a building map: "
-                  "every edge's ends, not the cameras)")
-      ->check(CLI::IsMember({"edges", "map"}))
-      ->capture_default_str();
+  AddKnowledgeOption(*cmd, &args->knowledge);
   cmd->add_option("--out", args->out, "Write the study as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });
 

@@ -72,6 +72,15 @@ int RunExplore(const ExploreArgs& args) {
 
 }  // namespace
 
+void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge) {
+  cmd.add_option("--knowledge", *knowledge,
+                 "What the robot knows of the structure: 'edges' (at a node, the edges leaving "
+                 "it; where one leads is learned by driving it) or 'map' (a building map: every "
+                 "edge's ends, not the cameras)")
+      ->check(CLI::IsMember({"edges", "map"}))
+      ->capture_default_str();
+}
+
 void AddExploreCommand(CLI::App& app) {
   auto args = std::make_shared<ExploreArgs>();
   auto* cmd = app.add_subcommand(
@@ -94,12 +103,7 @@ void AddExploreCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-distance", args->max_distance_m, "Stop after driving this far (m)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--knowledge", args->knowledge,
-                  "What the robot knows of the structure: 'edges' (at a node, the edges leaving "
-                  "it; where one leads is learned by driving it) or 'map' (a building map: "
-                  "every edge's ends, not the cameras)")
-      ->check(CLI::IsMember({"edges", "map"}))
-      ->capture_default_str();
+  AddKnowledgeOption(*cmd, &args->knowledge);
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args] { SetExitCode(RunExplore(*args)); });

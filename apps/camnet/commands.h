@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace camnet::cli {
 
 // The process exit code chosen by the subcommand that ran (0 when none set one).
@@ -24,6 +26,8 @@ void AddCrlbCommand(CLI::App& app);
 void AddOnlineCommand(CLI::App& app);
 void AddEventsCommand(CLI::App& app);
 void AddExploreCommand(CLI::App& app);
+// `--knowledge edges|map` (docs/exploration.md), shared by explore and experiment explore.
+void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);
