@@ -39,6 +39,7 @@ struct ExploreStudyArgs {
   std::string shard = "0/1";
   std::string out;
   std::string knowledge = "map";
+  AdaptiveArgs adaptive;
 };
 
 std::vector<std::string> SplitList(const std::string& list) {
@@ -60,11 +61,11 @@ fs::path SharedData() {
 
 void PrintSummary(const std::vector<ExploreStudyRun>& runs) {
   const ExploreStudySummary s = SummarizeExploreStudy(runs);
-  std::printf("%-12s %4s %-8s %-8s %4s | %22s | %20s | %18s\n", "world", "size", "strategy",
+  std::printf("%-12s %4s %-14s %-8s %4s | %22s | %20s | %18s\n", "world", "size", "strategy",
               "backend", "runs", "3-sigma area m^2 (95%)", "distance m (95%)", "camera error m");
   for (const ExploreCell& c : s.cells) {
     std::printf(
-        "%-12s %4d %-8s %-8s %4d | %8.4f [%5.3f, %5.3f] | %7.1f [%5.0f, %5.0f] | %6.3f "
+        "%-12s %4d %-14s %-8s %4d | %8.4f [%5.3f, %5.3f] | %7.1f [%5.0f, %5.0f] | %6.3f "
         "(%5.3f-%5.3f)\n",
         c.world_class.c_str(), c.size, c.strategy.c_str(), c.backend.c_str(), c.runs, c.area.mean,
         c.area.lower, c.area.upper, c.distance.mean, c.distance.lower, c.distance.upper,
@@ -90,6 +91,7 @@ int RunStudy(const ExploreStudyArgs& args) {
   options.config_file = args.config;
   options.navigation_m = args.navigation_m;
   options.building_map = args.knowledge == "map";
+  options.adaptive = ToAdaptiveOptions(args.adaptive);
   options.threads = args.threads;
   if (std::sscanf(args.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2) {
     throw CLI::ValidationError("--shard", "expected i/n, got '" + args.shard + "'");
@@ -125,7 +127,10 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
       ->check(CLI::Range(1, limits::kMaxSeeds))
       ->capture_default_str();
   cmd->add_option("--first-seed", args->first_seed, "First seed")->capture_default_str();
-  cmd->add_option("--strategies", args->strategies, "Comma-separated: depth, nearest, origin")
+  cmd->add_option(
+         "--strategies", args->strategies,
+         "Comma-separated: depth, nearest, origin, adaptive, bound, adaptive@L (lambda L: a "
+         "lambda sweep)")
       ->capture_default_str();
   cmd->add_option("--backend", args->backend, "ekf, smoother or both: whose maps are scored")
       ->capture_default_str();
@@ -140,6 +145,7 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
   cmd->add_option("--shard", args->shard, "Run slice i of n of the jobs (i/n)")
       ->capture_default_str();
   AddKnowledgeOption(*cmd, &args->knowledge);
+  AddAdaptiveOptions(*cmd, &args->adaptive);
   cmd->add_option("--out", args->out, "Write the study as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });
 

@@ -1,4 +1,5 @@
-// `camnet explore --world FILE.yaml --strategy depth|nearest|origin --backend ekf|smoother
+// `camnet explore --world FILE.yaml --strategy depth|nearest|origin|adaptive|bound --backend
+// ekf|smoother
 // --seed N --out DIR`: one closed-loop exploration in simulation (docs/exploration.md). Writes
 // DIR/ the results folder `camnet map` writes (the back-end's trajectory and camera map with
 // covariances), DIR/explore.json (distance, uncertainty, errors against the truth, every
@@ -35,6 +36,7 @@ struct ExploreArgs {
   std::string knowledge = "map";
   double max_distance_m = 1.0e7;
   bool quiet = false;
+  AdaptiveArgs adaptive;
 };
 
 int RunExplore(const ExploreArgs& args) {
@@ -42,6 +44,7 @@ int RunExplore(const ExploreArgs& args) {
   const ExplorationWorld world = MakeExplorationWorld(LoadScenario(args.world));
   ExploreOptions options;
   options.strategy = args.strategy;
+  options.adaptive = ToAdaptiveOptions(args.adaptive);
   options.building_map = args.knowledge == "map";
   options.backend = ParseBackend(args.backend);
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
@@ -61,12 +64,13 @@ int RunExplore(const ExploreArgs& args) {
   std::printf(
       "explore %s, %s, %s back-end, seed %llu: %d of %d cameras mapped in %zu decisions, %.1f m "
       "driven\n  mean camera 3-sigma area %.4f m^2, camera position RMSE %.3f m (aligned %.3f m), "
-      "planner %.3g s per decision\n  results in %s\n",
+      "planner %.3g s per decision\n%s  results in %s\n",
       o.world.c_str(), o.strategy.c_str(), o.backend.c_str(),
       static_cast<unsigned long long>(o.seed), static_cast<int>(o.cameras.size()), o.cameras_total,
       o.run.decisions.size(), o.distance_m, o.camera_sigma3_area_m2_mean,
       o.metrics.camera_position_rmse_m, o.metrics.camera_position_rmse_aligned_m,
-      o.planner_seconds_mean, args.out.c_str());
+      o.planner_seconds_mean, o.run.verdict.empty() ? "" : ("  " + o.run.verdict + "\n").c_str(),
+      args.out.c_str());
   return 0;
 }
 
@@ -81,6 +85,53 @@ void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge) {
       ->capture_default_str();
 }
 
+void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* a) {
+  cmd.add_option("--criterion", a->criterion,
+                 "adaptive/bound: d (log det of the cameras' position covariance) or a (its "
+                 "trace)")
+      ->check(CLI::IsMember({"d", "a"}))
+      ->capture_default_str();
+  cmd.add_option("--lambda", a->lambda,
+                 "adaptive/bound: weight of distance (nats/m for d, m^2/m for a; default " +
+                     std::to_string(AdaptiveOptions{}.lambda_start) + ")")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--lambda-end", a->lambda_end,
+                 "adaptive/bound: lambda once the whole network is known (annealed linearly "
+                 "with the share of cameras found; default: --lambda)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--horizon", a->horizon,
+                 "adaptive/bound: goals per plan (1: a frontier; h: up to h-1 mapped cameras on "
+                 "the way)")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
+  cmd.add_option("--robot-sigma-cap", a->robot_sigma_cap_m,
+                 "adaptive/bound: relocalize first when the robot's 1-sigma position exceeds "
+                 "this (m)")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--bound", a->bound_m,
+                 "bound: every camera's 3-sigma x-y position in the map's own frame (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--images-per-visit", a->images_per_visit,
+                 "adaptive/bound: images a camera takes of the robot passing it, as forecast "
+                 "(default " +
+                     std::to_string(PredictionOptions{}.images_per_visit) + ")")
+      ->check(CLI::Range(1, 100000));
+}
+
+AdaptiveOptions ToAdaptiveOptions(const AdaptiveArgs& a) {
+  AdaptiveOptions o;
+  o.criterion = ParseInformationCriterion(a.criterion);
+  if (a.lambda >= 0.0) o.lambda_start = o.lambda_end = a.lambda;
+  if (a.lambda_end >= 0.0) o.lambda_end = a.lambda_end;
+  o.horizon = a.horizon;
+  o.robot_sigma_cap_m = a.robot_sigma_cap_m;
+  o.bound_sigma3_m = a.bound_m;
+  if (a.images_per_visit > 0) o.prediction.images_per_visit = a.images_per_visit;
+  o.Validate();
+  return o;
+}
+
 void AddExploreCommand(CLI::App& app) {
   auto args = std::make_shared<ExploreArgs>();
   auto* cmd = app.add_subcommand(
@@ -91,8 +142,17 @@ void AddExploreCommand(CLI::App& app) {
                   "Scenario YAML of the world (random_graph, floor_plan or waypoints)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--strategy", args->strategy, "depth, nearest or origin")
-      ->check(CLI::IsMember({"depth", "nearest", "origin"}))
+  cmd->add_option("--strategy", args->strategy,
+                  "depth, nearest, origin (the paper's), adaptive or bound (docs/exploration.md); "
+                  "adaptive@L / bound@L set lambda to L")
+      ->check([](const std::string& spec) {
+        try {
+          CheckStrategySpec(spec);
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      })
       ->capture_default_str();
   cmd->add_option("--backend", args->backend, "ekf or smoother: whose map is scored")
       ->check(CLI::IsMember({"ekf", "smoother"}))
@@ -104,6 +164,7 @@ void AddExploreCommand(CLI::App& app) {
   cmd->add_option("--max-distance", args->max_distance_m, "Stop after driving this far (m)")
       ->check(CLI::PositiveNumber);
   AddKnowledgeOption(*cmd, &args->knowledge);
+  AddAdaptiveOptions(*cmd, &args->adaptive);
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args] { SetExitCode(RunExplore(*args)); });

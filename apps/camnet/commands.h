@@ -7,6 +7,10 @@
 
 #include <string>
 
+namespace camnet {
+struct AdaptiveOptions;
+}
+
 namespace camnet::cli {
 
 // The process exit code chosen by the subcommand that ran (0 when none set one).
@@ -28,6 +32,19 @@ void AddEventsCommand(CLI::App& app);
 void AddExploreCommand(CLI::App& app);
 // `--knowledge edges|map` (docs/exploration.md), shared by explore and experiment explore.
 void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge);
+// The adaptive strategy's settings (docs/exploration.md), shared the same way.
+struct AdaptiveArgs {
+  std::string criterion = "d";
+  double lambda = -1.0;      // < 0: the default
+  double lambda_end = -1.0;  // < 0: as lambda
+  int horizon = 2;
+  double robot_sigma_cap_m = 1.0e9;
+  double bound_m = 0.10;
+  int images_per_visit = -1;  // < 0: the default
+};
+void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* args);
+// Throws std::invalid_argument for settings out of range.
+camnet::AdaptiveOptions ToAdaptiveOptions(const AdaptiveArgs& args);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);

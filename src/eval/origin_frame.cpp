@@ -6,7 +6,7 @@
 #include <string>
 
 #include "camnet/eval/nees.h"
-#include "camnet/geometry/so3.h"
+#include "camnet/geometry/relative_position.h"
 
 namespace camnet {
 
@@ -37,10 +37,7 @@ OriginFrameMetrics ComputeOriginFrameMetrics(const GroundTruth& truth, const Map
     const CameraTruth* t = truth.FindCamera(c.cam);
     if (t == nullptr || origin_truth == nullptr) continue;
     const Vec3 delta = c.T_world_cam.translation() - T0.translation();
-    Eigen::Matrix<double, 3, 12> J = Eigen::Matrix<double, 3, 12>::Zero();
-    J.block<3, 3>(0, 0) = -Mat3::Identity();
-    J.block<3, 3>(0, 3) = Hat(delta);
-    J.block<3, 3>(0, 6) = Mat3::Identity();
+    const Eigen::Matrix<double, 3, 12> J = RelativePositionJacobian(delta);
     Eigen::Matrix<double, 12, 12> S;
     S.block<6, 6>(0, 0) = joint.block<6, 6>(6 * o, 6 * o);
     S.block<6, 6>(0, 6) = joint.block<6, 6>(6 * o, 6 * k);

@@ -21,6 +21,13 @@ using Json = nlohmann::ordered_json;
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 // Shortest path over the world's graph (Dijkstra), as node ids from `from` to `to`.
 std::vector<int> WorldPath(const CameraGraph& graph, int from, int to) {
   return graph.ShortestPath(from, to);
@@ -93,12 +100,14 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
                               std::uint64_t seed,
                               const std::function<void(const DecisionRecord&)>& on_decision) {
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<Strategy> strategy = MakeHeuristicStrategy(options.strategy);
   const bool smoother = options.backend == Backend::kSmoother;
-
   SessionSetup setup;
   setup.name = world.scenario.name;
   setup.target = std::make_shared<const TargetModel>(LoadTarget(world.scenario.target_config));
+  AdaptiveOptions adaptive = options.adaptive;
+  adaptive.prediction.odometry = world.scenario.options.odometry_noise;
+  adaptive.pixel_sigma_px = world.scenario.options.observation.pixel_sigma;
+  std::unique_ptr<Strategy> strategy = MakeStrategy(options.strategy, setup.target, adaptive);
   setup.initial_pose = world.start;
   setup.odometry_noise = world.scenario.options.odometry_noise;
   setup.pixel_sigma = world.scenario.options.observation.pixel_sigma;
@@ -159,6 +168,18 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.planner_seconds_mean = FiniteMean(planner);
   out.planner_seconds_max =
       planner.empty() ? 0.0 : *std::max_element(planner.begin(), planner.end());
+  std::vector<double> map_ratio, new_ratio;
+  for (const DecisionRecord& d : out.run.decisions) {
+    if (std::isfinite(d.predicted_map_trace) && d.predicted_map_trace > 0.0) {
+      map_ratio.push_back(d.realized_map_trace / d.predicted_map_trace);
+    }
+    if (std::isfinite(d.predicted_new_trace) && d.predicted_new_trace > 0.0) {
+      new_ratio.push_back(d.realized_new_trace / d.predicted_new_trace);
+    }
+  }
+  out.forecasts = static_cast<int>(map_ratio.size());
+  out.forecast_map_ratio_median = Median(map_ratio);
+  out.forecast_new_ratio_median = Median(new_ratio);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -187,6 +208,10 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   j["decisions"] = o.run.decisions.size();
   j["origin_node"] = o.run.origin_node;
   j["stopped_by_limit"] = o.run.stopped_by_limit;
+  j["verdict"] = o.run.verdict;
+  j["forecasts"] = o.forecasts;
+  j["forecast_map_trace_ratio_median"] = Number(o.forecast_map_ratio_median);
+  j["forecast_new_camera_trace_ratio_median"] = Number(o.forecast_new_ratio_median);
   if (with_timing) {
     j["planner_seconds_per_decision_mean"] = Number(o.planner_seconds_mean);
     j["planner_seconds_per_decision_max"] = o.planner_seconds_max;
@@ -217,6 +242,12 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
            {"route_m", d.route_m},
            {"cameras_mapped", d.cameras_mapped},
            {"distance_m", d.distance_m}};
+    if (std::isfinite(d.predicted_map_trace)) {
+      r["predicted_map_trace_m2"] = Number(d.predicted_map_trace);
+      r["realized_map_trace_m2"] = Number(d.realized_map_trace);
+      r["predicted_new_camera_trace_m2"] = Number(d.predicted_new_trace);
+      r["realized_new_camera_trace_m2"] = Number(d.realized_new_trace);
+    }
     if (with_timing) r["planner_s"] = d.planner_s;
     decisions.push_back(r);
   }

@@ -93,6 +93,11 @@ std::filesystem::path WorldBaseDir(const ExploreStudyOptions& options) {
   return options.source_dir;
 }
 
+// A strategy that decides on the belief's covariances (its path depends on the back-end).
+bool ReadsBelief(const std::string& strategy) {
+  return strategy.rfind("adaptive", 0) == 0 || strategy.rfind("bound", 0) == 0;
+}
+
 // The runs of one (size, seed): every strategy on the same world.
 std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size, int seed) {
   const std::string name =
@@ -107,43 +112,62 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
   for (const std::string& strategy : options.strategies) {
     ExploreOptions explore;
     explore.strategy = strategy;
+    explore.adaptive = options.adaptive;
     explore.config = options.config;
     explore.navigation_m = options.navigation_m;
     explore.building_map = options.building_map;
     // The paper's strategies read no covariance: one run serves both back-ends (its EKF map
-    // and, with the smoother, the session's final refinement of the same run).
-    explore.backend = smoother ? Backend::kSmoother : Backend::kEkf;
-    const ExploreOutcome o = RunExploration(world, explore, static_cast<std::uint64_t>(seed));
-    ExploreStudyRun run;
-    run.world_class = options.world_class;
-    run.size = size;
-    run.seed = seed;
-    run.strategy = o.strategy;
-    run.cameras_total = o.cameras_total;
-    run.decisions = static_cast<int>(o.run.decisions.size());
-    run.distance_m = o.distance_m;
-    run.planner_seconds_mean = o.planner_seconds_mean;
-    run.planner_seconds_max = o.planner_seconds_max;
-    run.run_seconds = o.seconds;
-    const GroundTruth& truth = *o.truth.groundtruth;
-    if (ekf) {
-      ExploreStudyScore s =
-          Score(o, o.results.ekf.results.estimate, o.results.ekf_camera_joint_covariance, truth);
-      if (o.navigation) {
-        s.navigation_error_m = o.navigation->final_error_m;
-        s.navigation_sigma3_area_m2 = o.navigation->final_sigma3_area_m2;
+    // and, with the smoother, the session's final refinement of the same run). A strategy that
+    // reads the belief drives a run of its own on each back-end, scored on that back-end.
+    std::vector<std::pair<Backend, std::vector<std::string>>> drives;
+    if (ReadsBelief(strategy)) {
+      if (ekf) drives.push_back({Backend::kEkf, {"ekf"}});
+      if (smoother) drives.push_back({Backend::kSmoother, {"smoother"}});
+    } else {
+      std::vector<std::string> scored;
+      if (ekf) scored.push_back("ekf");
+      if (smoother) scored.push_back("smoother");
+      drives.push_back({smoother ? Backend::kSmoother : Backend::kEkf, scored});
+    }
+    for (const auto& [backend, scored] : drives) {
+      explore.backend = backend;
+      const ExploreOutcome o = RunExploration(world, explore, static_cast<std::uint64_t>(seed));
+      ExploreStudyRun run;
+      run.world_class = options.world_class;
+      run.size = size;
+      run.seed = seed;
+      run.strategy = strategy;
+      if (ReadsBelief(strategy)) run.driven_by = BackendName(backend);
+      run.cameras_total = o.cameras_total;
+      run.decisions = static_cast<int>(o.run.decisions.size());
+      run.distance_m = o.distance_m;
+      run.planner_seconds_mean = o.planner_seconds_mean;
+      run.planner_seconds_max = o.planner_seconds_max;
+      run.run_seconds = o.seconds;
+      run.forecast_map_ratio = o.forecast_map_ratio_median;
+      run.forecast_new_ratio = o.forecast_new_ratio_median;
+      run.verdict = o.run.verdict;
+      const GroundTruth& truth = *o.truth.groundtruth;
+      for (const std::string& b : scored) {
+        if (b == "ekf") {
+          ExploreStudyScore s = Score(o, o.results.ekf.results.estimate,
+                                      o.results.ekf_camera_joint_covariance, truth);
+          if (o.navigation) {
+            s.navigation_error_m = o.navigation->final_error_m;
+            s.navigation_sigma3_area_m2 = o.navigation->final_sigma3_area_m2;
+          }
+          run.scores["ekf"] = s;
+        } else {
+          run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate,
+                                         o.results.smoother->camera_joint_covariance, truth);
+        }
       }
-      run.scores["ekf"] = s;
+      if (seed == options.first_seed) {
+        for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
+        for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});
+      }
+      runs.push_back(std::move(run));
     }
-    if (smoother) {
-      run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate,
-                                     o.results.smoother->camera_joint_covariance, truth);
-    }
-    if (seed == options.first_seed) {
-      for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
-      for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});
-    }
-    runs.push_back(std::move(run));
   }
   return runs;
 }
@@ -195,6 +219,12 @@ Json RunJson(const ExploreStudyRun& r, bool with_timing) {
          {"cameras_total", r.cameras_total},
          {"decisions", r.decisions},
          {"distance_m", r.distance_m}};
+  if (!r.driven_by.empty()) {
+    j["driven_by"] = r.driven_by;
+    j["forecast_map_trace_ratio_median"] = Number(r.forecast_map_ratio);
+    j["forecast_new_camera_trace_ratio_median"] = Number(r.forecast_new_ratio);
+    j["verdict"] = r.verdict;
+  }
   if (with_timing) {
     j["planner_seconds_mean"] = Number(r.planner_seconds_mean);
     j["planner_seconds_max"] = r.planner_seconds_max;
@@ -217,6 +247,12 @@ ExploreStudyRun RunFrom(const Json& j) {
   r.cameras_total = j.at("cameras_total").get<int>();
   r.decisions = j.at("decisions").get<int>();
   r.distance_m = j.at("distance_m").get<double>();
+  if (j.contains("driven_by")) {
+    r.driven_by = j["driven_by"].get<std::string>();
+    r.forecast_map_ratio = ReadNumber(j.at("forecast_map_trace_ratio_median"));
+    r.forecast_new_ratio = ReadNumber(j.at("forecast_new_camera_trace_ratio_median"));
+    r.verdict = j.value("verdict", "");
+  }
   r.planner_seconds_mean =
       j.contains("planner_seconds_mean") ? ReadNumber(j["planner_seconds_mean"]) : kNaN;
   r.planner_seconds_max = j.value("planner_seconds_max", kNaN);
@@ -229,6 +265,32 @@ ExploreStudyRun RunFrom(const Json& j) {
   return r;
 }
 
+Json AdaptiveJson(const AdaptiveOptions& a) {
+  return Json{{"criterion", a.criterion == InformationCriterion::kLogDet ? "d" : "a"},
+              {"lambda_start", a.lambda_start},
+              {"lambda_end", a.lambda_end},
+              {"horizon", a.horizon},
+              {"frontiers", a.frontiers},
+              {"detour_cameras", a.detour_cameras},
+              {"robot_sigma_cap_m", a.robot_sigma_cap_m},
+              {"bound_sigma3_m", a.bound_sigma3_m},
+              {"images_per_visit", a.prediction.images_per_visit}};
+}
+
+AdaptiveOptions AdaptiveFrom(const Json& j) {
+  AdaptiveOptions a;
+  a.criterion = ParseInformationCriterion(j.at("criterion").get<std::string>());
+  a.lambda_start = j.at("lambda_start").get<double>();
+  a.lambda_end = j.at("lambda_end").get<double>();
+  a.horizon = j.at("horizon").get<int>();
+  a.frontiers = j.at("frontiers").get<int>();
+  a.detour_cameras = j.at("detour_cameras").get<int>();
+  a.robot_sigma_cap_m = j.at("robot_sigma_cap_m").get<double>();
+  a.bound_sigma3_m = j.at("bound_sigma3_m").get<double>();
+  a.prediction.images_per_visit = j.at("images_per_visit").get<int>();
+  return a;
+}
+
 Json IntervalJson(const MeanInterval& m) {
   return Json{{"mean", Number(m.mean)},
               {"lower", Number(m.lower)},
@@ -239,7 +301,8 @@ Json IntervalJson(const MeanInterval& m) {
 // Order of a job as one process runs them: size, seed, then the strategies' order.
 auto JobKey(const ExploreStudyRun& r, const std::vector<std::string>& strategies) {
   const auto it = std::find(strategies.begin(), strategies.end(), r.strategy);
-  return std::make_tuple(r.size, r.seed, static_cast<int>(it - strategies.begin()));
+  return std::make_tuple(r.size, r.seed, static_cast<int>(it - strategies.begin()),
+                         r.driven_by == "smoother" ? 1 : 0);
 }
 
 }  // namespace
@@ -263,7 +326,8 @@ void ExploreStudyOptions::Validate() const {
   limits::CheckRange("seeds", seeds, 1, limits::kMaxSeeds);
   limits::CheckThreadCount("threads", threads);
   if (strategies.empty()) throw std::invalid_argument("no strategies given");
-  for (const std::string& s : strategies) MakeHeuristicStrategy(s);  // throws for unknown names
+  for (const std::string& s : strategies) CheckStrategySpec(s);  // throws for unknown names
+  adaptive.Validate();
   if (backends.empty()) throw std::invalid_argument("no back-ends given");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
     throw std::invalid_argument("shard " + std::to_string(shard_index) + "/" +
@@ -448,6 +512,7 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
       {"config_file", options.config_file},
       {"knowledge", options.building_map ? "map" : "edges"},
       {"navigation_m", options.navigation_m},
+      {"adaptive", AdaptiveJson(options.adaptive)},
       {"shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)}};
   const ExploreStudySummary summary = SummarizeExploreStudy(runs);
   Json cells = Json::array();
@@ -517,6 +582,7 @@ ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
     }
     options.building_map = knowledge == "map";
     options.navigation_m = o.at("navigation_m").get<double>();
+    if (o.contains("adaptive")) options.adaptive = AdaptiveFrom(o["adaptive"]);
     const std::string shard = o.at("shard").get<std::string>();
     char slash = 0;
     std::istringstream shard_in(shard);

@@ -78,6 +78,11 @@ std::vector<EdgeAtNode> ExplorationGraph::UnexploredEdges(int node) const {
   return out;
 }
 
+std::vector<EdgeAtNode> ExplorationGraph::EdgesAt(int node) const {
+  const auto it = edges_at_.find(node);
+  return it == edges_at_.end() ? std::vector<EdgeAtNode>{} : it->second;
+}
+
 std::vector<int> ExplorationGraph::Frontiers() const {
   std::vector<int> out;
   for (const auto& [node, edges] : edges_at_) {

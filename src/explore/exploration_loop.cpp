@@ -6,6 +6,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "camnet/explore/belief_snapshot.h"
+#include "camnet/geometry/pose3.h"
+
 namespace camnet {
 namespace {
 
@@ -18,13 +21,53 @@ std::set<int> MappedCameras(const MappingSession& session) {
   return std::set<int>(cams.begin(), cams.end());
 }
 
+// Where the place is by the online filter's estimate (the EKF always runs; the live smoother
+// is only re-solved at decisions): the robot's pose, and the robot seen from the place's camera.
+void NotePlace(const MappingSession& session, ExplorationState* state) {
+  const Estimator& filter = session.Filter();
+  const Pose2 robot = filter.RobotPose();
+  state->node_pose[state->node] = robot;
+  for (const auto& [cam, node] : state->camera_node) {
+    if (node != state->node || !filter.HasCamera(cam)) continue;
+    state->node_in_camera[node] = Compose(Inverse(filter.CameraPose(cam)), Lift(robot));
+  }
+}
+
+void NoteCalibration(const MappingSession& session, int cam, ExplorationState* state) {
+  if (const CalibrationResult* c = session.Calibration(cam)) {
+    state->intrinsics[cam] = KnownIntrinsics{c->camera, c->intrinsics_covariance};
+  }
+}
+
+double PositionTrace(const BeliefSnapshot& b, int i) {
+  const int r = BeliefSnapshot::Row(i);
+  return b.covariance.block<3, 3>(r, r).trace();
+}
+
+// The forecast of the previous decision against the belief now.
+void ScoreForecast(const PlanForecast& forecast, const Estimator& belief,
+                   const std::optional<int>& found, DecisionRecord* record) {
+  record->predicted_map_trace = forecast.map_position_trace;
+  const BeliefSnapshot now = BeliefSnapshot::Of(belief, forecast.cams);
+  double trace = 0.0;
+  for (int i = 0; i < now.NumCameras(); ++i) trace += PositionTrace(now, i);
+  record->realized_map_trace = trace;
+  if (std::isfinite(forecast.new_camera_position_trace) && found && belief.HasCamera(*found)) {
+    record->predicted_new_trace = forecast.new_camera_position_trace;
+    record->realized_new_trace = belief.CameraCovariance(*found).topLeftCorner<3, 3>().trace();
+  }
+}
+
 // First arrival at a node: learn its edges, calibrate the camera that watches it (if any), and
 // note the cameras the session has mapped since.
 void Arrive(ExplorationRobot& robot, MappingSession& session, ExplorationState* state,
             ExplorationRun* run) {
   const int node = robot.Node();
   state->node = node;
-  if (state->graph.Visited(node)) return;
+  if (state->graph.Visited(node)) {
+    NotePlace(session, state);
+    return;
+  }
   state->graph.Visit(node, robot.EdgesHere());
   const std::set<int> before = MappedCameras(session);
   std::string why;
@@ -37,7 +80,9 @@ void Arrive(ExplorationRobot& robot, MappingSession& session, ExplorationState* 
     state->camera_node[cam] = node;
     run->camera_node[cam] = node;
     state->new_camera = cam;
+    NoteCalibration(session, cam, state);
   }
+  NotePlace(session, state);
   if (calibrated && MappedCameras(session) == before) {
     for (const CameraStatus& c : session.Cameras()) {
       if (c.state == CameraState::kRefused && c.t_first_seen_ns > 0) {
@@ -80,9 +125,16 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
   run.origin_node = state.node;
   state.new_camera.reset();  // the origin is not a new camera to return from
   const int network_size = robot.NetworkSize();
+  state.network_size = network_size;
+  std::optional<PlanForecast> forecast;  // of the plan driven last
+  std::optional<int> found;              // the camera that plan found
   while (state.decisions < options.max_decisions) {
-    // Every camera of the network found (mapped, or refused with its reason): done.
-    if (network_size > 0 && static_cast<int>(session.Cameras().size()) >= network_size) break;
+    // Every camera of the network found (mapped, or refused with its reason): done, unless the
+    // strategy goes on (it then ends by returning no plan).
+    if (network_size > 0 && static_cast<int>(session.Cameras().size()) >= network_size &&
+        strategy.StopsWhenAllFound()) {
+      break;
+    }
     if (robot.DistanceDriven() >= options.max_distance_m) {
       run.stopped_by_limit = true;
       break;
@@ -95,6 +147,10 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
       session.RequestSolve();
       record.resolve_s = SecondsSince(start);
     }
+    if (forecast && !run.decisions.empty()) {
+      ScoreForecast(*forecast, session.Belief(options.smoother_belief), found,
+                    &run.decisions.back());
+    }
     state.distance_m = robot.DistanceDriven();
     const auto start = std::chrono::steady_clock::now();
     const std::optional<Plan> plan = strategy.Next(state, session.Belief(options.smoother_belief));
@@ -103,12 +159,15 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
     record.reason = plan->reason;
     record.edges = static_cast<int>(plan->route.edges.size());
     record.route_m = plan->route.length_m;
+    forecast = plan->forecast;
+    found.reset();
     state.new_camera.reset();
     for (int edge : plan->route.edges) {
       const int from = state.node;
       robot.Drive(edge, session);
       Arrive(robot, session, &state, &run);
       state.graph.Drove(edge, from, state.node);
+      if (state.new_camera) found = state.new_camera;
     }
     ++state.decisions;
     record.cameras_mapped = static_cast<int>(state.camera_node.size());
@@ -117,6 +176,12 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
     if (on_decision) on_decision(record);
   }
   if (state.decisions >= options.max_decisions) run.stopped_by_limit = true;
+  // The last plan's forecast, against the belief at the end.
+  if (forecast && !run.decisions.empty()) {
+    if (options.smoother_belief) session.RequestSolve();
+    ScoreForecast(*forecast, session.Belief(options.smoother_belief), found, &run.decisions.back());
+  }
+  run.verdict = strategy.Verdict();
   return run;
 }
 

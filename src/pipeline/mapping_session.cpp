@@ -1,5 +1,6 @@
 #include "camnet/pipeline/mapping_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -261,6 +262,14 @@ CameraStatus MappingSession::Camera(int cam) const {
     status.state = CameraState::kMapped;
   }
   return status;
+}
+
+const CalibrationResult* MappingSession::Calibration(int cam) const {
+  const Impl& s = *impl_;
+  const std::vector<int> seen = s.tracker.Cameras();
+  if (std::find(seen.begin(), seen.end(), cam) == seen.end()) return nullptr;
+  const CameraCalibrationOutcome& outcome = s.tracker.Outcome(cam);
+  return outcome.calibrated ? &outcome.result : nullptr;
 }
 
 std::vector<CameraStatus> MappingSession::Cameras() const {

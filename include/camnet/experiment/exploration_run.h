@@ -12,6 +12,7 @@
 #include "camnet/eval/metrics.h"
 #include "camnet/eval/origin_frame.h"
 #include "camnet/experiment/exploration_world.h"
+#include "camnet/explore/adaptive_strategy.h"
 #include "camnet/explore/exploration_loop.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/mapping_session.h"
@@ -19,7 +20,10 @@
 namespace camnet {
 
 struct ExploreOptions {
-  std::string strategy = "depth";   // MakeHeuristicStrategy's names
+  std::string strategy = "depth";  // a spec MakeStrategy takes (camnet/explore/adaptive_strategy.h)
+  // The adaptive and bound strategies' settings; the odometry model and the pixel noise are
+  // the world's (the robot knows its own odometry and its cameras' corner noise).
+  AdaptiveOptions adaptive;
   Backend backend = Backend::kEkf;  // whose map is scored (and, for a strategy that reads
                                     // covariances, whose belief it decides on)
   MappingConfig config;             // pipeline, EKF and smoother settings
@@ -72,6 +76,12 @@ struct ExploreOutcome {
   double planner_seconds_mean = 0.0;        // per decision
   double planner_seconds_max = 0.0;
   double seconds = 0.0;  // the whole run
+  // A predicting strategy's forecasts against what driving gave: the median over decisions of
+  // realized / predicted position trace (cameras mapped at the decision; the camera found);
+  // NaN when none.
+  double forecast_map_ratio_median = 0.0;
+  double forecast_new_ratio_median = 0.0;
+  int forecasts = 0;
   std::optional<NavigationOutcome> navigation;
   // The map the back-end gave (results.ekf's or results.smoother's), and the joint covariance
   // of its cameras (empty when it could not be computed).

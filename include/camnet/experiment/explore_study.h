@@ -38,6 +38,7 @@ struct ExploreStudyOptions {
   std::string config_file;    // where `config` was read from, for the record ("" = defaults)
   bool building_map = true;   // ExploreOptions::building_map ("knowledge": "map" or "edges")
   double navigation_m = 0.0;  // the navigation test after each mapping (0: none)
+  AdaptiveOptions adaptive;   // for the adaptive / bound strategies
   int threads = 2;
   int shard_index = 0;  // this process runs the jobs with index % shard_count == shard_index
   int shard_count = 1;
@@ -86,6 +87,12 @@ struct ExploreStudyRun {
   double planner_seconds_mean = 0.0;
   double planner_seconds_max = 0.0;
   double run_seconds = 0.0;
+  // For a strategy that reads the belief: the back-end it decided on (its only score), the
+  // medians of its forecasts' realized / predicted traces, and its verdict. Empty otherwise.
+  std::string driven_by;
+  double forecast_map_ratio = 0.0;
+  double forecast_new_ratio = 0.0;
+  std::string verdict;
   std::map<std::string, ExploreStudyScore> scores;  // by back-end name
   // The world's graph (for drawing Fig. 9): node positions and edges (node pairs).
   std::vector<std::array<double, 2>> nodes;

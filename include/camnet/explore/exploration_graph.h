@@ -45,6 +45,8 @@ class ExplorationGraph {
   // The edges leaving a visited node that may lead somewhere new (not Explored), shortest
   // first (then by id).
   std::vector<EdgeAtNode> UnexploredEdges(int node) const;
+  // Every edge leaving a visited node (empty for a node not visited), by id.
+  std::vector<EdgeAtNode> EdgesAt(int node) const;
   // Nodes with unexplored edges (frontiers), ascending.
   std::vector<int> Frontiers() const;
   // The other end of an explored edge.

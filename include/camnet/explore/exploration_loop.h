@@ -5,6 +5,7 @@
 // view of its first camera, which fixes the map's frame.
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -34,6 +35,14 @@ struct DecisionRecord {
   double resolve_s = 0.0;  // time the belief's refresh took (0 when none)
   int cameras_mapped = 0;  // after driving it
   double distance_m = 0.0;
+  // A predicting strategy's forecast against the belief after driving the plan (read at the
+  // next decision, after the smoother's re-solve): position traces (m^2) of the cameras mapped
+  // when it was chosen, and of the camera it expected to find; NaN when not predicted or not
+  // found.
+  double predicted_map_trace = std::numeric_limits<double>::quiet_NaN();
+  double realized_map_trace = std::numeric_limits<double>::quiet_NaN();
+  double predicted_new_trace = std::numeric_limits<double>::quiet_NaN();
+  double realized_new_trace = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ExplorationRun {
@@ -42,6 +51,7 @@ struct ExplorationRun {
   std::map<int, int> camera_node;     // mapped camera -> node it was found at
   std::vector<std::string> warnings;  // cameras that could not be calibrated or mapped
   bool stopped_by_limit = false;
+  std::string verdict;  // Strategy::Verdict at the end
 };
 
 // Runs the loop to the end (every camera of the network found, or the strategy has no plan

@@ -10,10 +10,18 @@
 #include <string>
 #include <vector>
 
+#include "camnet/camera/camera_model.h"
 #include "camnet/estimation/estimator.h"
 #include "camnet/explore/exploration_graph.h"
 
 namespace camnet {
+
+// A mapped camera's calibration as the robot knows it: what its images are measured with.
+struct KnownIntrinsics {
+  CameraModel camera;
+  Eigen::Matrix<double, kNumIntrinsics, kNumIntrinsics> covariance =
+      Eigen::Matrix<double, kNumIntrinsics, kNumIntrinsics>::Zero();
+};
 
 struct ExplorationState {
   ExplorationGraph graph;
@@ -24,12 +32,30 @@ struct ExplorationState {
   std::optional<int> new_camera;
   int decisions = 0;
   double distance_m = 0.0;  // the robot's odometer
+  // How many cameras the network has (ExplorationRobot::NetworkSize; 0 when unknown).
+  int network_size = 0;
+  // Where each visited place is, by the robot's estimate at its latest arrival there: the
+  // robot pose in the world, and, for a place with a mapped camera, the robot seen from that
+  // camera (T_cam_robot), so the place moves with the camera's estimate.
+  std::map<int, Pose2> node_pose;
+  std::map<int, Pose3> node_in_camera;
+  std::map<int, KnownIntrinsics> intrinsics;  // mapped camera -> its calibration
+};
+
+// What the planner expected of a plan, to be held against what driving it gave
+// (DecisionRecord): traces of the position blocks (m^2) of the cameras mapped when it was
+// chosen, and of the camera it expects to find (NaN when none).
+struct PlanForecast {
+  std::vector<int> cams;
+  double map_position_trace = 0.0;
+  double new_camera_position_trace = 0.0;
 };
 
 // A decision: drive `route` (known edges, then at most one unexplored edge at its end).
 struct Plan {
   Route route;
   std::string reason;  // a few words for the log ("explore edge 12", "return to camera 3")
+  std::optional<PlanForecast> forecast;  // from a strategy that predicts
 };
 
 class Strategy {
@@ -41,6 +67,11 @@ class Strategy {
   virtual bool NeedsBelief() const { return false; }
   // The next plan, or nullopt when the exploration is over.
   virtual std::optional<Plan> Next(const ExplorationState& state, const Estimator& belief) = 0;
+  // False for a strategy that goes on once every camera is found (it ends by returning no
+  // plan).
+  virtual bool StopsWhenAllFound() const { return true; }
+  // Why the strategy ended, when it says (e.g. a bound reached or out of reach).
+  virtual std::string Verdict() const { return ""; }
 };
 
 // The paper's three strategies by name: "depth", "nearest", "origin" (std::invalid_argument

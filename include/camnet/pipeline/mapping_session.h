@@ -124,6 +124,9 @@ class MappingSession {
   const Estimator& Belief(bool smoother) const;
   CameraStatus Camera(int cam) const;
   std::vector<CameraStatus> Cameras() const;  // every camera seen, ascending id
+  // A calibrated camera's calibration (its intrinsics and their covariance, as the session
+  // measures with them); nullptr before it is calibrated.
+  const CalibrationResult* Calibration(int cam) const;
   const FilterStatistics& FilterStats() const;
   int NumResolves() const;                     // live smoother solves so far
   const SmootherSummary* LastResolve() const;  // nullptr before the first
