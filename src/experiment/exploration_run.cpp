@@ -168,8 +168,15 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.planner_seconds_mean = FiniteMean(planner);
   out.planner_seconds_max =
       planner.empty() ? 0.0 : *std::max_element(planner.begin(), planner.end());
-  std::vector<double> map_ratio, new_ratio;
+  std::vector<double> map_ratio, new_ratio, robot_ratio, reduction_ratio;
   for (const DecisionRecord& d : out.run.decisions) {
+    if (std::isfinite(d.predicted_robot_trace) && d.predicted_robot_trace > 0.0) {
+      robot_ratio.push_back(d.realized_robot_trace / d.predicted_robot_trace);
+    }
+    const double predicted_cut = d.map_trace_before - d.predicted_map_trace;
+    if (std::isfinite(predicted_cut) && predicted_cut >= 0.01 * d.map_trace_before) {
+      reduction_ratio.push_back((d.map_trace_before - d.realized_map_trace) / predicted_cut);
+    }
     if (std::isfinite(d.predicted_map_trace) && d.predicted_map_trace > 0.0) {
       map_ratio.push_back(d.realized_map_trace / d.predicted_map_trace);
     }
@@ -180,6 +187,9 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.forecasts = static_cast<int>(map_ratio.size());
   out.forecast_map_ratio_median = Median(map_ratio);
   out.forecast_new_ratio_median = Median(new_ratio);
+  out.forecast_robot_ratio_median = Median(robot_ratio);
+  out.forecast_reduction_ratio_median = Median(reduction_ratio);
+  out.forecast_reductions = static_cast<int>(reduction_ratio.size());
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -212,6 +222,9 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   j["forecasts"] = o.forecasts;
   j["forecast_map_trace_ratio_median"] = Number(o.forecast_map_ratio_median);
   j["forecast_new_camera_trace_ratio_median"] = Number(o.forecast_new_ratio_median);
+  j["forecast_robot_trace_ratio_median"] = Number(o.forecast_robot_ratio_median);
+  j["forecast_map_reduction_ratio_median"] = Number(o.forecast_reduction_ratio_median);
+  j["forecast_reductions"] = o.forecast_reductions;
   if (with_timing) {
     j["planner_seconds_per_decision_mean"] = Number(o.planner_seconds_mean);
     j["planner_seconds_per_decision_max"] = o.planner_seconds_max;
@@ -243,10 +256,13 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
            {"cameras_mapped", d.cameras_mapped},
            {"distance_m", d.distance_m}};
     if (std::isfinite(d.predicted_map_trace)) {
+      r["map_trace_m2"] = Number(d.map_trace_before);
       r["predicted_map_trace_m2"] = Number(d.predicted_map_trace);
       r["realized_map_trace_m2"] = Number(d.realized_map_trace);
       r["predicted_new_camera_trace_m2"] = Number(d.predicted_new_trace);
       r["realized_new_camera_trace_m2"] = Number(d.realized_new_trace);
+      r["predicted_robot_trace_m2"] = Number(d.predicted_robot_trace);
+      r["realized_robot_trace_m2"] = Number(d.realized_robot_trace);
     }
     if (with_timing) r["planner_s"] = d.planner_s;
     decisions.push_back(r);

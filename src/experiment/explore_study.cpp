@@ -146,6 +146,8 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
       run.run_seconds = o.seconds;
       run.forecast_map_ratio = o.forecast_map_ratio_median;
       run.forecast_new_ratio = o.forecast_new_ratio_median;
+      run.forecast_robot_ratio = o.forecast_robot_ratio_median;
+      run.forecast_reduction_ratio = o.forecast_reduction_ratio_median;
       run.verdict = o.run.verdict;
       const GroundTruth& truth = *o.truth.groundtruth;
       for (const std::string& b : scored) {
@@ -223,6 +225,8 @@ Json RunJson(const ExploreStudyRun& r, bool with_timing) {
     j["driven_by"] = r.driven_by;
     j["forecast_map_trace_ratio_median"] = Number(r.forecast_map_ratio);
     j["forecast_new_camera_trace_ratio_median"] = Number(r.forecast_new_ratio);
+    j["forecast_robot_trace_ratio_median"] = Number(r.forecast_robot_ratio);
+    j["forecast_map_reduction_ratio_median"] = Number(r.forecast_reduction_ratio);
     j["verdict"] = r.verdict;
   }
   if (with_timing) {
@@ -251,6 +255,8 @@ ExploreStudyRun RunFrom(const Json& j) {
     r.driven_by = j["driven_by"].get<std::string>();
     r.forecast_map_ratio = ReadNumber(j.at("forecast_map_trace_ratio_median"));
     r.forecast_new_ratio = ReadNumber(j.at("forecast_new_camera_trace_ratio_median"));
+    r.forecast_robot_ratio = ReadNumber(j.at("forecast_robot_trace_ratio_median"));
+    r.forecast_reduction_ratio = ReadNumber(j.at("forecast_map_reduction_ratio_median"));
     r.verdict = j.value("verdict", "");
   }
   r.planner_seconds_mean =

@@ -188,7 +188,9 @@ class Adaptive final : public Strategy {
     plan.reason = c.reason;
     PlanForecast f;
     f.cams = now.cams;
+    f.map_position_trace_before = PositionTraceOf(now, 0, now.NumCameras());
     f.map_position_trace = PositionTraceOf(after, 0, now.NumCameras());
+    f.robot_position_trace = after.covariance.topLeftCorner<2, 2>().trace();
     f.new_camera_position_trace =
         after.NumCameras() > now.NumCameras()
             ? PositionTraceOf(after, now.NumCameras(), now.NumCameras() + 1)

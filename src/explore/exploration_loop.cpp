@@ -47,8 +47,11 @@ double PositionTrace(const BeliefSnapshot& b, int i) {
 // The forecast of the previous decision against the belief now.
 void ScoreForecast(const PlanForecast& forecast, const Estimator& belief,
                    const std::optional<int>& found, DecisionRecord* record) {
+  record->map_trace_before = forecast.map_position_trace_before;
   record->predicted_map_trace = forecast.map_position_trace;
+  record->predicted_robot_trace = forecast.robot_position_trace;
   const BeliefSnapshot now = BeliefSnapshot::Of(belief, forecast.cams);
+  record->realized_robot_trace = now.covariance.topLeftCorner<2, 2>().trace();
   double trace = 0.0;
   for (int i = 0; i < now.NumCameras(); ++i) trace += PositionTrace(now, i);
   record->realized_map_trace = trace;

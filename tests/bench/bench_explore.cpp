@@ -1,7 +1,8 @@
 // The planner's time per decision against the size of the world (docs/exploration.md): each
 // strategy's Next on a random Delaunay or complete graph of N nodes explored halfway (the
 // robot at the latest node found, a camera just mapped there), the belief an EKF holding a
-// camera per mapped node, as it would in the loop.
+// camera per mapped node, as it would in the loop. The adaptive strategy is timed at
+// horizons 1-3 (its forecasts grow with the candidates and the map's size).
 //
 //   build/release/bench/bench_explore
 
@@ -10,8 +11,12 @@
 #include <string>
 
 #include "camnet/estimation/ekf/ekf.h"
+#include "camnet/explore/adaptive_strategy.h"
 #include "camnet/explore/strategy.h"
+#include "camnet/geometry/pose3.h"
+#include "camnet/target/target_config.h"
 #include "camnet/world/camera_graph.h"
+#include "camnet/world/world_camera.h"
 
 namespace camnet {
 namespace {
@@ -69,6 +74,87 @@ void BM_Decision(benchmark::State& state, const std::string& strategy_name, bool
   state.counters["nodes"] = n;
   state.counters["edges"] = static_cast<double>(world.edges.size());
 }
+
+CameraModel Webcam() {
+  CameraModel cam;
+  cam.width = 640;
+  cam.height = 480;
+  cam.params << 790, 790, 320, 240, 0, 0, 0, 0, 0;
+  return cam;
+}
+
+// The half-explored graph with what the adaptive strategy reads: an EKF that drove node to
+// node in the order they were found and mapped the camera over each, the places seen from
+// their cameras, the cameras' intrinsics (1 % focal, 2 px principal point uncertain).
+struct Belief {
+  ExplorationState state;
+  std::unique_ptr<Ekf> ekf;
+};
+
+Belief HalfExploredWithBelief(const CameraGraph& world) {
+  Belief b;
+  b.state = HalfExplored(world);
+  b.state.network_size = static_cast<int>(world.nodes.size());
+  const TargetModel target =
+      LoadTarget(std::string(CAMNET_SOURCE_DIR) + "/config/target_paper.yaml");
+  std::vector<int> order;
+  for (const auto& [cam, node] : b.state.camera_node) order.push_back(node);
+  Pose2 robot{world.nodes[0].x(), world.nodes[0].y(), 0.0};
+  b.ekf = std::make_unique<Ekf>(robot, Mat3::Zero(), 0);
+  std::int64_t t = 0;
+  const OdometryModel odometry{OdometryNoise{}};
+  for (int node : order) {
+    const Eigen::Vector2d p = world.nodes[node];
+    if (node != 0) {
+      const double heading = std::atan2(p.y() - robot.y, p.x() - robot.x);
+      const Pose2 next{p.x(), p.y(), heading};
+      const Pose2 step = Between(robot, next);
+      b.ekf->Propagate(t += 1000000000LL, step, odometry.IncrementCovariance(step));
+      robot = next;
+    }
+    const Pose3 camera = LookAtPose(Vec3(p.x() + 1.5, p.y(), 2.1), Vec3(p.x(), p.y(), 0.5));
+    const Pose3 z = PredictVisitMeasurement(robot, camera);
+    Observation o;
+    o.measurement.cam = node;
+    o.measurement.t_ns = t;
+    o.measurement.T_cam_robot = z;
+    o.measurement.covariance =
+        PredictVisitNoise(Webcam(), std::nullopt, target, z, 0.3).value().per_image;
+    b.ekf->AddCamera(o, nullptr);
+    b.state.node_pose[node] = robot;
+    b.state.node_in_camera[node] = z;
+    KnownIntrinsics k;
+    k.camera = Webcam();
+    k.covariance.diagonal().head<4>() << 62.4, 62.4, 4.0, 4.0;
+    b.state.intrinsics[node] = k;
+  }
+  return b;
+}
+
+void BM_AdaptiveDecision(benchmark::State& state, bool complete) {
+  const int n = static_cast<int>(state.range(0));
+  const int horizon = static_cast<int>(state.range(1));
+  const double extent = std::sqrt(50.0 * n);
+  const std::vector<Eigen::Vector2d> nodes = RandomNodes(n, {extent, extent}, 5.0, 1);
+  const CameraGraph world = complete ? CompleteGraph(nodes) : DelaunayGraph(nodes);
+  const Belief belief = HalfExploredWithBelief(world);
+  AdaptiveOptions options;
+  options.horizon = horizon;
+  const auto target = std::make_shared<const TargetModel>(
+      LoadTarget(std::string(CAMNET_SOURCE_DIR) + "/config/target_paper.yaml"));
+  std::unique_ptr<Strategy> strategy = MakeAdaptiveStrategy(target, options);
+  for (auto _ : state) benchmark::DoNotOptimize(strategy->Next(belief.state, *belief.ekf));
+  state.counters["nodes"] = n;
+  state.counters["mapped"] = static_cast<double>(belief.state.camera_node.size());
+  state.counters["horizon"] = horizon;
+}
+
+BENCHMARK_CAPTURE(BM_AdaptiveDecision, delaunay, false)
+    ->ArgsProduct({{10, 20, 30, 40, 50}, {1, 2, 3}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AdaptiveDecision, complete, true)
+    ->ArgsProduct({{10, 30, 50}, {1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 #define CAMNET_BENCH_STRATEGY(name, complete)                        \
   BENCHMARK_CAPTURE(BM_Decision, name##_##complete, #name, complete) \

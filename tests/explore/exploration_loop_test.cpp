@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "camnet/experiment/exploration_run.h"
 #include "camnet/sim/scenario.h"
 #include "test_support.h"
@@ -67,6 +69,35 @@ TEST(ExplorationLoop, WithoutABuildingMapEdgesAreLearnedByDriving) {
   EXPECT_EQ(Outcome("depth").knowledge, "map");
   EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
   EXPECT_GE(o.distance_m, Outcome("depth").distance_m);
+}
+
+// The adaptive strategy decides on the belief: it maps every camera, and what it forecast for
+// each plan is what driving the plan gave (traces of the cameras' position covariance).
+TEST(ExplorationLoop, AdaptiveMapsEveryCameraAndItsForecastsHoldUp) {
+  const ExploreOutcome& o = Outcome("adaptive");
+  EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
+  EXPECT_FALSE(o.run.stopped_by_limit);
+  EXPECT_GE(o.forecasts, 5);
+  EXPECT_NEAR(o.forecast_map_ratio_median, 1.0, 0.2);
+  EXPECT_NEAR(o.forecast_new_ratio_median, 1.0, 0.3);
+  for (const DecisionRecord& d : o.run.decisions) {
+    EXPECT_TRUE(std::isfinite(d.predicted_map_trace)) << d.reason;
+  }
+  // Less uncertain than Depth-first, which never relocalizes.
+  EXPECT_LT(o.camera_sigma3_area_m2_mean, Outcome("depth").camera_sigma3_area_m2_mean);
+}
+
+TEST(ExplorationLoop, AdaptiveDecidesOnTheLiveSmootherToo) {
+  ExploreOptions options;
+  options.strategy = "adaptive";
+  options.backend = Backend::kSmoother;
+  const ExploreOutcome o = RunExploration(SmallGraph(), options, 1);
+  EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
+  EXPECT_GE(o.results.smoother.has_value(), true);
+  int resolved = 0;
+  for (const DecisionRecord& d : o.run.decisions) resolved += d.resolve_s > 0.0;
+  EXPECT_EQ(resolved, static_cast<int>(o.run.decisions.size()));
+  EXPECT_NEAR(o.forecast_map_ratio_median, 1.0, 0.3);
 }
 
 TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {

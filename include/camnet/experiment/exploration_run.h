@@ -77,10 +77,14 @@ struct ExploreOutcome {
   double planner_seconds_max = 0.0;
   double seconds = 0.0;  // the whole run
   // A predicting strategy's forecasts against what driving gave: the median over decisions of
-  // realized / predicted position trace (cameras mapped at the decision; the camera found);
-  // NaN when none.
+  // realized / predicted position trace (cameras mapped at the decision; the camera found;
+  // the robot at the plan's end), and of realized / predicted reduction of the map's trace
+  // (over the plans forecast to reduce it by 1 % or more); NaN when none.
   double forecast_map_ratio_median = 0.0;
   double forecast_new_ratio_median = 0.0;
+  double forecast_robot_ratio_median = 0.0;
+  double forecast_reduction_ratio_median = 0.0;
+  int forecast_reductions = 0;
   int forecasts = 0;
   std::optional<NavigationOutcome> navigation;
   // The map the back-end gave (results.ekf's or results.smoother's), and the joint covariance

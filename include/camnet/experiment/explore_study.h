@@ -92,6 +92,8 @@ struct ExploreStudyRun {
   std::string driven_by;
   double forecast_map_ratio = 0.0;
   double forecast_new_ratio = 0.0;
+  double forecast_robot_ratio = 0.0;
+  double forecast_reduction_ratio = 0.0;
   std::string verdict;
   std::map<std::string, ExploreStudyScore> scores;  // by back-end name
   // The world's graph (for drawing Fig. 9): node positions and edges (node pairs).

@@ -37,12 +37,15 @@ struct DecisionRecord {
   double distance_m = 0.0;
   // A predicting strategy's forecast against the belief after driving the plan (read at the
   // next decision, after the smoother's re-solve): position traces (m^2) of the cameras mapped
-  // when it was chosen, and of the camera it expected to find; NaN when not predicted or not
-  // found.
+  // when it was chosen (and that trace at the decision), of the camera it expected to find,
+  // and of the robot's x-y; NaN when not predicted or not found.
+  double map_trace_before = std::numeric_limits<double>::quiet_NaN();
   double predicted_map_trace = std::numeric_limits<double>::quiet_NaN();
   double realized_map_trace = std::numeric_limits<double>::quiet_NaN();
   double predicted_new_trace = std::numeric_limits<double>::quiet_NaN();
   double realized_new_trace = std::numeric_limits<double>::quiet_NaN();
+  double predicted_robot_trace = std::numeric_limits<double>::quiet_NaN();
+  double realized_robot_trace = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ExplorationRun {

@@ -43,12 +43,15 @@ struct ExplorationState {
 };
 
 // What the planner expected of a plan, to be held against what driving it gave
-// (DecisionRecord): traces of the position blocks (m^2) of the cameras mapped when it was
-// chosen, and of the camera it expects to find (NaN when none).
+// (DecisionRecord): traces (m^2) of the position blocks of the cameras mapped when it was
+// chosen (before and after the plan), of the camera it expects to find (NaN when none), and
+// of the robot's x-y at the plan's end.
 struct PlanForecast {
   std::vector<int> cams;
+  double map_position_trace_before = 0.0;
   double map_position_trace = 0.0;
   double new_camera_position_trace = 0.0;
+  double robot_position_trace = 0.0;
 };
 
 // A decision: drive `route` (known edges, then at most one unexplored edge at its end).
