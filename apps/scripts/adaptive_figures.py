@@ -11,7 +11,9 @@ Writes into DIR (default: the working folder):
                        forecasts' honesty: per back-end the median over runs of each run's
                        median realized / predicted trace (robot, new camera, map, map reduction)
   pareto_<world>_<size>_<backend>.png
-                       for a study holding a lambda sweep (strategies adaptive@L): mean distance
+                       for studies holding a lambda sweep (strategies adaptive@L; the cells of
+                       all the studies given are pooled, so give studies of the same worlds and
+                       seeds): mean distance
                        against mean 3-sigma area, the adaptive points joined in order of lambda,
                        the paper's strategies as points; which of them the adaptive points
                        dominate is printed
@@ -119,9 +121,8 @@ def honesty(studies):
     return lines
 
 
-def pareto(study, out_dir):
+def pareto(cells, out_dir):
     made = []
-    cells = study["summary"]["cells"]
     for wc, size, backend in sorted({(c["world_class"], c["size"], c["backend"]) for c in cells}):
         at = {c["strategy"]: c for c in cells if (c["world_class"], c["size"], c["backend"]) == (wc, size, backend)}
         sweep = sorted((lam(s), c) for s, c in at.items() if lam(s) is not None)
@@ -165,9 +166,14 @@ def main():
     with open(os.path.join(args.out, "adaptive.md"), "w") as f:
         f.write(text)
     print(text)
+    # The sweep's points may come from several studies of the same worlds (the same class, size
+    # and seeds): their cells are pooled, a later study's cell replacing an earlier one's.
+    pooled = {}
     for _, study in studies:
-        for made in pareto(study, args.out):
-            print(f"wrote {made}")
+        for c in study["summary"]["cells"]:
+            pooled[(c["world_class"], c["size"], c["backend"], c["strategy"])] = c
+    for made in pareto(list(pooled.values()), args.out):
+        print(f"wrote {made}")
 
 
 if __name__ == "__main__":

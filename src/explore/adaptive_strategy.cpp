@@ -141,13 +141,24 @@ class Adaptive final : public Strategy {
     const double excess = Excess(now, origin);
     if (excess <= 0.0) {
       verdict_ = "bound reached: every camera within " + std::to_string(options_.bound_sigma3_m) +
-                 " m (3 sigma, own frame)";
+                 " m (3 sigma, own frame; " + Summary(now, origin) + ")";
+      return std::nullopt;
+    }
+    // What the revisits so far achieved: three that together removed less than 0.1 % of the
+    // excess mean the map no longer shrinks as forecast.
+    excess_history_.push_back(excess);
+    const std::size_t h = excess_history_.size();
+    if (h >= 4 && excess_history_[h - 4] - excess < 1e-3 * excess_history_[h - 4]) {
+      verdict_ = "bound out of reach: the last three revisits did not shrink the map (" +
+                 Summary(now, origin) + ")";
       return std::nullopt;
     }
     std::optional<Plan> best;
     double best_rate = 0.0;
     for (const CandidatePlan& c : planner_.RevisitCandidates(state, now)) {
-      const BeliefSnapshot after = planner_.Forecast(state, now, c);
+      // A camera's intrinsics error is a constant error of its frame that no revisit of it
+      // removes: the bound mode forecasts with it held out, so it does not chase it.
+      const BeliefSnapshot after = planner_.Forecast(state, now, c, /*irreducible=*/true);
       const double rate = (excess - Excess(after, origin)) / std::max(c.route.length_m, 1e-3);
       if (rate > best_rate) {
         best_rate = rate;
@@ -156,14 +167,22 @@ class Adaptive final : public Strategy {
     }
     // A revisit must be forecast to remove at least 0.1 % of the excess to be worth driving.
     if (!best || best_rate * best->route.length_m < 1e-3 * excess) {
-      const std::vector<double> axes = Sigma3Axes(CameraPositionCovariance(now, origin));
-      verdict_ = "bound out of reach: no revisit is forecast to shrink the map further " +
-                 std::string("(largest 3-sigma axis ") +
-                 std::to_string(*std::max_element(axes.begin(), axes.end())) + " m, bound " +
-                 std::to_string(options_.bound_sigma3_m) + " m)";
+      verdict_ = "bound out of reach: no revisit is forecast to shrink the map further (" +
+                 Summary(now, origin) + ")";
       return std::nullopt;
     }
     return best;
+  }
+
+  std::string Summary(const BeliefSnapshot& b, int origin) const {
+    const std::vector<double> axes = Sigma3Axes(CameraPositionCovariance(b, origin));
+    if (axes.empty()) return "no camera but the first";
+    int over = 0;
+    for (double a : axes) over += a > options_.bound_sigma3_m;
+    return std::to_string(over) + " of " + std::to_string(axes.size()) +
+           " cameras over; largest 3-sigma axis " +
+           std::to_string(*std::max_element(axes.begin(), axes.end())) + " m, bound " +
+           std::to_string(options_.bound_sigma3_m) + " m";
   }
 
   double Excess(const BeliefSnapshot& b, int origin) const {
@@ -202,6 +221,7 @@ class Adaptive final : public Strategy {
   AdaptiveOptions options_;
   CandidatePlanner planner_;
   std::string verdict_;
+  std::vector<double> excess_history_;  // at each revisit decision (bound mode)
 };
 
 }  // namespace

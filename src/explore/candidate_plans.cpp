@@ -224,13 +224,28 @@ std::vector<PlanLeg> CandidatePlanner::Legs(const ExplorationState& state,
 }
 
 BeliefSnapshot CandidatePlanner::Forecast(const ExplorationState& state, const BeliefSnapshot& now,
-                                          const CandidatePlan& plan) const {
+                                          const CandidatePlan& plan, bool irreducible) const {
   std::vector<PlanLeg> legs = Legs(state, now, plan);
   const std::optional<NewCameraModel> model = NewCamera(state, now);
   if (!model) {
     for (PlanLeg& leg : legs) leg.new_camera = false;
   }
-  return PredictPlan(now, legs, options_.prediction, model ? &*model : nullptr);
+  PredictionOptions options = options_.prediction;
+  options.shared_error_irreducible = options.shared_error_irreducible || irreducible;
+  std::vector<Mat6> bias;
+  if (options.shared_error_irreducible) {
+    // Each camera's frame error from its images' shared noise at its place.
+    for (int i = 0; i < now.NumCameras(); ++i) {
+      const VisitNoise* noise = Noise(state, now.cams[i]);
+      const auto node = state.camera_node.find(now.cams[i]);
+      bias.push_back(noise == nullptr || node == state.camera_node.end()
+                         ? Mat6::Zero()
+                         : CameraBiasCovariance(now.T_world_cam[i],
+                                                state.node_in_camera.at(node->second),
+                                                noise->shared));
+    }
+  }
+  return PredictPlan(now, legs, options, model ? &*model : nullptr, bias);
 }
 
 }  // namespace camnet

@@ -6,6 +6,9 @@
 #include <string>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "camnet/estimation/ekf/relative_pose_model.h"
 
 namespace camnet {
 namespace {
@@ -37,8 +40,21 @@ void DriveLeg(BeliefSnapshot* b, const PlanLeg& leg, const PredictionOptions& op
   if (leg.end_pose) b->robot = *leg.end_pose;
 }
 
+// The part of B that fits inside P (B' <= 0.999 P in the Loewner order), so that P - B' stays
+// positive: the belief's own bias may have been taken at another geometry.
+Mat6 FitInside(const Mat6& P, const Mat6& B) {
+  const Eigen::SelfAdjointEigenSolver<Mat6> p(P);
+  const Vec6 d = p.eigenvalues().cwiseMax(1e-18);
+  const Mat6 S = p.eigenvectors() * d.cwiseSqrt().asDiagonal() * p.eigenvectors().transpose();
+  const Mat6 Si =
+      p.eigenvectors() * d.cwiseSqrt().cwiseInverse().asDiagonal() * p.eigenvectors().transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat6> m(Si * B * Si);
+  const Vec6 clipped = m.eigenvalues().cwiseMax(0.0).cwiseMin(0.999);
+  return S * m.eigenvectors() * clipped.asDiagonal() * m.eigenvectors().transpose() * S;
+}
+
 // Places a new camera from the robot and one image: the state grows by its six rows.
-void AddCamera(BeliefSnapshot* b, const NewCameraModel& model) {
+void AddCamera(BeliefSnapshot* b, const NewCameraModel& model, bool irreducible) {
   const PlacementJacobians J = PlaceCameraJacobians(b->robot, model.T_cam_robot);
   Eigen::MatrixXd& P = b->covariance;
   const int n = static_cast<int>(P.rows());
@@ -49,7 +65,8 @@ void AddCamera(BeliefSnapshot* b, const NewCameraModel& model) {
   grown.block(0, n, n, 6) = cross.transpose();
   grown.block<6, 6>(n, n) =
       J.robot * P.topLeftCorner<3, 3>() * J.robot.transpose() +
-      J.measurement * (model.noise.per_image + model.noise.shared) * J.measurement.transpose();
+      J.measurement * (model.noise.per_image + (irreducible ? Mat6::Zero() : model.noise.shared)) *
+          J.measurement.transpose();
   P = std::move(grown);
   b->cams.push_back(-1 - static_cast<int>(std::count_if(b->cams.begin(), b->cams.end(),
                                                         [](int c) { return c < 0; })));
@@ -69,6 +86,23 @@ void PredictionOptions::Validate() const {
     throw std::invalid_argument("PredictionOptions: manoeuvre_turn_rad must be >= 0");
   }
 }
+
+Mat6 CameraBiasCovariance(const Pose3& T_world_cam, const Pose3& T_cam_robot, const Mat6& shared) {
+  const Mat6 N = MeasurementTangentToCameraFrameError(T_cam_robot);
+  const Mat6 J = CameraFrameErrorToWorldTangent(T_world_cam);
+  const Mat6 B = J * N * shared * N.transpose() * J.transpose();
+  return 0.5 * (B + B.transpose());
+}
+
+namespace {
+
+void Visit(BeliefSnapshot* b, int i, const VisitNoise& noise, int images, bool irreducible) {
+  VisitNoise used = noise;
+  if (irreducible) used.shared.setZero();
+  ApplyVisit(b, i, used, images);
+}
+
+}  // namespace
 
 void ApplyVisit(BeliefSnapshot* b, int i, const VisitNoise& noise, int images) {
   if (i < 0 || i >= b->NumCameras()) {
@@ -93,10 +127,29 @@ void ApplyVisit(BeliefSnapshot* b, int i, const VisitNoise& noise, int images) {
 }
 
 BeliefSnapshot PredictPlan(const BeliefSnapshot& before, const std::vector<PlanLeg>& legs,
-                           const PredictionOptions& options, const NewCameraModel* new_camera) {
+                           const PredictionOptions& options, const NewCameraModel* new_camera,
+                           const std::vector<Mat6>& camera_bias) {
   options.Validate();
+  const bool irreducible = options.shared_error_irreducible;
+  if (irreducible && !camera_bias.empty() &&
+      static_cast<int>(camera_bias.size()) != before.NumCameras()) {
+    throw std::invalid_argument("PredictPlan: " + std::to_string(camera_bias.size()) +
+                                " camera biases for " + std::to_string(before.NumCameras()) +
+                                " cameras");
+  }
   const OdometryModel odometry(options.odometry);
   BeliefSnapshot b = before;
+  // The irreducible parts, held out while the legs update the rest.
+  std::vector<Mat6> held;
+  if (irreducible) {
+    for (int i = 0; i < before.NumCameras(); ++i) {
+      const int r = BeliefSnapshot::Row(i);
+      held.push_back(camera_bias.empty()
+                         ? Mat6::Zero()
+                         : FitInside(b.covariance.block<6, 6>(r, r), camera_bias[i]));
+      b.covariance.block<6, 6>(r, r) -= held.back();
+    }
+  }
   for (const PlanLeg& leg : legs) {
     DriveLeg(&b, leg, options, odometry);
     if (leg.camera >= 0) {
@@ -105,20 +158,28 @@ BeliefSnapshot PredictPlan(const BeliefSnapshot& before, const std::vector<PlanL
         throw std::invalid_argument("PredictPlan: camera " + std::to_string(leg.camera) +
                                     " is not in the snapshot");
       }
-      ApplyVisit(&b, i, leg.noise, options.images_per_visit);
+      Visit(&b, i, leg.noise, options.images_per_visit, irreducible);
     }
     if (leg.new_camera) {
       if (new_camera == nullptr) {
         throw std::invalid_argument("PredictPlan: a leg finds a new camera but no model is given");
       }
-      AddCamera(&b, *new_camera);
+      AddCamera(&b, *new_camera, irreducible);
+      if (irreducible) {
+        held.push_back(CameraBiasCovariance(b.T_world_cam.back(), new_camera->T_cam_robot,
+                                            new_camera->noise.shared));
+      }
       const int turns = 4;  // the manoeuvre's turning, in four steps
       for (int k = 0; k < turns && options.manoeuvre_turn_rad > 0.0; ++k) {
         Propagate(&b, IncrementFromTurnAndDistance(options.manoeuvre_turn_rad / turns, 0.0),
                   odometry);
       }
-      ApplyVisit(&b, b.NumCameras() - 1, new_camera->noise, options.manoeuvre_images);
+      Visit(&b, b.NumCameras() - 1, new_camera->noise, options.manoeuvre_images, irreducible);
     }
+  }
+  for (int i = 0; i < static_cast<int>(held.size()); ++i) {
+    const int r = BeliefSnapshot::Row(i);
+    b.covariance.block<6, 6>(r, r) += held[i];
   }
   return b;
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "camnet/explore/plan_prediction.h"
 #include "camnet/geometry/pose3.h"
@@ -141,6 +142,33 @@ TEST(PlanPrediction, ANewCameraIsPlacedFromTheRobotAndItsFirstImage) {
   const Mat6 R = model.noise.per_image / 30 + model.noise.shared;
   const Eigen::MatrixXd expected = (placed.inverse() + H.transpose() * R.inverse() * H).inverse();
   EXPECT_LT(RelativeDifference(after.covariance, expected), 0.05);
+}
+
+// With the shared error held irreducible, no number of visits takes a camera below its bias:
+// the camera block stays >= the bias (Loewner order), while the reducible model lets it go.
+TEST(PlanPrediction, AnIrreducibleBiasStaysThroughAnyNumberOfVisits) {
+  BeliefSnapshot before = RobotAndCamera();
+  const VisitNoise noise = SomeNoise();
+  const Mat6 bias = CameraBiasCovariance(
+      before.T_world_cam[0], PredictVisitMeasurement(before.robot, before.T_world_cam[0]),
+      noise.shared);
+  before.covariance.block<6, 6>(3, 3) += bias;
+  PlanLeg leg;
+  leg.camera = 7;
+  leg.noise = noise;
+  leg.end_pose = before.robot;
+  PredictionOptions options;
+  options.images_per_visit = 100000;
+  options.shared_error_irreducible = true;
+  const BeliefSnapshot held = PredictPlan(before, {leg, leg, leg}, options, nullptr, {bias});
+  const Eigen::SelfAdjointEigenSolver<Mat6> excess(held.covariance.block<6, 6>(3, 3) - bias);
+  EXPECT_GT(excess.eigenvalues().minCoeff(), -1e-12);
+  options.shared_error_irreducible = false;
+  const BeliefSnapshot reducible = PredictPlan(before, {leg, leg, leg}, options);
+  EXPECT_LT(reducible.covariance.block<6, 6>(3, 3).trace(),
+            held.covariance.block<6, 6>(3, 3).trace());
+  options.shared_error_irreducible = true;
+  EXPECT_THROW(PredictPlan(before, {leg}, options, nullptr, {bias, bias}), std::invalid_argument);
 }
 
 TEST(PlanPrediction, RefusesALegWithAnUnknownCameraOrNoNewCameraModel) {

@@ -30,9 +30,10 @@ enum class InformationCriterion { kLogDet, kTrace };
 struct AdaptiveOptions {
   InformationCriterion criterion = InformationCriterion::kLogDet;
   // Weight of distance (criterion units per metre: nats/m for log det, m^2/m for trace) at the
-  // start and once the whole network is known; >= 0.
-  double lambda_start = 0.3;
-  double lambda_end = 0.3;
+  // start and once the whole network is known; >= 0. The default is the sweep's knee on
+  // 30-node Delaunay graphs with the default odometry (docs/exploration.md).
+  double lambda_start = 0.6;
+  double lambda_end = 0.6;
   // Goals per plan: 1 explores the best frontier directly; h > 1 also considers up to h - 1
   // mapped cameras on the way.
   int horizon = 2;

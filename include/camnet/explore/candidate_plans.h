@@ -41,8 +41,10 @@ class CandidatePlanner {
   // The legs of a candidate's route and the belief after them.
   std::vector<PlanLeg> Legs(const ExplorationState& state, const BeliefSnapshot& now,
                             const CandidatePlan& plan) const;
+  // With `irreducible`, each camera's shared image error is held out of the updates
+  // (PredictionOptions::shared_error_irreducible); else as the options say.
   BeliefSnapshot Forecast(const ExplorationState& state, const BeliefSnapshot& now,
-                          const CandidatePlan& plan) const;
+                          const CandidatePlan& plan, bool irreducible = false) const;
 
   // Where a visited place is in `now` (by its camera's estimate when it has one); nullopt for
   // a place never visited.

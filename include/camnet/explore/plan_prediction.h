@@ -23,7 +23,12 @@ struct PredictionOptions {
   int images_per_visit = 10;  // >= 1: images of a mapped camera while the robot passes it
   int manoeuvre_images = 30;  // >= 1: images of a new camera during its manoeuvre
   double manoeuvre_turn_rad = 6.283185307179586;  // >= 0: the manoeuvre's turning (rad)
-  void Validate() const;                          // std::invalid_argument naming the field
+  // Treat each camera's shared image error (its intrinsics) as a constant error of its frame
+  // that no image removes: that part of each camera's covariance (PlanLeg::bias, the belief's
+  // `camera_bias`) is held out of the updates and added back at the end, and visits use the
+  // per-image noise only. False: the shared part is noise of each visit (once per visit).
+  bool shared_error_irreducible = false;
+  void Validate() const;  // std::invalid_argument naming the field
 };
 
 // A new camera as the planner expects to find it: where it hangs relative to the robot when it
@@ -51,10 +56,17 @@ struct PlanLeg {
 };
 
 // The snapshot after the legs. New cameras are appended to cams with ids -1, -2, ... and their
-// blocks to the covariance.
+// blocks to the covariance. With options.shared_error_irreducible, `camera_bias` holds each
+// snapshot camera's irreducible part (box-plus tangent, in the order of cams; empty: none).
 BeliefSnapshot PredictPlan(const BeliefSnapshot& before, const std::vector<PlanLeg>& legs,
                            const PredictionOptions& options,
-                           const NewCameraModel* new_camera = nullptr);
+                           const NewCameraModel* new_camera = nullptr,
+                           const std::vector<Mat6>& camera_bias = {});
+
+// A camera's constant frame error from the shared part of its images' noise at T_cam_robot,
+// in the box-plus tangent of T_world_cam (the rigid error of the camera frame that every one of
+// its images sees).
+Mat6 CameraBiasCovariance(const Pose3& T_world_cam, const Pose3& T_cam_robot, const Mat6& shared);
 
 // The joint after `images` images of camera index i (in `belief`) seeing the robot, each with
 // `noise`: one update with the per-image part averaged and the shared part once.

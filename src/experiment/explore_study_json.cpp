@@ -1,0 +1,343 @@
+// The exploration study's JSON (camnet/experiment/explore_study.h): writing a study, reading one
+// back, and joining the shards of one study.
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "camnet/config/config_error.h"
+#include "camnet/experiment/explore_study.h"
+
+namespace camnet {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+double ReadNumber(const Json& j) { return j.is_null() ? kNaN : j.get<double>(); }
+
+Json ScoreJson(const ExploreStudyScore& s) {
+  Json cameras = Json::array();
+  for (const ExploreStudyCamera& c : s.cameras) {
+    cameras.push_back(
+        {c.cam, c.x, c.y, c.truth_x, c.truth_y, c.cov_xx, c.cov_xy, c.cov_yy, Number(c.error_m)});
+  }
+  return Json{{"cameras_mapped", s.cameras_mapped},
+              {"sigma3_area_m2_mean", Number(s.sigma3_area_m2_mean)},
+              {"camera_error_mean_m", Number(s.camera_error_mean_m)},
+              {"camera_error_max_m", Number(s.camera_error_max_m)},
+              {"camera_position_rmse_m", Number(s.camera_rmse_m)},
+              {"camera_position_rmse_aligned_m", Number(s.camera_rmse_aligned_m)},
+              {"sigma3_area_origin_frame_m2_mean", Number(s.sigma3_area_origin_m2_mean)},
+              {"camera_error_origin_frame_mean_m", Number(s.camera_error_origin_mean_m)},
+              {"navigation_error_m", Number(s.navigation_error_m)},
+              {"navigation_sigma3_area_m2", Number(s.navigation_sigma3_area_m2)},
+              {"cameras", cameras}};
+}
+
+ExploreStudyScore ScoreFrom(const Json& j) {
+  ExploreStudyScore s;
+  s.cameras_mapped = j.at("cameras_mapped").get<int>();
+  s.sigma3_area_m2_mean = ReadNumber(j.at("sigma3_area_m2_mean"));
+  s.camera_error_mean_m = ReadNumber(j.at("camera_error_mean_m"));
+  s.camera_error_max_m = ReadNumber(j.at("camera_error_max_m"));
+  s.camera_rmse_m = ReadNumber(j.at("camera_position_rmse_m"));
+  s.camera_rmse_aligned_m = ReadNumber(j.at("camera_position_rmse_aligned_m"));
+  s.sigma3_area_origin_m2_mean = ReadNumber(j.at("sigma3_area_origin_frame_m2_mean"));
+  s.camera_error_origin_mean_m = ReadNumber(j.at("camera_error_origin_frame_mean_m"));
+  s.navigation_error_m = ReadNumber(j.at("navigation_error_m"));
+  s.navigation_sigma3_area_m2 = ReadNumber(j.at("navigation_sigma3_area_m2"));
+  for (const Json& c : j.at("cameras")) {
+    s.cameras.push_back({c.at(0).get<int>(), c.at(1).get<double>(), c.at(2).get<double>(),
+                         c.at(3).get<double>(), c.at(4).get<double>(), c.at(5).get<double>(),
+                         c.at(6).get<double>(), c.at(7).get<double>(), ReadNumber(c.at(8))});
+  }
+  return s;
+}
+
+Json RunJson(const ExploreStudyRun& r, bool with_timing) {
+  Json j{{"world_class", r.world_class},
+         {"size", r.size},
+         {"seed", r.seed},
+         {"strategy", r.strategy},
+         {"cameras_total", r.cameras_total},
+         {"decisions", r.decisions},
+         {"distance_m", r.distance_m}};
+  if (!r.driven_by.empty()) {
+    j["driven_by"] = r.driven_by;
+    j["forecast_map_trace_ratio_median"] = Number(r.forecast_map_ratio);
+    j["forecast_new_camera_trace_ratio_median"] = Number(r.forecast_new_ratio);
+    j["forecast_robot_trace_ratio_median"] = Number(r.forecast_robot_ratio);
+    j["forecast_map_reduction_ratio_median"] = Number(r.forecast_reduction_ratio);
+    j["verdict"] = r.verdict;
+  }
+  if (with_timing) {
+    j["planner_seconds_mean"] = Number(r.planner_seconds_mean);
+    j["planner_seconds_max"] = r.planner_seconds_max;
+    j["run_seconds"] = r.run_seconds;
+  }
+  for (const auto& [backend, score] : r.scores) j["scores"][backend] = ScoreJson(score);
+  if (!r.nodes.empty()) {
+    j["nodes"] = r.nodes;
+    j["edges"] = r.edges;
+  }
+  return j;
+}
+
+ExploreStudyRun RunFrom(const Json& j) {
+  ExploreStudyRun r;
+  r.world_class = j.at("world_class").get<std::string>();
+  r.size = j.at("size").get<int>();
+  r.seed = j.at("seed").get<int>();
+  r.strategy = j.at("strategy").get<std::string>();
+  r.cameras_total = j.at("cameras_total").get<int>();
+  r.decisions = j.at("decisions").get<int>();
+  r.distance_m = j.at("distance_m").get<double>();
+  if (j.contains("driven_by")) {
+    r.driven_by = j["driven_by"].get<std::string>();
+    r.forecast_map_ratio = ReadNumber(j.at("forecast_map_trace_ratio_median"));
+    r.forecast_new_ratio = ReadNumber(j.at("forecast_new_camera_trace_ratio_median"));
+    r.forecast_robot_ratio = ReadNumber(j.at("forecast_robot_trace_ratio_median"));
+    r.forecast_reduction_ratio = ReadNumber(j.at("forecast_map_reduction_ratio_median"));
+    r.verdict = j.value("verdict", "");
+  }
+  r.planner_seconds_mean =
+      j.contains("planner_seconds_mean") ? ReadNumber(j["planner_seconds_mean"]) : kNaN;
+  r.planner_seconds_max = j.value("planner_seconds_max", kNaN);
+  r.run_seconds = j.value("run_seconds", kNaN);
+  for (const auto& [backend, score] : j.at("scores").items()) r.scores[backend] = ScoreFrom(score);
+  if (j.contains("nodes")) {
+    r.nodes = j["nodes"].get<std::vector<std::array<double, 2>>>();
+    r.edges = j["edges"].get<std::vector<std::array<int, 2>>>();
+  }
+  return r;
+}
+
+Json AdaptiveJson(const AdaptiveOptions& a) {
+  return Json{{"criterion", a.criterion == InformationCriterion::kLogDet ? "d" : "a"},
+              {"lambda_start", a.lambda_start},
+              {"lambda_end", a.lambda_end},
+              {"horizon", a.horizon},
+              {"frontiers", a.frontiers},
+              {"detour_cameras", a.detour_cameras},
+              {"robot_sigma_cap_m", a.robot_sigma_cap_m},
+              {"bound_sigma3_m", a.bound_sigma3_m},
+              {"images_per_visit", a.prediction.images_per_visit}};
+}
+
+AdaptiveOptions AdaptiveFrom(const Json& j) {
+  AdaptiveOptions a;
+  a.criterion = ParseInformationCriterion(j.at("criterion").get<std::string>());
+  a.lambda_start = j.at("lambda_start").get<double>();
+  a.lambda_end = j.at("lambda_end").get<double>();
+  a.horizon = j.at("horizon").get<int>();
+  a.frontiers = j.at("frontiers").get<int>();
+  a.detour_cameras = j.at("detour_cameras").get<int>();
+  a.robot_sigma_cap_m = j.at("robot_sigma_cap_m").get<double>();
+  a.bound_sigma3_m = j.at("bound_sigma3_m").get<double>();
+  a.prediction.images_per_visit = j.at("images_per_visit").get<int>();
+  return a;
+}
+
+Json IntervalJson(const MeanInterval& m) {
+  return Json{{"mean", Number(m.mean)},
+              {"lower", Number(m.lower)},
+              {"upper", Number(m.upper)},
+              {"n", m.count}};
+}
+
+// Order of a job as one process runs them: size, seed, then the strategies' order.
+auto JobKey(const ExploreStudyRun& r, const std::vector<std::string>& strategies) {
+  const auto it = std::find(strategies.begin(), strategies.end(), r.strategy);
+  return std::make_tuple(r.size, r.seed, static_cast<int>(it - strategies.begin()),
+                         r.driven_by == "smoother" ? 1 : 0);
+}
+
+}  // namespace
+
+std::string ExploreStudyJson(const ExploreStudyOptions& options,
+                             const std::vector<ExploreStudyRun>& runs, bool with_timing) {
+  Json j;
+  j["format"] = "camnet-explore-study";
+  j["version"] = 1;
+  std::vector<std::string> backends;
+  for (Backend b : options.backends) backends.push_back(BackendName(b));
+  j["options"] = {
+      {"world_class", options.world_class},
+      {"sizes", options.sizes},
+      {"seeds", options.seeds},
+      {"first_seed", options.first_seed},
+      {"strategies", options.strategies},
+      {"backends", backends},
+      {"config_file", options.config_file},
+      {"knowledge", options.building_map ? "map" : "edges"},
+      {"navigation_m", options.navigation_m},
+      {"adaptive", AdaptiveJson(options.adaptive)},
+      {"shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)}};
+  const ExploreStudySummary summary = SummarizeExploreStudy(runs);
+  Json cells = Json::array();
+  for (const ExploreCell& c : summary.cells) {
+    cells.push_back({{"world_class", c.world_class},
+                     {"size", c.size},
+                     {"strategy", c.strategy},
+                     {"backend", c.backend},
+                     {"runs", c.runs},
+                     {"sigma3_area_m2", IntervalJson(c.area)},
+                     {"distance_m", IntervalJson(c.distance)},
+                     {"camera_error_m", IntervalJson(c.error)},
+                     {"camera_error_min_m", Number(c.error_min_m)},
+                     {"camera_error_max_m", Number(c.error_max_m)},
+                     {"camera_rmse_aligned_m", IntervalJson(c.rmse_aligned)},
+                     {"sigma3_area_origin_frame_m2", IntervalJson(c.area_origin)},
+                     {"camera_error_origin_frame_m", IntervalJson(c.error_origin)},
+                     {"camera_error_origin_frame_min_m", Number(c.error_origin_min_m)},
+                     {"camera_error_origin_frame_max_m", Number(c.error_origin_max_m)},
+                     {"navigation_error_m", IntervalJson(c.navigation_error)},
+                     {"navigation_sigma3_area_m2", IntervalJson(c.navigation_area)}});
+  }
+  j["summary"]["cells"] = cells;
+  Json growth = Json::array();
+  for (const ErrorGrowth& g : summary.growth) {
+    growth.push_back({{"world_class", g.world_class},
+                      {"strategy", g.strategy},
+                      {"backend", g.backend},
+                      {"runs", g.runs},
+                      {"slope_m_per_node", g.slope_m_per_node},
+                      {"slope_interval", {g.slope_lower, g.slope_upper}},
+                      {"intercept_m", g.intercept_m}});
+  }
+  j["summary"]["error_growth"] = growth;
+  Json all = Json::array();
+  for (const ExploreStudyRun& r : runs) all.push_back(RunJson(r, with_timing));
+  j["runs"] = all;
+  return j.dump(1) + "\n";
+}
+
+ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot open file");
+  try {
+    const Json j = Json::parse(in);
+    if (!j.is_object() || j.value("format", "") != "camnet-explore-study") {
+      throw ConfigError(file.string() + ": not a camnet explore study (key 'format')");
+    }
+    ExploreStudyFile study;
+    study.file = file;
+    const Json& o = j.at("options");
+    ExploreStudyOptions& options = study.options;
+    options.world_class = o.at("world_class").get<std::string>();
+    options.sizes = o.at("sizes").get<std::vector<int>>();
+    options.seeds = o.at("seeds").get<int>();
+    options.first_seed = o.at("first_seed").get<int>();
+    options.strategies = o.at("strategies").get<std::vector<std::string>>();
+    options.backends.clear();
+    for (const std::string& b : o.at("backends").get<std::vector<std::string>>()) {
+      options.backends.push_back(ParseBackend(b));
+    }
+    options.config_file = o.at("config_file").get<std::string>();
+    const std::string knowledge = o.at("knowledge").get<std::string>();
+    if (knowledge != "map" && knowledge != "edges") {
+      throw ConfigError(file.string() + ": options.knowledge '" + knowledge +
+                        "' is neither 'map' nor 'edges'");
+    }
+    options.building_map = knowledge == "map";
+    options.navigation_m = o.at("navigation_m").get<double>();
+    if (o.contains("adaptive")) options.adaptive = AdaptiveFrom(o["adaptive"]);
+    const std::string shard = o.at("shard").get<std::string>();
+    char slash = 0;
+    std::istringstream shard_in(shard);
+    if (!(shard_in >> options.shard_index >> slash >> options.shard_count) || slash != '/' ||
+        options.shard_count < 1 || options.shard_index < 0 ||
+        options.shard_index >= options.shard_count) {
+      throw ConfigError(file.string() + ": options.shard '" + shard + "' is not i/n");
+    }
+    for (const Json& r : j.at("runs")) study.runs.push_back(RunFrom(r));
+    return study;
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  }
+}
+
+ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& shards) {
+  if (shards.empty()) throw std::invalid_argument("no shards to merge");
+  const ExploreStudyOptions& first = shards.front().options;
+  const auto same_study = [&](const ExploreStudyOptions& o) {
+    return o.world_class == first.world_class && o.sizes == first.sizes && o.seeds == first.seeds &&
+           o.first_seed == first.first_seed && o.strategies == first.strategies &&
+           o.backends == first.backends && o.config_file == first.config_file &&
+           o.building_map == first.building_map && o.navigation_m == first.navigation_m &&
+           o.shard_count == first.shard_count;
+  };
+  // The job index of a (size, seed), as RunExploreStudy numbers them.
+  std::map<std::pair<int, int>, int> job_index;
+  int index = 0;
+  for (int size : first.sizes) {
+    for (int seed = first.first_seed; seed < first.first_seed + first.seeds; ++seed) {
+      job_index[{size, seed}] = index++;
+    }
+  }
+  std::set<int> shard_seen;
+  std::set<std::tuple<int, int, std::string>> run_seen;
+  ExploreStudyFile merged;
+  merged.file = "merged";
+  merged.options = first;
+  merged.options.shard_index = 0;
+  merged.options.shard_count = 1;
+  for (const ExploreStudyFile& shard : shards) {
+    const std::string name = shard.file.string();
+    if (!same_study(shard.options)) {
+      throw std::invalid_argument(name + ": its options differ from " +
+                                  shards.front().file.string() +
+                                  "'s: not a shard of the same study");
+    }
+    if (!shard_seen.insert(shard.options.shard_index).second) {
+      throw std::invalid_argument(name + ": shard " + std::to_string(shard.options.shard_index) +
+                                  "/" + std::to_string(first.shard_count) + " given twice");
+    }
+    for (const ExploreStudyRun& r : shard.runs) {
+      const auto job = job_index.find({r.size, r.seed});
+      const bool known = job != job_index.end() && r.world_class == first.world_class &&
+                         std::find(first.strategies.begin(), first.strategies.end(), r.strategy) !=
+                             first.strategies.end();
+      if (!known || job->second % first.shard_count != shard.options.shard_index) {
+        throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
+                                    ", seed " + std::to_string(r.seed) + ", " + r.strategy +
+                                    " is not a job of this shard");
+      }
+      if (!run_seen.insert({r.size, r.seed, r.strategy}).second) {
+        throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
+                                    ", seed " + std::to_string(r.seed) + ", " + r.strategy +
+                                    " appears twice");
+      }
+      merged.runs.push_back(r);
+    }
+  }
+  for (int i = 0; i < first.shard_count; ++i) {
+    if (shard_seen.count(i) == 0) {
+      throw std::invalid_argument("shard " + std::to_string(i) + "/" +
+                                  std::to_string(first.shard_count) + " is missing");
+    }
+  }
+  const std::size_t expected = job_index.size() * first.strategies.size();
+  if (merged.runs.size() != expected) {
+    throw std::invalid_argument("the shards hold " + std::to_string(merged.runs.size()) +
+                                " runs of the study's " + std::to_string(expected));
+  }
+  std::stable_sort(merged.runs.begin(), merged.runs.end(),
+                   [&](const ExploreStudyRun& a, const ExploreStudyRun& b) {
+                     return JobKey(a, first.strategies) < JobKey(b, first.strategies);
+                   });
+  return merged;
+}
+
+}  // namespace camnet
