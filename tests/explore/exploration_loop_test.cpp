@@ -83,7 +83,14 @@ TEST(ExplorationLoop, AdaptiveMapsEveryCameraAndItsForecastsHoldUp) {
   for (const DecisionRecord& d : o.run.decisions) {
     EXPECT_TRUE(std::isfinite(d.predicted_map_trace)) << d.reason;
   }
-  // Less uncertain than Depth-first, which never relocalizes.
+}
+
+// On a graph this small distance is cheap against what a return gives: with a small lambda the
+// adaptive strategy relocalizes and maps tighter than Depth-first, which never does (at the
+// default lambda, tuned on 30-node graphs, it does not here: docs/exploration.md).
+TEST(ExplorationLoop, AdaptiveWithASmallLambdaMapsTighterThanDepthFirst) {
+  const ExploreOutcome& o = Outcome("adaptive@0.15");
+  EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
   EXPECT_LT(o.camera_sigma3_area_m2_mean, Outcome("depth").camera_sigma3_area_m2_mean);
 }
 

@@ -165,8 +165,9 @@ TEST(PlanPrediction, AnIrreducibleBiasStaysThroughAnyNumberOfVisits) {
   EXPECT_GT(excess.eigenvalues().minCoeff(), -1e-12);
   options.shared_error_irreducible = false;
   const BeliefSnapshot reducible = PredictPlan(before, {leg, leg, leg}, options);
-  EXPECT_LT(reducible.covariance.block<6, 6>(3, 3).trace(),
-            held.covariance.block<6, 6>(3, 3).trace());
+  const double reducible_trace = reducible.covariance.block<6, 6>(3, 3).trace();
+  const double held_trace = held.covariance.block<6, 6>(3, 3).trace();
+  EXPECT_LT(reducible_trace, held_trace);
   options.shared_error_irreducible = true;
   EXPECT_THROW(PredictPlan(before, {leg}, options, nullptr, {bias, bias}), std::invalid_argument);
 }
