@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "camnet/commands.h"
 #include "camnet/core/limits.h"
@@ -32,7 +33,27 @@ struct PosegraphArgs {
   int max_iterations = 200;
   int threads = 1;
   bool progress = false;
+  bool repair_information = false;
 };
+
+// What --repair-information changed: how many matrices, and by how much (Frobenius norm of the
+// change, absolute and relative to the file's matrix), the largest with its line.
+void PrintRepairs(const std::vector<G2oInformationRepair>& repairs) {
+  if (repairs.empty()) {
+    std::printf("information repair: every information matrix was positive definite\n");
+    return;
+  }
+  const G2oInformationRepair* worst = &repairs.front();
+  for (const G2oInformationRepair& r : repairs) {
+    if (r.relative_change > worst->relative_change) worst = &r;
+  }
+  std::printf(
+      "information repair: %zu matrices not positive definite replaced by the nearest "
+      "positive-definite ones; largest change on line %d: |dI|_F = %.6g (%.3g of |I|_F, "
+      "smallest eigenvalue was %.6g)\n",
+      repairs.size(), worst->line, worst->frobenius_change, worst->relative_change,
+      worst->min_eigenvalue);
+}
 
 void PrintSummary(const PoseGraphSummary& s, const PoseGraphOptions& options, bool three_d) {
   const auto line = [](const char* what, double half_chi2, double sesync) {
@@ -86,6 +107,10 @@ void AddPosegraphCommand(CLI::App& app) {
       ->check(CLI::Range(1, limits::kMaxThreads))
       ->capture_default_str();
   cmd->add_flag("--progress", args->progress, "Print Ceres' per-iteration progress");
+  cmd->add_flag("--repair-information", args->repair_information,
+                "Replace each information matrix that is not positive definite by the nearest "
+                "one with eigenvalues >= 1e-6 x its largest (eigenvalue clipping, Higham 1988) "
+                "and report them; without it such a file is refused");
 
   cmd->callback([args] {
     PoseGraphOptions options;
@@ -101,7 +126,11 @@ void AddPosegraphCommand(CLI::App& app) {
     CheckOutputFolderExists(args->out, "--out");
 
     spdlog::info("reading {}", args->g2o);
-    PoseGraph graph = ReadG2o(args->g2o);
+    G2oReadOptions read_options;
+    read_options.repair_information = args->repair_information;
+    std::vector<G2oInformationRepair> repairs;
+    PoseGraph graph = ReadG2o(args->g2o, read_options, &repairs);
+    if (args->repair_information) PrintRepairs(repairs);
     const PoseGraphSummary summary = OptimizePoseGraph(options, &graph);
     PrintSummary(summary, options, std::holds_alternative<PoseGraph3d>(graph));
     WriteG2o(graph, std::filesystem::path(args->out));

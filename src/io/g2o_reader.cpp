@@ -8,12 +8,14 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "camnet/config/config_node.h"
 #include "camnet/io/g2o.h"
+#include "camnet/io/nearest_positive_definite.h"
 
 namespace camnet {
 namespace {
@@ -47,7 +49,9 @@ std::vector<Token> Tokenize(std::string_view line) {
 
 class LineParser {
  public:
-  LineParser(const std::string& source, int line) : source_(source), line_(line) {}
+  LineParser(const std::string& source, int line, const G2oReadOptions& options,
+             std::vector<G2oInformationRepair>* repairs)
+      : source_(source), line_(line), options_(options), repairs_(repairs) {}
 
   [[noreturn]] void Fail(int column, const std::string& message) const {
     throw ConfigError(source_ + ":" + std::to_string(line_) + ":" + std::to_string(column) + ": " +
@@ -108,15 +112,30 @@ class LineParser {
         m(r, c) = m(c, r) = Number(tokens[k++]);
       }
     }
-    if (Eigen::LLT<Eigen::Matrix<double, N, N>>(m).info() != Eigen::Success) {
-      Fail(tokens[first].column, "information matrix is not positive definite");
+    if (Eigen::LLT<Eigen::Matrix<double, N, N>>(m).info() == Eigen::Success) return m;
+    if (!options_.repair_information) {
+      Fail(tokens[first].column,
+           "information matrix is not positive definite (camnet posegraph "
+           "--repair-information replaces it by its nearest positive-definite matrix)");
     }
-    return m;
+    PositiveDefiniteRepair r;
+    try {
+      r = NearestPositiveDefinite(m, options_.repair_relative_floor);
+    } catch (const std::invalid_argument& e) {
+      Fail(tokens[first].column, std::string("information matrix cannot be repaired: ") + e.what());
+    }
+    if (repairs_) {
+      repairs_->push_back(
+          {line_, r.min_eigenvalue, r.frobenius_change, r.frobenius_change / m.norm()});
+    }
+    return r.matrix;
   }
 
  private:
   const std::string& source_;
   int line_;
+  const G2oReadOptions& options_;
+  std::vector<G2oInformationRepair>* repairs_;
 };
 
 enum class Kind { kNone, kSe2, kSe3 };
@@ -129,7 +148,12 @@ struct Reference {
 
 }  // namespace
 
-PoseGraph ParseG2o(std::istream& in, const std::string& source_name) {
+PoseGraph ParseG2o(std::istream& in, const std::string& source_name, const G2oReadOptions& options,
+                   std::vector<G2oInformationRepair>* repairs) {
+  if (options.repair_information &&
+      !(options.repair_relative_floor > 0.0 && options.repair_relative_floor < 1.0)) {
+    throw std::invalid_argument("G2oReadOptions: repair_relative_floor must be in (0, 1)");
+  }
   PoseGraph2d graph2d;
   PoseGraph3d graph3d;
   Kind kind = Kind::kNone;
@@ -144,7 +168,7 @@ PoseGraph ParseG2o(std::istream& in, const std::string& source_name) {
     if (!text.empty() && text.back() == '\r') text.pop_back();
     const std::vector<Token> tokens = Tokenize(text);
     if (tokens.empty() || tokens.front().text.front() == '#') continue;
-    const LineParser p(source_name, line_number);
+    const LineParser p(source_name, line_number, options, repairs);
     const std::string_view tag = tokens.front().text;
 
     const auto set_kind = [&](Kind k) {
@@ -250,10 +274,11 @@ PoseGraph ParseG2o(std::istream& in, const std::string& source_name) {
   return graph3d;
 }
 
-PoseGraph ReadG2o(const std::filesystem::path& path) {
+PoseGraph ReadG2o(const std::filesystem::path& path, const G2oReadOptions& options,
+                  std::vector<G2oInformationRepair>* repairs) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path.string() + ": cannot open g2o file");
-  return ParseG2o(in, path.string());
+  return ParseG2o(in, path.string(), options, repairs);
 }
 
 }  // namespace camnet

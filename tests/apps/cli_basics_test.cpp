@@ -68,5 +68,27 @@ TEST(CamnetCli, UnknownSubcommandIsAnError) {
   EXPECT_NE(r.exit_code, 0);
 }
 
+// --repair-information: a file with an indefinite information matrix is repaired, reported and
+// optimized; without the flag it is refused.
+TEST(CamnetCli, PosegraphRepairsInformationThatIsNotPositiveDefinite) {
+  const auto dir = std::filesystem::temp_directory_path() / "camnet_cli_posegraph_repair";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "in.g2o") << "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0.9 0.1 0\n"
+                                   "VERTEX_SE2 2 2.1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                                   "EDGE_SE2 1 2 1 0 0 1 0 0 -1 0 1\nFIX 0\n";
+  const std::string args = "posegraph --g2o '" + (dir / "in.g2o").string() + "' --out '" +
+                           (dir / "out.g2o").string() + "'";
+  const CliResult refused = RunCamnet(args);
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_THAT(refused.output, HasSubstr("--repair-information"));
+  const CliResult r = RunCamnet(args + " --repair-information");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("information repair: 1 matrices not positive definite"));
+  EXPECT_THAT(r.output, HasSubstr("largest change on line 5"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out.g2o"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace camnet::testing

@@ -7,11 +7,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "camnet/config/config_node.h"
 #include "camnet/geometry/pose2.h"
@@ -225,6 +229,64 @@ TEST(G2oTest, MalformedLinesNameFileLineAndColumn) {
               StartsWith("graph.g2o:1:25: quaternion (qx qy qz qw) has norm 0.707"));
   EXPECT_THAT(ParseError("# nothing but a comment\n"),
               StartsWith("graph.g2o:1:1: no VERTEX or EDGE line"));
+}
+
+TEST(G2oTest, RepairReplacesOnlyTheMatricesThatAreNotPositiveDefinite) {
+  // Edge 0-1 is positive definite, edge 1-2 has information diag(1, -1, 1) (eigenvalue -1),
+  // edge 2-3 a rank-deficient [[1, 1], [1, 1]] translation block.
+  const std::string text =
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\nVERTEX_SE2 3 3 0 0\n"
+      "EDGE_SE2 0 1 1 0 0 4 1 0 3 0 2\n"
+      "EDGE_SE2 1 2 1 0 0 1 0 0 -1 0 1\n"
+      "EDGE_SE2 2 3 1 0 0 1 1 0 1 0 1\n";
+  EXPECT_THAT(ParseError(text), HasSubstr("--repair-information"));
+  G2oReadOptions options;
+  options.repair_information = true;
+  std::vector<G2oInformationRepair> repairs;
+  std::istringstream in(text);
+  const auto graph = std::get<PoseGraph2d>(ParseG2o(in, "graph.g2o", options, &repairs));
+  ASSERT_EQ(repairs.size(), 2u);
+  EXPECT_EQ(repairs[0].line, 6);
+  EXPECT_EQ(repairs[1].line, 7);
+  EXPECT_NEAR(repairs[0].min_eigenvalue, -1.0, 1e-12);
+  EXPECT_NEAR(repairs[1].min_eigenvalue, 0.0, 1e-12);
+  // The positive-definite edge is as the file gives it.
+  Eigen::Matrix3d first;
+  first << 4, 1, 0, 1, 3, 0, 0, 0, 2;
+  EXPECT_TRUE(graph.edges[0].information == first);
+  // diag(1, -1, 1) -> diag(1, 1e-6, 1): the floor is 1e-6 x the largest eigenvalue (1).
+  Eigen::Matrix3d second = Eigen::Vector3d(1, 1e-6, 1).asDiagonal();
+  EXPECT_LT((graph.edges[1].information - second).norm(), 1e-12);
+  EXPECT_NEAR(repairs[0].frobenius_change, 1.0 + 1e-6, 1e-12);
+  EXPECT_NEAR(repairs[0].relative_change, (1.0 + 1e-6) / std::sqrt(3.0), 1e-12);
+  for (const PoseGraph2dEdge& e : graph.edges) {
+    EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(e.information).info(), Eigen::Success);
+    EXPECT_TRUE(e.information == e.information.transpose());
+  }
+  // A matrix with no positive eigenvalue has nothing to repair towards.
+  std::istringstream zero(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
+      "EDGE_SE2 0 1 1 0 0 -1 0 0 -1 0 -1\n");
+  try {
+    ParseG2o(zero, "graph.g2o", options, &repairs);
+    ADD_FAILURE() << "a negative definite matrix was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), StartsWith("graph.g2o:3:20: information matrix cannot be repaired"));
+  }
+}
+
+TEST(G2oTest, RepairLeavesAPositiveDefiniteFileUnchanged) {
+  const std::string text =
+      "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 10 0.5 0 0 0 0 20 0 0 0 0 30 0 0 0 40 0 0 50 0 60\n";
+  G2oReadOptions options;
+  options.repair_information = true;
+  std::vector<G2oInformationRepair> repairs;
+  std::istringstream in(text);
+  const auto repaired = std::get<PoseGraph3d>(ParseG2o(in, "graph.g2o", options, &repairs));
+  const auto plain = std::get<PoseGraph3d>(Parse(text));
+  EXPECT_TRUE(repairs.empty());
+  EXPECT_TRUE(repaired.edges[0].information == plain.edges[0].information);
 }
 
 TEST(G2oTest, MissingFileIsAConfigError) {

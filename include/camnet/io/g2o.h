@@ -25,15 +25,37 @@
 
 namespace camnet {
 
+// Repairing information matrices that are not positive definite (some public files carry
+// them). Off by default: such a matrix is then an error.
+struct G2oReadOptions {
+  bool repair_information = false;
+  // The repaired matrix's eigenvalues are at least this times its largest one (the nearest
+  // matrix with that floor, camnet/io/nearest_positive_definite.h; docs/reliability.md).
+  double repair_relative_floor = 1e-6;
+};
+
+// One repaired information matrix.
+struct G2oInformationRepair {
+  int line = 0;
+  double min_eigenvalue = 0.0;    // of the matrix as the file gives it
+  double frobenius_change = 0.0;  // |I_repaired - I_file|_F
+  double relative_change = 0.0;   // the same over |I_file|_F
+};
+
 // Reads a g2o file. Throws camnet::ConfigError "file:line:col: what is wrong" for an unknown
 // element, a wrong number of values, a malformed or non-finite number, a bad id, a duplicate
 // vertex, an edge from a vertex to itself, an edge or FIX naming a vertex that has no VERTEX
 // line (when the file has VERTEX lines), a quaternion whose norm is not ~1, an information
 // matrix that is not positive definite, SE(2) and SE(3) elements in one file, or a file with
-// no element at all.
-PoseGraph ReadG2o(const std::filesystem::path& path);
+// no element at all. With options.repair_information an information matrix that is not
+// positive definite is replaced by its nearest positive-definite one and listed in `repairs`
+// (may be null); a matrix with no positive eigenvalue is still an error.
+PoseGraph ReadG2o(const std::filesystem::path& path, const G2oReadOptions& options = {},
+                  std::vector<G2oInformationRepair>* repairs = nullptr);
 // The same from a stream; `source_name` stands in for the file name in messages.
-PoseGraph ParseG2o(std::istream& in, const std::string& source_name);
+PoseGraph ParseG2o(std::istream& in, const std::string& source_name,
+                   const G2oReadOptions& options = {},
+                   std::vector<G2oInformationRepair>* repairs = nullptr);
 
 // Writes VERTEX lines for every pose (ascending id), the edges in order and a FIX line when
 // vertices are fixed, with 17 significant digits so that reading the file back gives the same
