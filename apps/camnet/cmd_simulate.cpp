@@ -86,6 +86,11 @@ int Run(const SimulateOptions& options) {
     fs::remove_all(out);
   }
 
+  if (options.render && !scenario.options.faults.camera_moves.empty()) {
+    std::cerr << "error: --render: the scenario's faults.camera_moves are not rendered (the "
+                 "renderer draws every camera where it first hung); simulate without --render\n";
+    return 1;
+  }
   scenario.options.odometry_noise =
       scenario.options.odometry_noise.Scaled(options.odometry_noise_scale);
   if (options.pixel_sigma) scenario.options.observation.pixel_sigma = *options.pixel_sigma;
@@ -119,6 +124,13 @@ int Run(const SimulateOptions& options) {
             << "distance    " << s.distance_m << " m in " << s.duration_s << " s (" << scenario.laps
             << " laps)\n"
             << "written     " << out.string() << "\n";
+  if (scenario.options.faults.Any()) {
+    std::cout << "faults      " << run.outlier_tags << " outlier tags";
+    for (const Simulator::AppliedMove& m : run.camera_moves) {
+      std::cout << "; camera " << m.cam << " moved at t_ns " << m.t_ns;
+    }
+    std::cout << " (the ground truth keeps each camera's pose before its move)\n";
+  }
   return 0;
 }
 

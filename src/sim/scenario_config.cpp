@@ -156,7 +156,7 @@ Scenario ParseScenario(const ConfigNode& root, const std::filesystem::path& yaml
   root.ExpectMap();
   root.ExpectKeys({"name", "seed", "target", "odometry_noise", "observation", "motion",
                    "calibration", "world", "camera_defaults", "cameras", "camera_placement",
-                   "start", "route", "render"});
+                   "start", "route", "render", "faults"});
   Scenario s;
   s.source = yaml;
   s.name = root.Get<std::string>("name");
@@ -209,11 +209,19 @@ Scenario ParseScenario(const ConfigNode& root, const std::filesystem::path& yaml
     world["type"].Fail("unknown world type '" + type +
                        "' (expected waypoints, random_graph or floor_plan)");
   }
+  if (const auto n = root.Optional("faults")) scenario_parts::ParseFaults(*n, &s);
   ValidateAt(root, [&] { s.options.Validate(); });
   return s;
 }
 
 }  // namespace
+
+void LoadFaults(const std::filesystem::path& yaml, Scenario* scenario) {
+  const ConfigNode root = ConfigNode::LoadFile(yaml);
+  scenario->options.faults = FaultOptions{};
+  scenario_parts::ParseFaults(root, scenario);
+  scenario->inputs.push_back(yaml);
+}
 
 Scenario LoadScenario(const std::filesystem::path& yaml) {
   return ParseScenario(ConfigNode::LoadFile(yaml), yaml);

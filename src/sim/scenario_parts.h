@@ -21,6 +21,9 @@ void ValidateAt(const ConfigNode& node, F&& validate) {
 // A lens from {resolution, intrinsics, distortion}, each key optional over `base`.
 CameraModel ParseLens(const ConfigNode& node, const CameraModel& base);
 
+// The `faults:` section (camnet/sim/faults.h); camera ids are checked against s->cameras.
+void ParseFaults(const ConfigNode& node, Scenario* s);
+
 // world.type random_graph / floor_plan: fills cameras, graph, floor_plan,
 // start, lap and laps of `s`. `lens` is the nominal lens (camera_defaults),
 // `look_at_height` the target centre's height.

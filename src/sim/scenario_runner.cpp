@@ -102,6 +102,8 @@ ScenarioRun RunScenario(const Scenario& scenario, std::uint64_t seed,
   run.dataset = sim.MakeDataset(scenario.name, scenario.target_config);
   run.images = sim.images();
   run.summary = sim.Summary();
+  run.camera_moves = sim.applied_moves();
+  run.outlier_tags = sim.outlier_tags();
   return run;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,7 @@ void SimulatorOptions::Validate() const {
   calibration.Validate();
   odometry_noise.Validate();
   observation.Validate();
+  faults.Validate();
 }
 
 Simulator::Simulator(std::vector<WorldCamera> cameras, const TargetModel& target,
@@ -28,7 +30,11 @@ Simulator::Simulator(std::vector<WorldCamera> cameras, const TargetModel& target
                      std::shared_ptr<const Occluder> occluder,
                      std::shared_ptr<const ObservationSource> source)
     : cameras_(std::move(cameras)),
+      initial_cameras_(cameras_),
       options_(options),
+      target_(target),
+      occluder_(occluder),
+      custom_source_(source != nullptr),
       seed_(seed),
       fast_(std::make_shared<FastObservationSource>(cameras_, target, options.observation,
                                                     std::move(occluder))),
@@ -40,6 +46,17 @@ Simulator::Simulator(std::vector<WorldCamera> cameras, const TargetModel& target
       pose_(start) {
   options_.Validate();
   for (const WorldCamera& c : cameras_) state_[c.id] = CameraState{};
+  for (const CameraMove& m : options_.faults.camera_moves) {
+    if (state_.count(m.cam) == 0) {
+      throw std::invalid_argument("Simulator: faults.camera_moves names camera " +
+                                  std::to_string(m.cam) + ", which is not in the world");
+    }
+    if (custom_source_) {
+      throw std::invalid_argument(
+          "Simulator: faults.camera_moves need the fast observation path (a moved camera is "
+          "not re-rendered)");
+    }
+  }
   pose_.theta = WrapAngle(pose_.theta);
   start_ = pose_;
   odometry_.push_back({t_ns_, Pose2{}});
@@ -53,9 +70,45 @@ bool Simulator::IsCalibrated(int cam) const {
 }
 
 void Simulator::Record(const Pose2& measured) {
-  odometry_.push_back({t_ns_, measured});
+  // A clock jump shifts the odometry's stamps only; truth and images keep the true clock.
+  std::int64_t stamp = t_ns_;
+  for (const ClockJump& j : options_.faults.clock_jumps) {
+    if (t_ns_ - kSimulationStartNs >= static_cast<std::int64_t>(std::llround(j.t_s * 1e9))) {
+      stamp += static_cast<std::int64_t>(std::llround(j.jump_s * 1e9));
+    }
+  }
+  odometry_.push_back({stamp, measured});
   truth_.push_back({t_ns_, pose_});
+  ApplyCameraMoves();
   ApplyPolicy();
+}
+
+void Simulator::ApplyCameraMoves() {
+  bool moved = false;
+  for (const CameraMove& m : options_.faults.camera_moves) {
+    const std::int64_t at = kSimulationStartNs + std::llround(m.t_s * 1e9);
+    if (t_ns_ < at) continue;
+    const bool done = std::any_of(applied_moves_.begin(), applied_moves_.end(),
+                                  [&](const AppliedMove& a) { return a.cam == m.cam; });
+    if (done) continue;
+    for (WorldCamera& c : cameras_) {
+      if (c.id != m.cam) continue;
+      const Eigen::Vector3d rotation = m.rotation_deg * (std::numbers::pi / 180.0);
+      Eigen::Isometry3d T = c.T_world_cam;
+      T.translation() += m.translation_m;
+      if (rotation.norm() > 0.0) {
+        T.linear() = T.linear() *
+                     Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+      }
+      c.T_world_cam = T;
+      applied_moves_.push_back({m.cam, t_ns_, T});
+      moved = true;
+    }
+  }
+  if (!moved) return;
+  fast_ =
+      std::make_shared<FastObservationSource>(cameras_, target_, options_.observation, occluder_);
+  source_ = fast_;
 }
 
 void Simulator::Step(const Pose2& increment) {
@@ -97,6 +150,10 @@ void Simulator::ApplyPolicy() {
 }
 
 bool Simulator::TakeImage(int cam) {
+  // A gap takes out the images of a calibrated camera, never a calibration image.
+  if (cam != calibrating_ && ImageMissing(options_.faults, cam, t_ns_, kSimulationStartNs)) {
+    return false;
+  }
   ObservationRequest request;
   request.cam = cam;
   request.t_ns = t_ns_;
@@ -104,6 +161,8 @@ bool Simulator::TakeImage(int cam) {
   request.seed = ImageSeed(seed_, cam, t_ns_);
   images_.push_back(request);
   ImageObservation obs = source_->Observe(request);
+  if (cam != calibrating_)
+    outlier_tags_ += ApplyOutliers(options_.faults, target_, request.seed, &obs);
   const bool any = !obs.tags.empty();
   if (any) observations_.push_back(std::move(obs));
   return any;
@@ -158,7 +217,7 @@ Dataset Simulator::MakeDataset(const std::string& name,
   GroundTruth gt;
   gt.robot = truth_;
   for (int id : d.cameras) {
-    const WorldCamera& camera = FindCamera(cameras_, id);
+    const WorldCamera& camera = FindCamera(initial_cameras_, id);
     gt.cameras.push_back(CameraTruth{camera.id, camera.T_world_cam, camera.camera});
   }
   d.groundtruth = std::move(gt);

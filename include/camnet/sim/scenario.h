@@ -28,6 +28,7 @@
 //   start: [x, y, heading_deg]   # waypoints worlds
 //   route: {laps: 3, waypoints: [[x, y], ...]}   or   {laps: 1, visit: all | [node ids]}
 //   render: {...}                # camnet/sim/render_config.h
+//   faults: {...}                # injected outliers and faults, camnet/sim/faults.h (none)
 //
 // The world (nodes, camera poses, lenses) depends on the file only, never on
 // the run seed: --seed changes the noise, not the building.
@@ -72,5 +73,8 @@ Scenario LoadScenario(const std::filesystem::path& yaml);
 // floor plan image) are relative to `base_dir`.
 Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
                                 const std::filesystem::path& base_dir);
+// A file holding a `faults:` section's keys alone (src/sim/scenario_faults.cpp), checked against
+// the scenario's cameras; it replaces scenario->options.faults and is added to its inputs.
+void LoadFaults(const std::filesystem::path& yaml, Scenario* scenario);
 
 }  // namespace camnet

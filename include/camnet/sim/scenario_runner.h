@@ -18,7 +18,9 @@ struct ScenarioRun {
   Dataset dataset;                         // detections + ground truth, no image files
   std::vector<ObservationRequest> images;  // every image taken (for rendering)
   SimulationSummary summary;
-  std::vector<std::int64_t> lap_end_ns;  // time each lap was completed
+  std::vector<std::int64_t> lap_end_ns;              // time each lap was completed
+  std::vector<Simulator::AppliedMove> camera_moves;  // faults.camera_moves as they happened
+  int outlier_tags = 0;                              // tags changed by the outlier faults
 };
 
 // `progress` (may be empty) is called with the fraction done, 0..1. Throws

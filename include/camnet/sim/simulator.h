@@ -31,6 +31,7 @@
 #include "camnet/io/dataset.h"
 #include "camnet/odometry/odometry_model.h"
 #include "camnet/sim/fast_observation_source.h"
+#include "camnet/sim/faults.h"
 #include "camnet/sim/manoeuvre.h"
 #include "camnet/sim/observation_source.h"
 #include "camnet/world/motion.h"
@@ -54,6 +55,7 @@ struct SimulatorOptions {
   ManoeuvreOptions calibration;
   OdometryNoise odometry_noise;
   FastObservationOptions observation;  // visibility limits and pixel noise
+  FaultOptions faults;                 // none by default (camnet/sim/faults.h)
 
   void Validate() const;  // std::invalid_argument
 };
@@ -101,6 +103,15 @@ class Simulator {
   const std::vector<ImageObservation>& observations() const { return observations_; }
   // The odometry records so far (the first, at the start, with a zero increment), in time order.
   const std::vector<OdometryRecord>& odometry() const { return odometry_; }
+  // The camera moves of options.faults done so far, each with the time it happened and the
+  // camera's new pose. The dataset's ground truth keeps every camera's pose before its move.
+  struct AppliedMove {
+    int cam = 0;
+    std::int64_t t_ns = 0;
+    Eigen::Isometry3d T_world_cam_after = Eigen::Isometry3d::Identity();
+  };
+  const std::vector<AppliedMove>& applied_moves() const { return applied_moves_; }
+  int outlier_tags() const { return outlier_tags_; }  // tags changed by ApplyOutliers
 
   // The run so far as a dataset with detections and ground truth (no image
   // files: images stays empty). `target_config` is the target YAML to store.
@@ -115,11 +126,18 @@ class Simulator {
     int pass_images = 0;
   };
   void Record(const Pose2& measured);
+  void ApplyCameraMoves();
   void ApplyPolicy();
   bool TakeImage(int cam);
 
   std::vector<WorldCamera> cameras_;
+  std::vector<WorldCamera> initial_cameras_;  // the ground truth: poses before any move
   SimulatorOptions options_;
+  TargetModel target_;
+  std::shared_ptr<const Occluder> occluder_;
+  bool custom_source_ = false;
+  std::vector<AppliedMove> applied_moves_;
+  int outlier_tags_ = 0;
   std::uint64_t seed_;
   std::shared_ptr<const FastObservationSource> fast_;
   std::shared_ptr<const ObservationSource> source_;
