@@ -11,6 +11,7 @@
 #include "camnet/commands.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/eval/metrics_json.h"
+#include "camnet/eval/results_match.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/output_guard.h"
 #include "camnet/io/results.h"
@@ -52,6 +53,11 @@ int RunEval(const EvalArgs& args) {
     return 1;
   }
   const MappingResults results = ReadMappingResults(args.results);
+  if (const std::string warning =
+          CheckResultsMatchDataset(dataset, args.dataset, results, args.results);
+      !warning.empty()) {
+    std::cerr << "warning: " << warning << "\n";
+  }
   const Evaluation evaluation = Evaluate(dataset, results);
   WriteMetricsJson(out, evaluation);
   PrintMap(evaluation.estimate);

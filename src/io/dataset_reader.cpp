@@ -3,8 +3,10 @@
 #include <string>
 
 #include "camnet/config/config_node.h"
+#include "camnet/io/contained_path.h"
 #include "camnet/io/csv_reader.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_identity.h"
 #include "camnet/io/dataset_layout.h"
 #include "camnet/target/target_config.h"
 #include "io/dataset_files.h"
@@ -56,6 +58,9 @@ std::vector<ImageRecord> ReadImages(const fs::path& cam_dir, std::size_t expecte
     ImageRecord r;
     r.t_ns = csv.Int64(0, "timestamp");
     r.file = csv.String(1, "filename");
+    if (const std::string problem = ContainedPathProblem(r.file); !problem.empty()) {
+      csv.Fail("filename '" + r.file + "': " + problem);
+    }
     if (!out.empty() && r.t_ns <= out.back().t_ns) {
       csv.Fail("timestamp " + std::to_string(r.t_ns) + " is not after the previous row's");
     }
@@ -156,6 +161,7 @@ Dataset ReadDataset(const fs::path& dir) {
     }
     d.groundtruth = std::move(truth);
   }
+  d.id = DatasetIdentity(dir, d.cameras);
   return d;
 }
 

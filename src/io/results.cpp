@@ -85,20 +85,22 @@ void WriteMappingResults(const std::filesystem::path& dir, const MappingResults&
   }
   std::filesystem::create_directories(dir);
   WriteTumTrajectory(dir / rf::kTrajectoryTum, results.estimate.trajectory);
-  WriteMapYaml(dir / rf::kCamerasYaml, results.estimate, results.dataset_name, rf::kIntrinsicsDir);
+  WriteMapYaml(dir / rf::kCamerasYaml, results.estimate, results.dataset_name, rf::kIntrinsicsDir,
+               results.dataset_id);
   WriteInnovationsCsv(dir / rf::kInnovationsCsv, results.innovations);
+  WriteCameraMovesCsv(dir / rf::kCameraMovesCsv, results.camera_moves);
   if (results.dead_reckoning) {
     WriteTumTrajectory(dir / rf::kDeadReckoningTum, results.dead_reckoning->trajectory);
     WriteMapYaml(dir / rf::kDeadReckoningCamerasYaml, *results.dead_reckoning, results.dataset_name,
-                 rf::kDeadReckoningIntrinsicsDir);
+                 rf::kDeadReckoningIntrinsicsDir, results.dataset_id);
   }
 }
 
 namespace {
 
 MapEstimate ReadMap(const std::filesystem::path& tum, const std::filesystem::path& yaml,
-                    std::string* dataset_name) {
-  MapEstimate map = ReadMapYaml(yaml, dataset_name);
+                    std::string* dataset_name, std::string* dataset_id) {
+  MapEstimate map = ReadMapYaml(yaml, dataset_name, dataset_id);
   map.trajectory = ReadTumTrajectory2D(tum);
   if (map.trajectory.empty()) throw ConfigError(tum.string() + ": the trajectory is empty");
   if (map.trajectory.back().t_ns != map.final_robot.t_ns) {
@@ -114,15 +116,18 @@ MapEstimate ReadMap(const std::filesystem::path& tum, const std::filesystem::pat
 MappingResults ReadMappingResults(const std::filesystem::path& dir) {
   namespace rf = results_files;
   MappingResults results;
-  results.estimate =
-      ReadMap(dir / rf::kTrajectoryTum, dir / rf::kCamerasYaml, &results.dataset_name);
+  results.estimate = ReadMap(dir / rf::kTrajectoryTum, dir / rf::kCamerasYaml,
+                             &results.dataset_name, &results.dataset_id);
   if (std::filesystem::exists(dir / rf::kDeadReckoningTum) ||
       std::filesystem::exists(dir / rf::kDeadReckoningCamerasYaml)) {
     results.dead_reckoning =
-        ReadMap(dir / rf::kDeadReckoningTum, dir / rf::kDeadReckoningCamerasYaml, nullptr);
+        ReadMap(dir / rf::kDeadReckoningTum, dir / rf::kDeadReckoningCamerasYaml, nullptr, nullptr);
   }
   if (std::filesystem::exists(dir / rf::kInnovationsCsv)) {
     results.innovations = ReadInnovationsCsv(dir / rf::kInnovationsCsv);
+  }
+  if (std::filesystem::exists(dir / rf::kCameraMovesCsv)) {
+    results.camera_moves = ReadCameraMovesCsv(dir / rf::kCameraMovesCsv);
   }
   return results;
 }
@@ -133,6 +138,7 @@ std::vector<std::filesystem::path> MappingResultsInputs(const std::filesystem::p
           dir / rf::kCamerasYaml,
           dir / rf::kIntrinsicsDir,
           dir / rf::kInnovationsCsv,
+          dir / rf::kCameraMovesCsv,
           dir / rf::kDeadReckoningTum,
           dir / rf::kDeadReckoningCamerasYaml,
           dir / rf::kDeadReckoningIntrinsicsDir};

@@ -7,6 +7,7 @@
 
 #include "camnet/config/config_node.h"
 #include "camnet/io/atomic_file.h"
+#include "camnet/io/contained_path.h"
 #include "camnet/io/csv_format.h"
 #include "camnet/io/dataset_layout.h"
 #include "camnet/io/results.h"
@@ -62,7 +63,8 @@ Eigen::Matrix<double, N, N> ReadCovariance(const ConfigNode& node) {
 }  // namespace
 
 void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,
-                  const std::string& dataset_name, const std::string& intrinsics_dir) {
+                  const std::string& dataset_name, const std::string& intrinsics_dir,
+                  const std::string& dataset_id) {
   results_checks::CheckMapEstimate(map, path.string());
   std::string y =
       "# camnet mapping results: the final robot pose and every mapped camera.\n"
@@ -75,6 +77,7 @@ void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,
   y += "version: " + FormatInt(kResultsFormatVersion) + "\n";
   y += "source: \"" + map.source + "\"\n";
   y += "dataset: \"" + dataset_name + "\"\n";
+  if (!dataset_id.empty()) y += "dataset_id: \"" + dataset_id + "\"\n";
   y += std::string("covariance_convention: \"") + kCovarianceConvention + "\"\n";
   const RobotPoseEstimate& r = map.final_robot;
   y += "robot:\n";
@@ -106,11 +109,12 @@ void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,
   WriteFileAtomically(path, y);
 }
 
-MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_name) {
+MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_name,
+                        std::string* dataset_id) {
   const ConfigNode root = ConfigNode::LoadFile(path);
   root.ExpectMap();
-  root.ExpectKeys(
-      {"format", "version", "source", "dataset", "covariance_convention", "robot", "cameras"});
+  root.ExpectKeys({"format", "version", "source", "dataset", "dataset_id", "covariance_convention",
+                   "robot", "cameras"});
   root["format"].Check(root.Get<std::string>("format") == kMapFormat,
                        std::string("expected format '") + kMapFormat + "'");
   const int version = root.Get<int>("version");
@@ -123,6 +127,7 @@ MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_
   MapEstimate map;
   map.source = root.Get<std::string>("source");
   if (dataset_name != nullptr) *dataset_name = root.Get<std::string>("dataset");
+  if (dataset_id != nullptr) *dataset_id = root.Get<std::string>("dataset_id", "");
 
   const ConfigNode robot = root["robot"];
   robot.ExpectMap();
@@ -163,8 +168,8 @@ MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_
     node["num_rejected"].Check(c.num_rejected >= 0, "must be >= 0");
     if (const auto file = node.Optional("intrinsics")) {
       const std::filesystem::path rel = file->As<std::string>();
-      file->Check(!rel.empty() && rel.is_relative(),
-                  "intrinsics must be a path relative to this file's folder");
+      const std::string problem = ContainedPathProblem(rel);
+      file->Check(problem.empty(), "intrinsics: " + problem);
       c.intrinsics = ReadCameraYaml(path.parent_path() / rel);
     }
     map.cameras.push_back(c);

@@ -65,7 +65,9 @@ MappingRun MappingPipeline::Filter(const Dataset& dataset, const PreparedRun& pr
     }
     if (progress && (k + 1 == num_records || k % 1024 == 0)) progress("filter", k + 1, num_records);
   }
-  return feed.Result(dataset.name, prepared.calibrations);
+  MappingRun run = feed.Result(dataset.name, prepared.calibrations);
+  run.results.dataset_id = dataset.id;
+  return run;
 }
 
 MappingRun MappingPipeline::Run(const Dataset& dataset, const std::filesystem::path& dataset_dir,

@@ -1,5 +1,6 @@
 #include "camnet/pipeline/mapping_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,7 @@ using pipeline_internal::EstimatorFeed;
 SessionSetup SessionSetupOf(const Dataset& dataset, const std::filesystem::path& dataset_dir) {
   SessionSetup setup;
   setup.name = dataset.name;
+  setup.dataset_id = dataset.id;
   setup.target = std::make_shared<const TargetModel>(LoadTarget(dataset.target_config));
   setup.initial_pose = dataset.initial_pose;
   setup.odometry_noise = dataset.odometry_noise;
@@ -53,6 +55,37 @@ void SessionOptions::Validate() const {
 }
 
 namespace {
+
+// The smoother's input without what the EKF found to come from moved cameras: each moved
+// camera's detections from the move's onset on are left out, so the offline pass maps the
+// camera where it was before the move instead of averaging the two poses (the EKF maps the
+// new pose as the new identity; docs/reliability.md).
+PreparedRun WithoutMovedDetections(PreparedRun prepared,
+                                   const std::vector<CameraMoveReport>& moves) {
+  if (moves.empty()) return prepared;
+  const auto after_move = [&](int cam, std::int64_t t_ns) {
+    for (const CameraMoveReport& m : moves) {
+      if (m.cam == cam && t_ns >= m.t_onset_ns) return true;
+    }
+    return false;
+  };
+  for (ImageObservation& detection : prepared.detections) {
+    if (after_move(detection.cam, detection.t_ns)) detection.tags.clear();
+  }
+  std::vector<RelativePoseMeasurement> measurements;
+  std::vector<std::size_t> measurement_detection;
+  std::vector<Mat6> shared;
+  for (std::size_t i = 0; i < prepared.measurements.size(); ++i) {
+    if (after_move(prepared.measurements[i].cam, prepared.measurements[i].t_ns)) continue;
+    measurements.push_back(prepared.measurements[i]);
+    measurement_detection.push_back(prepared.measurement_detection[i]);
+    shared.push_back(prepared.measurement_shared_covariance[i]);
+  }
+  prepared.measurements = std::move(measurements);
+  prepared.measurement_detection = std::move(measurement_detection);
+  prepared.measurement_shared_covariance = std::move(shared);
+  return prepared;
+}
 
 const TargetModel& Target(const SessionSetup& setup) {
   if (!setup.target) throw std::invalid_argument("MappingSession: the setup has no target");
@@ -287,6 +320,7 @@ SessionResults MappingSession::Finish(bool smooth, const PipelineProgress& progr
   if (!s.feed) throw std::invalid_argument("MappingSession::Finish: no odometry recorded");
   SessionResults out;
   out.run.name = s.setup.name;
+  out.run.id = s.setup.dataset_id;
   out.run.initial_pose = s.setup.initial_pose;
   out.run.odometry_noise = s.setup.odometry_noise;
   out.run.pixel_sigma = s.setup.pixel_sigma;
@@ -296,6 +330,7 @@ SessionResults MappingSession::Finish(bool smooth, const PipelineProgress& progr
   for (const auto& [cam, outcome] : out.prepared.calibrations) out.run.cameras.push_back(cam);
   out.ekf = s.feed->Result(s.setup.name, out.prepared.calibrations);
   out.ekf.statistics.num_dropped_for_gap += s.dropped_before_start;
+  out.ekf.results.dataset_id = s.setup.dataset_id;
   if (s.options.ekf_joint_camera_covariance) {
     std::vector<int> cams;
     for (const CameraPoseEstimate& camera : out.ekf.results.estimate.cameras) {
@@ -304,8 +339,18 @@ SessionResults MappingSession::Finish(bool smooth, const PipelineProgress& progr
     out.ekf_camera_joint_covariance = s.ekf->CamerasCovariance(cams);
   }
   if (smooth) {
-    out.smoother = RunSmoothing(s.pipeline, out.run, out.prepared, *s.setup.target,
-                                s.options.config.smoothing, &out.ekf.results.estimate, progress);
+    const std::vector<CameraMoveReport>& moves = out.ekf.results.camera_moves;
+    // The EKF's map as a start holds the moved cameras' new identities: the smoother has none.
+    MapEstimate filter_start = out.ekf.results.estimate;
+    std::erase_if(filter_start.cameras, [&](const CameraPoseEstimate& c) {
+      return std::any_of(moves.begin(), moves.end(),
+                         [&](const CameraMoveReport& m) { return m.new_cam == c.cam; });
+    });
+    out.smoother =
+        RunSmoothing(s.pipeline, out.run, WithoutMovedDetections(out.prepared, moves),
+                     *s.setup.target, s.options.config.smoothing, &filter_start, progress);
+    out.smoother->run.results.camera_moves = moves;
+    out.smoother->run.results.dataset_id = s.setup.dataset_id;
   }
   return out;
 }

@@ -327,5 +327,68 @@ TEST_F(BadInputTable, MalformedFilesAndArgumentsAreNamed) {
   });
 }
 
+// Files that do not belong together: a results folder scored against another dataset, ground
+// truth that does not overlap the run in time, paths in data files that leave their folder,
+// and a g2o file whose information is not positive definite without the repair option.
+TEST_F(BadInputTable, FilesThatDoNotBelongTogetherAreRefused) {
+  MakeDataset(/*results=*/true);
+  const CliResult other =
+      RunCamnet(Substitute("simulate -q --scenario {S} --seed 4 --out '{W}/other'", values_));
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  // The same data with its ground truth 10^6 s later.
+  fs::copy(w_ / "data", w_ / "late_truth", fs::copy_options::recursive);
+  {
+    std::istringstream in(ReadBytes(w_ / "late_truth/groundtruth/robot.csv"));
+    std::string line, text;
+    while (std::getline(in, line)) {
+      if (!line.empty() && line[0] != '#') {
+        const std::size_t comma = line.find(',');
+        line = std::to_string(std::stoll(line.substr(0, comma)) + 1'000'000'000'000'000) +
+               line.substr(comma);
+      }
+      text += line + "\n";
+    }
+    WriteText(w_ / "late_truth/groundtruth/robot.csv", text);
+    fs::remove(w_ / "late_truth/groundtruth/robot.tum");
+  }
+  // Image lists naming files outside the dataset.
+  for (const char* name : {"escape", "absolute"}) {
+    fs::copy(w_ / "data", w_ / name, fs::copy_options::recursive);
+  }
+  WriteText(w_ / "escape/cam0/data.csv", "#timestamp [ns],filename\n1000000000,../../graph.g2o\n");
+  WriteText(w_ / "absolute/cam0/data.csv",
+            "#timestamp [ns],filename\n1000000000," + (w_ / "graph.g2o").string() + "\n");
+  // A results folder whose camera names its intrinsics outside it.
+  fs::copy(w_ / "results", w_ / "results_escape", fs::copy_options::recursive);
+  {
+    std::string yaml = ReadBytes(w_ / "results_escape/cameras.yaml");
+    const std::string from = "intrinsics: \"intrinsics/cam0.yaml\"";
+    ASSERT_NE(yaml.find(from), std::string::npos) << yaml;
+    yaml.replace(yaml.find(from), from.size(), "intrinsics: \"../results/intrinsics/cam0.yaml\"");
+    WriteText(w_ / "results_escape/cameras.yaml", yaml);
+  }
+  WriteText(w_ / "indefinite.g2o",
+            "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 -1 0 1\n");
+  WriteText(w_ / "negative.g2o",
+            "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 -1 0 0 -1 0 -1\n");
+  Run({
+      {"eval --dataset '{W}/other' --results '{R}'",
+       "results folder '{R}' was computed from dataset \"small_loop\" with identity fnv1a64:"},
+      {"eval --dataset '{W}/late_truth' --results '{R}'", "they do not overlap in time"},
+      {"map --dataset '{W}/escape' --out '{W}/m'",
+       "cam0/data.csv:2: filename '../../graph.g2o': the path '../../graph.g2o' leaves its "
+       "folder"},
+      {"map --dataset '{W}/absolute' --out '{W}/m'",
+       "cam0/data.csv:2: filename '{W}/graph.g2o': "
+       "absolute path"},
+      {"eval --dataset '{D}' --results '{W}/results_escape'", "results_escape/cameras.yaml:"},
+      {"posegraph --g2o '{W}/indefinite.g2o' --out '{W}/o.g2o'",
+       "indefinite.g2o:3:20: information matrix is not positive definite (camnet posegraph "
+       "--repair-information"},
+      {"posegraph --g2o '{W}/negative.g2o' --out '{W}/o.g2o' --repair-information",
+       "negative.g2o:3:20: information matrix cannot be repaired"},
+  });
+}
+
 }  // namespace
 }  // namespace camnet::testing

@@ -122,6 +122,33 @@ TEST(DatasetRoundTrip, RewritingWhatWasReadGivesTheSameBytes) {
   }
 }
 
+// The identity is the data a run reads: the same bytes elsewhere give the same identity, another
+// odometry or image list another one, and the ground truth (what runs are scored against)
+// none of it.
+TEST(DatasetIdentity, FollowsTheDataNotTheFolderOrTheGroundTruth) {
+  const fs::path a = FreshDir("identity_a");
+  const fs::path b = FreshDir("identity_b");
+  WriteWithImages(a, MakeSyntheticDataset(7));
+  WriteWithImages(b, ReadDataset(a));
+  const std::string id = ReadDataset(a).id;
+  EXPECT_EQ(id.rfind("fnv1a64:", 0), 0u) << id;
+  EXPECT_EQ(id.size(), 8u + 16u);
+  EXPECT_EQ(ReadDataset(b).id, id);
+  // Ground truth moved by a metre: the same identity.
+  Dataset moved_truth = ReadDataset(a);
+  for (StampedPose2& p : moved_truth.groundtruth->robot) p.pose.x += 1.0;
+  const fs::path c = FreshDir("identity_c");
+  WriteWithImages(c, moved_truth);
+  EXPECT_EQ(ReadDataset(c).id, id);
+  // Another odometry: another identity.
+  Dataset other = ReadDataset(a);
+  other.odometry.back().increment.x += 1e-9;
+  const fs::path d = FreshDir("identity_d");
+  WriteWithImages(d, other);
+  EXPECT_NE(ReadDataset(d).id, id);
+  for (const fs::path& dir : {a, b, c, d}) fs::remove_all(dir);
+}
+
 TEST(DatasetRoundTrip, OptionalPartsMayBeAbsent) {
   Dataset in = MakeSyntheticDataset(3);
   in.detections.reset();

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "camnet/io/results.h"
@@ -78,6 +80,44 @@ TEST(ResultsRoundTrip, EveryPartComesBack) {
       EXPECT_EQ(a.whitened_innovation, b.whitened_innovation);
     }
   }
+  fs::remove_all(dir);
+}
+
+TEST(ResultsRoundTrip, DatasetIdentityAndCameraMovesComeBack) {
+  const fs::path dir = testing::FreshResultsDir("identity_moves");
+  MappingResults written = testing::RandomResults(7);
+  written.dataset_id = "fnv1a64:0123456789abcdef";
+  CameraMoveReport move;
+  move.cam = 2;
+  move.new_cam = 10002;
+  move.t_onset_ns = 5'000'000'001;
+  move.t_detected_ns = 6'000'000'002;
+  move.window = 10;
+  move.gated = 7;
+  move.median_chi2 = 1234.5678901234567;
+  written.camera_moves = {move};
+  WriteMappingResults(dir, written);
+  const MappingResults read = ReadMappingResults(dir);
+  EXPECT_EQ(read.dataset_id, written.dataset_id);
+  ASSERT_EQ(read.camera_moves.size(), 1u);
+  const CameraMoveReport& r = read.camera_moves[0];
+  EXPECT_EQ(r.cam, 2);
+  EXPECT_EQ(r.new_cam, 10002);
+  EXPECT_EQ(r.t_onset_ns, move.t_onset_ns);
+  EXPECT_EQ(r.t_detected_ns, move.t_detected_ns);
+  EXPECT_EQ(r.window, 10);
+  EXPECT_EQ(r.gated, 7);
+  EXPECT_EQ(r.median_chi2, move.median_chi2);
+  // A folder without them (written before they existed) reads as "unknown" and "none".
+  fs::remove(dir / results_files::kCameraMovesCsv);
+  std::string yaml = testing::ReadAll(dir / results_files::kCamerasYaml);
+  const std::string line = "dataset_id: \"fnv1a64:0123456789abcdef\"\n";
+  ASSERT_NE(yaml.find(line), std::string::npos);
+  yaml.erase(yaml.find(line), line.size());
+  std::ofstream(dir / results_files::kCamerasYaml) << yaml;
+  const MappingResults old = ReadMappingResults(dir);
+  EXPECT_EQ(old.dataset_id, "");
+  EXPECT_TRUE(old.camera_moves.empty());
   fs::remove_all(dir);
 }
 

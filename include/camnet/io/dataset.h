@@ -74,6 +74,9 @@ struct CalibrationSegment {
 
 struct Dataset {
   std::string name;
+  // The folder's identity (camnet/io/dataset_identity.h), set by ReadDataset; empty for a
+  // dataset made in memory. Results record it, and `camnet eval` checks it.
+  std::string id;
   int version = kDatasetFormatVersion;
   // The target YAML. ReadDataset sets it to dir/target.yaml; WriteDataset
   // copies the file it names to dir/target.yaml.

@@ -11,6 +11,7 @@
 //   <dir>/intrinsics/cam<i>.yaml         the camera's calibration (OpenCV FileStorage,
 //                                        camnet/io/camera_yaml.h)
 //   <dir>/innovations.csv                one row per detection handed to the back-end
+//   <dir>/camera_moves.csv               cameras found moved, with the evidence (may be empty)
 //   <dir>/dead_reckoning.tum             odometry-only robot trajectory
 //   <dir>/dead_reckoning_cameras.yaml    cameras placed by their first measurement from the
 //                                        odometry-only pose, never updated
@@ -79,8 +80,26 @@ struct InnovationRecord {
   Vec6 whitened_innovation = Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
+// A camera the pipeline found moved (camnet/pipeline/pipeline_options.h, move_window): from
+// t_detected_ns on its detections are camera new_cam's. The evidence: `gated` of its latest
+// `window` innovations were gated out, their median r^T S^-1 r `median_chi2`; t_onset_ns
+// is the first gated one of them (when the move showed first).
+struct CameraMoveReport {
+  int cam = 0;
+  int new_cam = 0;
+  std::int64_t t_onset_ns = 0;
+  std::int64_t t_detected_ns = 0;
+  int window = 0;
+  int gated = 0;
+  double median_chi2 = 0.0;
+};
+
 struct MappingResults {
   std::string dataset_name;
+  // The identity of the dataset the run was computed from (Dataset::id), "" when unknown (a
+  // live run without a dataset folder, or a folder written before identities existed).
+  std::string dataset_id;
+  std::vector<CameraMoveReport> camera_moves;  // written in cameras.yaml (camera_moves:)
   MapEstimate estimate;
   std::optional<MapEstimate> dead_reckoning;
   std::vector<InnovationRecord> innovations;
@@ -95,6 +114,9 @@ inline constexpr const char* kInnovationsCsv = "innovations.csv";
 inline constexpr const char* kDeadReckoningTum = "dead_reckoning.tum";
 inline constexpr const char* kDeadReckoningCamerasYaml = "dead_reckoning_cameras.yaml";
 inline constexpr const char* kDeadReckoningIntrinsicsDir = "dead_reckoning_intrinsics";
+inline constexpr const char* kCameraMovesCsv = "camera_moves.csv";
+inline constexpr const char* kCameraMovesHeader =
+    "#cam,new_cam,t_onset_ns,t_detected_ns,window,gated,median_chi2";
 inline constexpr const char* kInnovationsHeader =
     "#cam,t_ns,accepted,chi2,r_x,r_y,r_z,r_rx,r_ry,r_rz,w_0,w_1,w_2,w_3,w_4,w_5";
 }  // namespace results_files
@@ -117,13 +139,19 @@ MappingResults ReadMappingResults(const std::filesystem::path& dir);
 std::vector<std::filesystem::path> MappingResultsInputs(const std::filesystem::path& dir);
 
 // The parts on their own. `intrinsics_dir` is relative to the YAML file's folder.
+// `dataset_id` is written as the key dataset_id when not empty.
 void WriteMapYaml(const std::filesystem::path& path, const MapEstimate& map,
-                  const std::string& dataset_name, const std::string& intrinsics_dir);
-// Returns the map without its trajectory (that lives in the TUM file); *dataset_name is set when
-// given.
-MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_name = nullptr);
+                  const std::string& dataset_name, const std::string& intrinsics_dir,
+                  const std::string& dataset_id = "");
+// Returns the map without its trajectory (that lives in the TUM file); *dataset_name and
+// *dataset_id ("" when the file has none) are set when given.
+MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_name = nullptr,
+                        std::string* dataset_id = nullptr);
 void WriteInnovationsCsv(const std::filesystem::path& path,
                          const std::vector<InnovationRecord>& innovations);
 std::vector<InnovationRecord> ReadInnovationsCsv(const std::filesystem::path& path);
+void WriteCameraMovesCsv(const std::filesystem::path& path,
+                         const std::vector<CameraMoveReport>& moves);
+std::vector<CameraMoveReport> ReadCameraMovesCsv(const std::filesystem::path& path);
 
 }  // namespace camnet

@@ -53,6 +53,7 @@ namespace camnet {
 // What the session must know about the run before its first event.
 struct SessionSetup {
   std::string name = "online";                // the run's name in the results (Dataset::name)
+  std::string dataset_id;                     // the data's identity in the results (Dataset::id)
   std::shared_ptr<const TargetModel> target;  // the target the robot carries (required)
   Pose2 initial_pose;  // at the first odometry record's time: fixes the world frame
   OdometryNoise odometry_noise;
