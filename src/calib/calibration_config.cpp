@@ -75,7 +75,7 @@ CalibrationOptions LoadCalibrationOptions(const ConfigNode& node) {
 PoseEstimateOptions LoadPoseEstimateOptions(const ConfigNode& node) {
   node.ExpectMap();
   node.ExpectKeys({"min_points", "max_rms_px", "huber_scale_px", "max_iterations",
-                   "covariance_scaling", "pixel_sigma_px"});
+                   "covariance_scaling", "pixel_sigma_px", "max_outlier_tags"});
   PoseEstimateOptions o;
   o.min_points = node.Get<int>("min_points", o.min_points);
   o.max_rms_px = node.Get<double>("max_rms_px", o.max_rms_px);
@@ -83,6 +83,7 @@ PoseEstimateOptions LoadPoseEstimateOptions(const ConfigNode& node) {
   o.max_iterations = node.Get<int>("max_iterations", o.max_iterations);
   if (const auto n = node.Optional("covariance_scaling")) o.covariance_scaling = ParseScaling(*n);
   o.pixel_sigma_px = node.Get<double>("pixel_sigma_px", o.pixel_sigma_px);
+  o.max_outlier_tags = node.Get<int>("max_outlier_tags", o.max_outlier_tags);
   ValidateAt(node, o);
   return o;
 }

@@ -50,6 +50,9 @@ void PoseEstimateOptions::Validate() const {
           "PoseEstimateOptions: max_iterations must be in [1, " +
               std::to_string(limits::kMaxIterations) + "], got " + std::to_string(max_iterations));
   Require(Positive(pixel_sigma_px), "PoseEstimateOptions: pixel_sigma_px must be positive");
+  Require(max_outlier_tags >= 0 && max_outlier_tags <= 100,
+          "PoseEstimateOptions: max_outlier_tags must be in [0, 100], got " +
+              std::to_string(max_outlier_tags));
   if (intrinsics_covariance) {
     const auto& C = *intrinsics_covariance;
     Require(C.allFinite(), "PoseEstimateOptions: intrinsics_covariance is not finite");

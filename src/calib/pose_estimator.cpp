@@ -9,7 +9,9 @@
 #include <opencv2/core/eigen.hpp>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -141,10 +143,32 @@ std::optional<TargetPoseEstimate> EstimatePose(const CameraModel& camera,
   return estimate;
 }
 
+namespace {
+
+// The reprojection RMS of each tag (4 consecutive points) at the pose `T_cam_target`.
+std::vector<double> TagRms(const CameraModel& camera, const Eigen::Isometry3d& T_cam_target,
+                           const std::vector<Eigen::Vector3d>& points,
+                           const std::vector<Eigen::Vector2d>& pixels) {
+  std::vector<double> rms;
+  for (std::size_t first = 0; first + 4 <= points.size(); first += 4) {
+    double sum = 0.0;
+    for (std::size_t i = first; i < first + 4; ++i) {
+      Eigen::Vector2d uv;
+      const bool in_front = camera.Project(T_cam_target * points[i], &uv, nullptr, nullptr);
+      sum += in_front ? (uv - pixels[i]).squaredNorm() : std::numeric_limits<double>::infinity();
+    }
+    rms.push_back(std::sqrt(sum / 4));
+  }
+  return rms;
+}
+
+}  // namespace
+
 std::optional<RelativePoseMeasurement> EstimateTargetPose(const CameraModel& camera,
                                                           const TargetModel& target,
                                                           const ImageObservation& observation,
                                                           const PoseEstimateOptions& options) {
+  // Four consecutive points per tag (MakeTagCalibrationImage), so a tag can be dropped whole.
   const CalibrationImage image = MakeTagCalibrationImage(target, observation);
   std::vector<Eigen::Vector3d> points_robot;
   std::vector<Eigen::Vector2d> pixels;
@@ -152,8 +176,22 @@ std::optional<RelativePoseMeasurement> EstimateTargetPose(const CameraModel& cam
     points_robot.insert(points_robot.end(), patch.points_target.begin(), patch.points_target.end());
     pixels.insert(pixels.end(), patch.pixels.begin(), patch.pixels.end());
   }
-  const std::optional<TargetPoseEstimate> estimate =
-      EstimatePose(camera, points_robot, pixels, options);
+  std::optional<TargetPoseEstimate> estimate = EstimatePose(camera, points_robot, pixels, options);
+  // A refused fit may be one bad tag (a wrong id, displaced corners): fit without the rms
+  // limit, drop the tag that fits worst, and try again.
+  PoseEstimateOptions unlimited = options;
+  unlimited.max_rms_px = std::numeric_limits<double>::max();
+  for (int dropped = 0; !estimate && dropped < options.max_outlier_tags; ++dropped) {
+    const std::optional<TargetPoseEstimate> loose =
+        EstimatePose(camera, points_robot, pixels, unlimited);
+    if (!loose) break;
+    const std::vector<double> rms = TagRms(camera, loose->T_cam_target, points_robot, pixels);
+    const std::size_t worst =
+        static_cast<std::size_t>(std::max_element(rms.begin(), rms.end()) - rms.begin());
+    points_robot.erase(points_robot.begin() + 4 * worst, points_robot.begin() + 4 * worst + 4);
+    pixels.erase(pixels.begin() + 4 * worst, pixels.begin() + 4 * worst + 4);
+    estimate = EstimatePose(camera, points_robot, pixels, options);
+  }
   if (!estimate) return std::nullopt;
   RelativePoseMeasurement measurement;
   measurement.cam = observation.cam;

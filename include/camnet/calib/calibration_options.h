@@ -84,6 +84,11 @@ struct PoseEstimateOptions {
   double max_rms_px = 2.0;
   // Robust loss scale (px) of the refinement; <= 0 means plain least squares.
   double huber_scale_px = 0.0;
+  // Tag outliers (EstimateTargetPose only): when the fit's RMS exceeds max_rms_px, the tag with
+  // the largest reprojection RMS is dropped and the fit redone, at most this many times (a
+  // wrong id or displaced corners spoil one tag, not the image; docs/reliability.md). 0: the
+  // image is refused at once.
+  int max_outlier_tags = 2;
   int max_iterations = 50;
   // The EKF wants a steady measurement noise: by default the known corner sigma, not the
   // residual variance of one image's few dozen points.
