@@ -48,6 +48,12 @@ void PrintSummary(const std::string& backend, const MappingRun& run) {
     std::cout << "  " << s.num_dropped_for_gap
               << " detection(s) dropped: too far after their odometry record\n";
   }
+  for (const CameraMoveReport& m : run.results.camera_moves) {
+    std::cout << "  camera " << m.cam << " moved: " << m.gated << " of its last " << m.window
+              << " detections gated out (median chi2 " << m.median_chi2 << "), first at t_ns "
+              << m.t_onset_ns << "; mapped from t_ns " << m.t_detected_ns << " on as camera "
+              << m.new_cam << "\n";
+  }
   const Pose2& p = run.results.estimate.final_robot.pose;
   std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
 }

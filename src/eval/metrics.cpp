@@ -233,6 +233,7 @@ Evaluation Evaluate(const Dataset& dataset, const MappingResults& results) {
         ComputeMapMetrics(*dataset.groundtruth, *results.dead_reckoning, &dataset.odometry);
   }
   e.innovations = ComputeInnovationStatistics(results.innovations);
+  e.camera_moves = results.camera_moves;
   return e;
 }
 

@@ -88,6 +88,17 @@ std::string EvaluationJson(const Evaluation& e) {
   inn["mean_chi2"] = Number(e.innovations.mean_chi2);
   inn["mean_chi2_accepted"] = Number(e.innovations.mean_chi2_accepted);
   j["innovations"] = inn;
+  json moves = json::array();
+  for (const CameraMoveReport& m : e.camera_moves) {
+    moves.push_back({{"cam", m.cam},
+                     {"new_cam", m.new_cam},
+                     {"t_onset_ns", m.t_onset_ns},
+                     {"t_detected_ns", m.t_detected_ns},
+                     {"window", m.window},
+                     {"gated", m.gated},
+                     {"median_chi2", Number(m.median_chi2)}});
+  }
+  j["camera_moves"] = moves;
   return j.dump(2) + "\n";
 }
 

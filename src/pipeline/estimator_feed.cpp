@@ -47,7 +47,8 @@ MapEstimate ReadOut(const Estimator& estimator, const std::string& source,
                     std::vector<StampedPose2> trajectory,
                     const std::map<int, std::int64_t>& t_added,
                     const std::vector<InnovationRecord>& innovations,
-                    const std::map<int, CameraCalibrationOutcome>& calibrations) {
+                    const std::map<int, CameraCalibrationOutcome>& calibrations,
+                    const std::map<int, int>& original) {
   MapEstimate map;
   map.source = source;
   map.trajectory = std::move(trajectory);
@@ -66,7 +67,9 @@ MapEstimate ReadOut(const Estimator& estimator, const std::string& source,
       if (r.cam != cam) continue;
       (r.accepted ? c.num_accepted : c.num_rejected)++;
     }
-    c.intrinsics = IntrinsicsFile(calibrations.at(cam));
+    // A moved camera's new identity has the same lens.
+    const auto it = original.find(cam);
+    c.intrinsics = IntrinsicsFile(calibrations.at(it == original.end() ? cam : it->second));
     map.cameras.push_back(c);
   }
   return map;
@@ -91,7 +94,8 @@ EstimatorFeed::EstimatorFeed(Estimator& estimator, std::string source, const Pos
     : estimator_(&estimator),
       source_(std::move(source)),
       odometry_model_(odometry_model),
-      options_(options) {
+      options_(options),
+      move_monitor_(options.move_window, options.move_min_gated) {
   if (estimator.TimeNs() != t0_ns || !estimator.Cameras().empty()) {
     throw std::invalid_argument("mapping pipeline: the " + source_ +
                                 " estimator must start empty at the run's first odometry time " +
@@ -133,10 +137,18 @@ void EstimatorFeed::Release(int cam) {
   if (dead_reckoning_) dead_reckoning_->ReleaseRobotPose(cam);
 }
 
-void EstimatorFeed::Measure(const Observation& observation, const CameraModel* intrinsics,
+void EstimatorFeed::Measure(const Observation& detected, const CameraModel* intrinsics,
                             const Observation* placement) {
   Stopwatch watch(&seconds_);
   FilterStatistics& stats = run_.statistics;
+  // After a move the detections of the camera are its new identity's.
+  Observation observation = detected;
+  if (const auto it = identity_.find(detected.measurement.cam); it != identity_.end()) {
+    observation.measurement.cam = it->second;
+    // The shared part is taken relative to the old identity's placement measurement, which
+    // the new one does not have: it stays in the measurement's covariance, as independent noise.
+    observation.shared_covariance.setZero();
+  }
   const RelativePoseMeasurement& z = observation.measurement;
   // Detections before the first odometry record have no pose to be fused with.
   if (!t_record_ns_ || z.t_ns < *t_record_ns_) {
@@ -187,6 +199,15 @@ void EstimatorFeed::Measure(const Observation& observation, const CameraModel* i
   ++stats.num_observations;
   (result.accepted ? stats.num_accepted : stats.num_rejected)++;
   run_.results.innovations.push_back(ToRecord(result));
+  if (std::optional<CameraMoveReport> move =
+          move_monitor_.Add(z.cam, z.t_ns, result.accepted, result.chi2)) {
+    const int detected_as = detected.measurement.cam;
+    move->new_cam = z.cam + kMovedCameraIdStride;
+    identity_[detected_as] = move->new_cam;
+    original_[move->new_cam] = detected_as;
+    run_.results.camera_moves.push_back(*move);
+    ++stats.num_camera_moves;
+  }
 }
 
 MappingRun EstimatorFeed::Result(
@@ -200,12 +221,12 @@ MappingRun EstimatorFeed::Result(
   Record(&trajectory, *t_record_ns_, estimator_->RobotPose());
   run.results.dataset_name = dataset_name;
   run.results.estimate = ReadOut(*estimator_, source_, std::move(trajectory), t_added_,
-                                 run.results.innovations, calibrations);
+                                 run.results.innovations, calibrations, original_);
   if (dead_reckoning_) {
     std::vector<StampedPose2> dr = dr_trajectory_;
     Record(&dr, *t_record_ns_, dead_reckoning_->RobotPose());
-    run.results.dead_reckoning =
-        ReadOut(*dead_reckoning_, "dead_reckoning", std::move(dr), dr_t_added_, {}, calibrations);
+    run.results.dead_reckoning = ReadOut(*dead_reckoning_, "dead_reckoning", std::move(dr),
+                                         dr_t_added_, {}, calibrations, original_);
   }
   run.statistics.seconds = seconds_;
   return run;

@@ -9,6 +9,9 @@
 // recorded at every odometry time after the measurements of that time, every Observe's result
 // is logged, and (optionally) an odometry-only EKF runs alongside with the same placements.
 //
+// A camera found moved (CameraMoveMonitor, MappingPipelineOptions::move_window) continues as a
+// new identity, id + kMovedCameraIdStride: its next detection places that one afresh.
+//
 // The batch Filter replays a preparation through it; the online session feeds it live.
 
 #include <cstdint>
@@ -23,6 +26,7 @@
 #include "camnet/estimation/estimator.h"
 #include "camnet/odometry/odometry_model.h"
 #include "camnet/pipeline/mapping_pipeline.h"
+#include "pipeline/camera_move_monitor.h"
 
 namespace camnet::pipeline_internal {
 
@@ -57,6 +61,8 @@ class EstimatorFeed {
   // When each mapped camera was placed (time of the measurement that placed it).
   const std::map<int, std::int64_t>& PlacementTimes() const { return t_added_; }
   const std::vector<InnovationRecord>& Innovations() const { return run_.results.innovations; }
+  // The cameras found moved so far, in the order found.
+  const std::vector<CameraMoveReport>& CameraMoves() const { return run_.results.camera_moves; }
 
   // The run as MappingPipeline::Filter returns it: the estimate (trajectory with the latest
   // record's pose, cameras with the intrinsics of `calibrations`), the dead reckoning, the
@@ -76,6 +82,9 @@ class EstimatorFeed {
   std::map<int, std::int64_t> t_added_;
   std::map<int, std::int64_t> dr_t_added_;
   std::set<int> held_;
+  CameraMoveMonitor move_monitor_;
+  std::map<int, int> identity_;  // camera id in the detections -> its identity after moves
+  std::map<int, int> original_;  // identity after a move -> camera id in the detections
   std::optional<std::int64_t> t_record_ns_;  // the latest odometry record's time
   double seconds_ = 0.0;
 };

@@ -60,7 +60,7 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
   node.ExpectKeys({"detection_source", "detection_workers", "calibration_images",
                    "min_calibration_points", "calibration_retry_images", "max_calibration_attempts",
                    "intrinsics_in_measurement_covariance", "delayed_camera_placement",
-                   "max_detection_odometry_gap_ns"});
+                   "max_detection_odometry_gap_ns", "move_window", "move_min_gated"});
   if (const auto n = node.Optional("detection_source")) {
     o.detection_source = ParseDetectionSource(*n);
   }
@@ -77,6 +77,8 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
       node.Get<bool>("delayed_camera_placement", o.delayed_camera_placement);
   o.max_detection_odometry_gap_ns =
       node.Get<std::int64_t>("max_detection_odometry_gap_ns", o.max_detection_odometry_gap_ns);
+  o.move_window = node.Get<int>("move_window", o.move_window);
+  o.move_min_gated = node.Get<int>("move_min_gated", o.move_min_gated);
   ValidateAt(o, node);
   return o;
 }

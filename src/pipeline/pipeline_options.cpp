@@ -48,6 +48,10 @@ void MappingPipelineOptions::Validate() const {
           "must be >= 1, got " + std::to_string(max_calibration_attempts));
   Require(max_detection_odometry_gap_ns >= 0, "max_detection_odometry_gap_ns",
           "must be >= 0, got " + std::to_string(max_detection_odometry_gap_ns));
+  Require(move_window >= 0 && move_window <= 1000, "move_window",
+          "must be in [0, 1000], got " + std::to_string(move_window));
+  Require(move_window == 0 || (move_min_gated >= 1 && move_min_gated <= move_window),
+          "move_min_gated", "must be in [1, move_window], got " + std::to_string(move_min_gated));
   ValidateNested(detector, "detector");
   ValidateNested(calibration, "calibration");
   ValidateNested(pose_estimate, "pose_estimate");

@@ -79,6 +79,22 @@ void CommitStagingFolder(const fs::path& staging, const fs::path& out_in) {
   SyncFolder(out.parent_path());
 }
 
+namespace {
+
+// The measurements as the EKF used them: a moved camera's, from the time it was found moved,
+// belong to its new identity (the smoother's input already left them out).
+std::vector<RelativePoseMeasurement> AsSplit(std::vector<RelativePoseMeasurement> measurements,
+                                             const std::vector<CameraMoveReport>& moves) {
+  for (RelativePoseMeasurement& z : measurements) {
+    for (const CameraMoveReport& m : moves) {
+      if (z.cam == m.cam && z.t_ns >= m.t_detected_ns) z.cam = m.new_cam;
+    }
+  }
+  return measurements;
+}
+
+}  // namespace
+
 void WriteResultsFolder(const fs::path& out, const std::vector<Backend>& backends,
                         const SessionResults& results) {
   ReplaceFolder(out, [&](const fs::path& staging) { WriteResults(staging, backends, results); });
@@ -98,7 +114,7 @@ void WriteResults(const fs::path& out, const std::vector<Backend>& backends,
     } else {
       WriteMappingResults(dir, results.ekf.results);
       WriteNetworkGraph(dir / "graph.g2o", results.ekf.results.estimate, results.run,
-                        results.prepared.measurements);
+                        AsSplit(results.prepared.measurements, results.ekf.results.camera_moves));
     }
   }
 }

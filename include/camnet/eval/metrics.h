@@ -91,6 +91,9 @@ struct Evaluation {
   MapMetrics estimate;
   std::optional<MapMetrics> dead_reckoning;
   InnovationStatistics innovations;
+  // The cameras the run found moved, as it reported them (camera_moves.csv). The old identity
+  // is scored against the ground truth (the pose before the move); the new one has none.
+  std::vector<CameraMoveReport> camera_moves;
 };
 
 // Metrics of one map. Throws std::invalid_argument when the ground truth has no robot

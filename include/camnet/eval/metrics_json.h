@@ -21,7 +21,9 @@
 //     },
 //     "dead_reckoning": { same keys } (when the results have it),
 //     "innovations": {"num_observations", "num_accepted", "num_rejected", "mean_chi2",
-//                     "mean_chi2_accepted"}
+//                     "mean_chi2_accepted"},
+//     "camera_moves": [{"cam", "new_cam", "t_onset_ns", "t_detected_ns", "window", "gated",
+//                       "median_chi2"}, ...]   (cameras found moved; docs/reliability.md)
 //   }
 
 #include <filesystem>

@@ -96,6 +96,7 @@ struct FilterStatistics {
   int num_dropped_for_gap = 0;                // detections too far after their odometry record
   std::int64_t max_detection_gap_ns = 0;      // largest gap accepted
   std::map<int, std::string> failed_cameras;  // cameras AddCamera refused, with the reason
+  int num_camera_moves = 0;                   // cameras found moved (MappingResults::camera_moves)
   double seconds = 0.0;
 };
 

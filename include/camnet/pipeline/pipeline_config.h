@@ -13,6 +13,8 @@
 //     intrinsics_in_measurement_covariance: true
 //     delayed_camera_placement: true
 //     max_detection_odometry_gap_ns: 0
+//     move_window: 0                  # moved-camera test: window of innovations (0: off)
+//     move_min_gated: 6               # gated out of them that declare the camera moved
 //   detector: {...}        # camnet/detection/detector_config.h
 //   calibration: {...}     # camnet/calib/calibration_config.h
 //   pose_estimate: {...}   # camnet/calib/calibration_config.h

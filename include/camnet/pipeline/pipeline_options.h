@@ -16,6 +16,10 @@ enum class DetectionSource {
   kImages,   // always run the detector on the images (ignores detections.csv)
 };
 
+// A camera found moved becomes camera id + kMovedCameraIdStride from its move on (ids of a
+// camera moved twice grow by the stride again).
+inline constexpr int kMovedCameraIdStride = 10000;
+
 struct MappingPipelineOptions {
   DetectionSource detection_source = DetectionSource::kAuto;
   DetectorOptions detector;   // used when images are detected
@@ -54,6 +58,18 @@ struct MappingPipelineOptions {
   // it would be fused with is not the pose it saw. Simulated datasets have an odometry record
   // at every image time, hence 0; set it to about half the odometry period for real logs.
   std::int64_t max_detection_odometry_gap_ns = 0;
+
+  // Moved cameras (docs/reliability.md): a mapped camera is declared moved when at least
+  // `move_min_gated` of its latest `move_window` innovations were gated out (r^T S^-1 r above
+  // the back-end's gate). Its later detections then belong to a new camera (the id plus
+  // kMovedCameraIdStride), placed afresh from them; the old identity keeps the pose before
+  // the move. Only back-ends that gate online (the EKF) can tell; the offline smoother is given
+  // the EKF's split. move_window 0 (the default) disables the test; else 1 <= move_min_gated <=
+  // move_window. Off by default: it needs a filter whose gate rarely fires on clean data, and
+  // on the office scenario the EKF gates out most detections of its later laps by itself
+  // (docs/reliability.md has the numbers).
+  int move_window = 0;
+  int move_min_gated = 6;
 
   // Throws std::invalid_argument naming the first bad field (including the nested options).
   void Validate() const;
