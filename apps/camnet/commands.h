@@ -31,6 +31,8 @@ void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);
+// `camnet experiment faults` (docs/reliability.md).
+void AddExperimentFaultsCommand(CLI::App& experiment);
 // `camnet experiment explore` and `explore-merge`.
 void AddExperimentExploreCommand(CLI::App& experiment);
 

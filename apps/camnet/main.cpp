@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   camnet::cli::AddExperimentCommand(app);
   camnet::cli::AddExperimentCompareCommand(*app.get_subcommand("experiment"));
   camnet::cli::AddExperimentExploreCommand(*app.get_subcommand("experiment"));
+  camnet::cli::AddExperimentFaultsCommand(*app.get_subcommand("experiment"));
 
   try {
     app.parse(argc, argv);

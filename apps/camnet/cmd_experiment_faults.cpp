@@ -1,0 +1,121 @@
+// `camnet experiment faults --scenario config/office.yaml --faults F.yaml --seeds 20`: the
+// faults study of docs/reliability.md (camnet/experiment/fault_study.h). Each seed is mapped
+// clean and with the faults; prints per seed the camera position RMSE of both back-ends in both
+// runs and what the moved-camera test reported, then the means and the detection counts, and
+// writes them as JSON with --out.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camnet/commands.h"
+#include "camnet/core/limits.h"
+#include "camnet/experiment/fault_study.h"
+#include "camnet/experiment/seed_runner.h"
+#include "camnet/io/atomic_file.h"
+#include "camnet/io/output_guard.h"
+#include "camnet/pipeline/pipeline_config.h"
+#include "camnet/sim/scenario.h"
+
+namespace camnet::cli {
+namespace {
+
+struct FaultStudyArgs {
+  std::string scenario = "config/office.yaml";
+  std::string faults;
+  std::string config;
+  int seeds = 20;
+  int first_seed = 1;
+  int threads = 2;
+  bool no_smoother = false;
+  double odometry_noise_scale = 1.0;
+  std::string out;
+};
+
+int RunStudy(const FaultStudyArgs& args) {
+  FaultStudyOptions options;
+  options.scenario = LoadScenario(args.scenario);
+  if (!args.faults.empty()) LoadFaults(args.faults, &options.scenario);
+  options.scenario.options.odometry_noise =
+      options.scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
+  if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
+  options.smoother = !args.no_smoother;
+  std::vector<InputPath> inputs = {{args.config, "--config"}};
+  for (const auto& file : options.scenario.inputs) inputs.push_back({file, "--scenario"});
+  CheckOutputPath(args.out, "--out", inputs);
+  CheckOutputFolderExists(args.out, "--out");
+
+  const std::vector<FaultSeedResult> results = RunSeeds<FaultSeedResult>(
+      args.seeds, args.first_seed, args.threads,
+      [&](int seed) { return RunFaultSeed(options, seed); },
+      [](int done, int total) {
+        std::fprintf(stderr, "\rseeds %d/%d%s", done, total, done == total ? "\n" : "");
+      });
+  const FaultStudySummary s = SummarizeFaultStudy(results);
+  std::printf("%d seeds of %s with the faults of %s\n", args.seeds, args.scenario.c_str(),
+              args.faults.empty() ? "the scenario" : args.faults.c_str());
+  std::printf("%5s | %9s %9s | %9s %9s | %8s %8s | %5s %5s %8s %5s %5s\n", "seed", "ekf clean",
+              "faulty", "smo clean", "faulty", "outliers", "gated", "moves", "found", "delay s",
+              "FA cl", "FA fa");
+  for (const FaultSeedResult& r : results) {
+    std::printf("%5d | %9.4f %9.4f | %9.4f %9.4f | %8d %8d | %5d %5d %8.1f %5d %5d\n", r.seed,
+                r.clean.ekf_camera_rmse_m, r.faulty.ekf_camera_rmse_m,
+                r.clean.smoother_camera_rmse_m, r.faulty.smoother_camera_rmse_m,
+                r.faulty.outlier_tags, r.faulty.ekf_rejected, r.moves_applied, r.moves_detected,
+                r.max_delay_s, r.false_alarms_clean, r.false_alarms_faulty);
+  }
+  std::printf(
+      "\ncamera position RMSE, mean over seeds: ekf %.4f m clean, %.4f m faulty (x%.3f); "
+      "smoother %.4f m clean, %.4f m faulty (x%.3f)\n",
+      s.ekf_clean_m, s.ekf_faulty_m, s.ekf_faulty_m / s.ekf_clean_m, s.smoother_clean_m,
+      s.smoother_faulty_m, s.smoother_faulty_m / s.smoother_clean_m);
+  std::printf(
+      "  after the SE(2) alignment: ekf %.4f m clean, %.4f m faulty (x%.3f); smoother %.4f m "
+      "clean, %.4f m faulty (x%.3f)\n",
+      s.ekf_clean_aligned_m, s.ekf_faulty_aligned_m, s.ekf_faulty_aligned_m / s.ekf_clean_aligned_m,
+      s.smoother_clean_aligned_m, s.smoother_faulty_aligned_m,
+      s.smoother_faulty_aligned_m / s.smoother_clean_aligned_m);
+  std::printf(
+      "moved cameras: every move found on %d of %d seeds with a move; false alarms on %d "
+      "clean seeds and on %d faulty seeds (of %d)\n",
+      s.seeds_all_moves_detected, s.seeds_with_moves, s.seeds_false_alarm_clean,
+      s.seeds_false_alarm_faulty, s.seeds);
+  if (!args.out.empty()) {
+    WriteFileAtomically(
+        args.out, FaultStudyJson(args.scenario, args.faults, args.first_seed, options, results, s));
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddExperimentFaultsCommand(CLI::App& experiment) {
+  auto args = std::make_shared<FaultStudyArgs>();
+  auto* cmd = experiment.add_subcommand(
+      "faults", "Clean vs faulty runs over seeds: camera RMSE with outliers, moved-camera test");
+  cmd->add_option("--scenario", args->scenario, "Scenario YAML")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  cmd->add_option("--faults", args->faults,
+                  "YAML with the keys of a scenario's faults: section (replaces the scenario's)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--config", args->config, "Mapping config YAML (pipeline, ekf, smoother)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", args->seeds, "Number of seeds")
+      ->check(CLI::Range(1, limits::kMaxSeeds))
+      ->capture_default_str();
+  cmd->add_option("--first-seed", args->first_seed, "First seed")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Seeds run in parallel")
+      ->check(CLI::Range(1, limits::kMaxThreads))
+      ->capture_default_str();
+  cmd->add_option("--odometry-noise-scale", args->odometry_noise_scale,
+                  "Multiply k_d, k_r, k_drift of the scenario")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--no-smoother", args->no_smoother, "Map with the EKF only (faster)");
+  cmd->add_option("--out", args->out, "Write the study as JSON");
+  cmd->callback([args] { SetExitCode(RunStudy(*args)); });
+}
+
+}  // namespace camnet::cli
