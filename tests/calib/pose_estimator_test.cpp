@@ -150,10 +150,41 @@ TEST(PoseEstimatorTest, UntrustworthyDetectionsGiveNoMeasurement) {
   for (TagObservation& tag : unknown.tags) tag.tag_id += 1000;  // not on the target
   EXPECT_FALSE(EstimateTargetPose(camera, scene.target, unknown, {}).has_value());
 
-  // Two tags' ids swapped: the corners contradict the target, the fit's RMS gives it away.
+  // Two tags' ids swapped: the corners contradict the target, the fit's RMS gives it away
+  // (with the outlier-tag rule off; it is on by default, next test).
   ImageObservation swapped = scene.exact();
   std::swap(swapped.tags[0].tag_id, swapped.tags[swapped.tags.size() - 1].tag_id);
-  EXPECT_FALSE(EstimateTargetPose(camera, scene.target, swapped, {}).has_value());
+  PoseEstimateOptions strict;
+  strict.max_outlier_tags = 0;
+  EXPECT_FALSE(EstimateTargetPose(camera, scene.target, swapped, strict).has_value());
+  // Three wrong tags are more than the default two the rule may drop.
+  ImageObservation three = scene.exact();
+  for (int i = 0; i < 3; ++i) {
+    three.tags[i].corners[0] += Eigen::Vector2d(30.0, 0.0);
+    three.tags[i].corners[2] += Eigen::Vector2d(0.0, -30.0);
+  }
+  EXPECT_FALSE(EstimateTargetPose(camera, scene.target, three, {}).has_value());
+}
+
+// A wrong id or displaced corners spoil one tag, not the image: the tag that fits worst is
+// dropped (max_outlier_tags) and the rest give the exact pose.
+TEST(PoseEstimatorTest, AnOutlierTagIsDroppedNotTheImage) {
+  const Scene scene;
+  const CameraModel& camera = scene.camera.camera;
+  const int n = static_cast<int>(scene.exact().tags.size());
+  ImageObservation swapped = scene.exact();
+  std::swap(swapped.tags[0].tag_id, swapped.tags[n - 1].tag_id);
+  const auto z = EstimateTargetPose(camera, scene.target, swapped, {});
+  ASSERT_TRUE(z.has_value());
+  EXPECT_EQ(z->num_points, 4 * (n - 2));
+  EXPECT_LT(BoxMinus(z->T_cam_robot, scene.truth()).norm(), 1e-8);
+
+  ImageObservation displaced = scene.exact();
+  for (Eigen::Vector2d& corner : displaced.tags[n / 2].corners) corner += Eigen::Vector2d(30, 20);
+  const auto d = EstimateTargetPose(camera, scene.target, displaced, {});
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->num_points, 4 * (n - 1));
+  EXPECT_LT(BoxMinus(d->T_cam_robot, scene.truth()).norm(), 1e-8);
 }
 
 TEST(PoseEstimatorTest, DuplicatedAndForeignTagsAreIgnored) {
