@@ -48,6 +48,8 @@ camnet::AdaptiveOptions ToAdaptiveOptions(const AdaptiveArgs& args);
 void AddExperimentCommand(CLI::App& app);
 // `camnet experiment compare`, added to the `experiment` subcommand.
 void AddExperimentCompareCommand(CLI::App& experiment);
+// `camnet experiment faults` (docs/reliability.md).
+void AddExperimentFaultsCommand(CLI::App& experiment);
 // `camnet experiment explore` and `explore-merge`.
 void AddExperimentExploreCommand(CLI::App& experiment);
 
