@@ -12,6 +12,9 @@ endif()
 option(CAMNET_BUILD_TESTS "Build the unit tests" ON)
 option(CAMNET_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CAMNET_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+# libFuzzer targets for every parser (tests/fuzz, docs/reliability.md): clang only. Everything
+# is compiled with libFuzzer's coverage instrumentation; only the fuzz targets link libFuzzer.
+option(CAMNET_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # A compiler cache when there is one (the build works the same without it).
@@ -21,8 +24,18 @@ if(CAMNET_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_C_COMPILER_LAUNCHER ${CAMNET_CCACHE})
 endif()
 if(CAMNET_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # UBSan findings are fatal (-fno-sanitize-recover): a finding fails the test that hit it
+  # instead of scrolling past in its log.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(CAMNET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CAMNET_FUZZ needs clang (cmake --preset asan, or "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -80,4 +93,7 @@ if(CAMNET_BUILD_TESTS)
   enable_testing()
   find_package(GTest 1.12 REQUIRED)
   add_subdirectory(tests)
+endif()
+if(CAMNET_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
