@@ -31,6 +31,7 @@
 #include "camnet/io/dataset.h"
 #include "camnet/io/dataset_layout.h"
 #include "camnet/io/output_guard.h"
+#include "camnet/pipeline/results_folder.h"
 #include "camnet/target/target_config.h"
 
 namespace camnet::cli {
@@ -151,9 +152,31 @@ std::optional<std::pair<int, int>> ImageSize(const CalibrateOptions& cli, const 
   return std::nullopt;
 }
 
+// The output folder of dataset mode is replaced as a whole, so it may only hold what an earlier
+// run wrote (cam<i>.yaml files): anything else in it is refused before the run, never removed.
+void CheckCalibrationFolder(const std::filesystem::path& out) {
+  std::error_code ec;
+  if (!std::filesystem::exists(out, ec)) return;
+  if (!std::filesystem::is_directory(out, ec)) {
+    throw std::invalid_argument("--out '" + out.string() + "' exists and is not a folder");
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    const bool camera_file = entry.is_regular_file() && name.size() > 8 &&
+                             name.rfind("cam", 0) == 0 &&
+                             name.compare(name.size() - 5, 5, ".yaml") == 0;
+    if (!camera_file) {
+      throw std::invalid_argument("--out '" + out.string() + "' holds '" + name +
+                                  "', which is not a cam<i>.yaml file: the folder is replaced "
+                                  "as a whole, so give a new or a calibration output folder");
+    }
+  }
+}
+
 int RunDataset(const CalibrateOptions& cli) {
   const std::filesystem::path dir = cli.dataset;
-  CheckOutputPath(cli.out, "--out", {{cli.dataset, "--dataset"}, {cli.config, "--config"}});
+  CheckResultsFolderPath(cli.out, {{cli.dataset, "--dataset"}, {cli.config, "--config"}});
+  CheckCalibrationFolder(cli.out);
   const Dataset dataset = ReadDataset(dir);
   if (!dataset.detections) {
     std::cerr << "error: " << dir.string()
@@ -163,8 +186,9 @@ int RunDataset(const CalibrateOptions& cli) {
   }
   const TargetModel target = LoadTarget(dataset.target_config);
   const CalibrationOptions options = LoadOptions(cli);
-  // The output folder is created with the first camera file: a run that calibrates nothing
-  // leaves nothing behind.
+  // The output folder is written after every camera is calibrated, staged in "<out>.partial"
+  // and swapped in with one rename (pipeline/results_folder.h): a run killed at any moment leaves
+  // the previous folder or the new one, and a run that calibrates nothing leaves nothing behind.
   const std::filesystem::path out = cli.out;
   std::printf("dataset     %s (%zu cameras, %zu images with detections)\n", dir.string().c_str(),
               dataset.cameras.size(), dataset.detections->size());
@@ -192,14 +216,19 @@ int RunDataset(const CalibrateOptions& cli) {
         MakeTagCalibrationData(target, CalibrationObservations(dataset, cam), cam, size->first,
                                size->second, cli.max_images, options.min_points_per_view);
     row.result = CalibrateCamera(data, options);
-    if (row.result->ok()) {
-      const std::string name = CameraFolderName(cam);
-      std::filesystem::create_directories(out);
-      WriteResult(out / (name + ".yaml"), *row.result, name);
-    } else {
-      row.reason = row.result->message;
-    }
+    if (!row.result->ok()) row.reason = row.result->message;
     rows.push_back(std::move(row));
+  }
+  const bool any_calibrated = std::any_of(
+      rows.begin(), rows.end(), [](const Row& row) { return row.result && row.result->ok(); });
+  if (any_calibrated) {
+    ReplaceFolder(out, [&](const std::filesystem::path& staging) {
+      for (const Row& row : rows) {
+        if (!row.result || !row.result->ok()) continue;
+        const std::string name = CameraFolderName(row.cam);
+        WriteResult(staging / (name + ".yaml"), *row.result, name);
+      }
+    });
   }
 
   std::printf("%-5s %6s %7s %8s  %-16s %-16s %-16s %-16s %-18s\n", "cam", "images", "points",

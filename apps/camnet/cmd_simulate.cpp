@@ -20,6 +20,7 @@
 #include "camnet/core/limits.h"
 #include "camnet/io/dataset.h"
 #include "camnet/io/output_guard.h"
+#include "camnet/pipeline/results_folder.h"
 #include "camnet/sim/dataset_images.h"
 #include "camnet/sim/renderer.h"
 #include "camnet/sim/scenario.h"
@@ -71,7 +72,7 @@ int Run(const SimulateOptions& options) {
   Scenario scenario = LoadScenario(options.scenario);
   std::vector<InputPath> inputs;
   for (const fs::path& file : scenario.inputs) inputs.push_back({file, "--scenario"});
-  CheckOutputPath(out, "--out", inputs);
+  CheckResultsFolderPath(out, inputs);
   if (fs::exists(out) && !fs::is_empty(out)) {
     if (!options.overwrite) {
       std::cerr << "error: --out " << out.string()
@@ -83,7 +84,6 @@ int Run(const SimulateOptions& options) {
                 << ": it holds no dataset.yaml, so it is not a dataset folder\n";
       return 1;
     }
-    fs::remove_all(out);
   }
 
   scenario.options.odometry_noise =
@@ -94,16 +94,21 @@ int Run(const SimulateOptions& options) {
   const ScenarioRun run = RunScenario(scenario, seed, std::ref(simulate_bar));
   Dataset dataset = run.dataset;
 
-  if (options.render) {
-    const Renderer renderer(LoadTarget(scenario.target_config), scenario.render);
-    const int threads = options.threads > 0
-                            ? options.threads
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    ProgressBar render_bar("render  ", !options.quiet);
-    dataset.images = RenderDatasetImages(out, renderer, scenario.cameras, run.images, threads,
-                                         std::ref(render_bar));
-  }
-  WriteDataset(out, dataset);
+  // The whole folder (images and files) is written into "<out>.partial" and swapped in with one
+  // rename (pipeline/results_folder.h): a run killed at any moment leaves the previous dataset
+  // (with --overwrite) or none, never a mix, and a failed run leaves the old one as it was.
+  ReplaceFolder(out, [&](const fs::path& staging) {
+    if (options.render) {
+      const Renderer renderer(LoadTarget(scenario.target_config), scenario.render);
+      const int threads = options.threads > 0
+                              ? options.threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      ProgressBar render_bar("render  ", !options.quiet);
+      dataset.images = RenderDatasetImages(staging, renderer, scenario.cameras, run.images, threads,
+                                           std::ref(render_bar));
+    }
+    WriteDataset(staging, dataset);
+  });
 
   const SimulationSummary& s = run.summary;
   std::size_t corners = 0;

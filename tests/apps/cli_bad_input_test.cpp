@@ -171,6 +171,12 @@ TEST_F(BadInputTable, OutputsThatWouldDestroyAnInputAreRefused) {
       {"posegraph --g2o '{G}' --out '{G}'", "is the input --g2o"},
       {"posegraph --g2o '{G}' --out '{W}/data/../graph.g2o'", "is the input --g2o"},
       {"calibrate --dataset '{D}' --out '{D}/intrinsics'", "lies inside the input --dataset"},
+      // calibrate replaces its output folder as a whole: one holding anything but cam<i>.yaml
+      // files is refused before the run, never emptied.
+      {"calibrate --dataset '{D}' --out '{R}'", "which is not a cam<i>.yaml file"},
+      {"calibrate --dataset '{D}' --out '{W}/map.yaml'", "exists and is not a folder"},
+      {"calibrate --dataset '{W}/r.partial' --out '{W}/r'",
+       "--out's staging folder '{W}/r.partial' ({D}) is the input --dataset"},
       {"simulate --scenario '{S}' --out '{W}' --overwrite", "contains the input --scenario"},
       {"simulate --scenario '{S}' --out '{S}'", "is the input --scenario"},
       {"experiment nees --scenario '{S}' --seeds 1 --out '{S}'", "is the input --scenario"},
