@@ -6,7 +6,14 @@ BUILD_DIR ?= build/$(PRESET)
 JOBS ?= $(shell nproc)
 CAMNET := $(BUILD_DIR)/bin/camnet
 
-.PHONY: all deps configure build test demo bench format clean
+# The sanitizer and fuzzing builds (docs/reliability.md):
+#   make test PRESET=asan   the whole suite under ASan + UBSan (clang; a cold build is long)
+#   make fuzz               every libFuzzer target for FUZZ_SECONDS each (default 600)
+#   make killtest           SIGKILL at random moments of map/compare/calibrate/simulate
+FUZZ_SECONDS ?= 600
+KILLS ?= 52
+
+.PHONY: all deps configure build test demo bench format clean fuzz killtest
 
 all: build
 
@@ -21,6 +28,14 @@ build: configure
 
 test: deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build build/asan -j $(JOBS) --target fuzz_targets
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) bash apps/scripts/fuzz.sh build/asan $(FUZZ_TARGETS)
+
+killtest: deps build
+	@/usr/bin/python3 apps/scripts/kill_test.py --camnet $(CAMNET) --kills $(KILLS)
 
 demo: deps build
 	@bash apps/scripts/demo.sh $(CAMNET) out/demo
