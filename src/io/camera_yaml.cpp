@@ -5,6 +5,7 @@
 
 #include "camnet/io/camera_yaml.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -46,6 +47,14 @@ class CameraFileReader {
     std::ostringstream buffer;
     buffer << in.rdbuf();
     std::string text = buffer.str();
+    // OpenCV 4.6's FileStorage parser reads a memory buffer partly as a C string: a NUL byte
+    // makes it throw std::length_error from deep inside (found by fuzzing, tests/fuzz). A YAML
+    // file never holds one, so it is refused here with its line.
+    if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+      const auto line = 1 + std::count(text.begin(), text.begin() + nul, '\n');
+      throw ConfigError(path_.string() + ":" + std::to_string(line) +
+                        ": a NUL byte (not a text file)");
+    }
     // OpenCV recognises YAML only by its %YAML directive, which ROS camera_info files omit; XML
     // ('<') and JSON ('{') are recognised by their first character and left alone.
     const std::size_t first = text.find_first_not_of(" \t\r\n");
@@ -59,6 +68,8 @@ class CameraFileReader {
       storage_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } catch (const cv::Exception& e) {
       FailParse(e, added_lines);
+    } catch (const std::exception& e) {
+      Fail(std::string("not a valid OpenCV FileStorage file (") + e.what() + ")");
     }
     if (!storage_.isOpened()) Fail("cannot parse file as OpenCV FileStorage YAML");
     const cv::FileNode root = storage_.root();

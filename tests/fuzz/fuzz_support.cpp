@@ -82,6 +82,9 @@ void Finding(const std::string& what) {
 
 void CheckMessage(const char* what) {
   if (what == nullptr || std::strlen(what) == 0) Finding("an exception with an empty message");
+  // CAMNET_FUZZ_VERBOSE=1 prints each message (to see what a seed or a saved input runs into).
+  static const bool verbose = std::getenv("CAMNET_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "camnet fuzz: error: %s\n", what);
 }
 
 }  // namespace camnet::fuzz
