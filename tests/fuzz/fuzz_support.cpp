@@ -62,13 +62,14 @@ const fs::path& TemplateFolder(const std::string& name) {
              fs::copy_options::recursive);
     it = copies.emplace(name, copy).first;
   }
-  for (const auto& [path, bytes] : Replaced()) WriteBytes(path, bytes);
-  Replaced().clear();
   return it->second;
 }
 
 fs::path ReplaceTemplateFile(const std::string& name, const std::string& relative,
                              std::string_view bytes) {
+  // Put back what the previous input replaced, so each input changes exactly one file.
+  for (const auto& [path, original] : Replaced()) WriteBytes(path, original);
+  Replaced().clear();
   const fs::path file = TemplateFolder(name) / relative;
   Replaced()[file.string()] = ReadAll(file);
   WriteBytes(file, bytes);

@@ -27,10 +27,10 @@ const std::filesystem::path& ScratchDir();
 void WriteBytes(const std::filesystem::path& path, std::string_view bytes);
 
 // A copy of tests/fuzz/data/<name> (a seed dataset or results folder) in the scratch folder,
-// made on the first call; each call first restores the files the last input replaced.
+// made on the first call.
 const std::filesystem::path& TemplateFolder(const std::string& name);
-// Replaces one file (relative to the template's folder) with `bytes`; TemplateFolder() puts the
-// original back on its next call. Returns the file's path.
+// Replaces one file (relative to the template's folder) with `bytes`, after putting back the
+// file the previous call replaced. Returns the file's path.
 std::filesystem::path ReplaceTemplateFile(const std::string& name, const std::string& relative,
                                           std::string_view bytes);
 

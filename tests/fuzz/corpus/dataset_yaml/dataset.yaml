@@ -12,7 +12,7 @@ contents:
   odometry_records: 7
   cameras:
     - {id: 0, images: 2}
-  detection_rows: 176
+  detection_rows: 8
   groundtruth: {robot_poses: 7, cameras: 1}
 # Local calibration manoeuvres: each camera's images inside its segment are its
 # calibration set.
