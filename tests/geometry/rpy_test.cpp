@@ -69,7 +69,11 @@ TEST(RpyTest, RoundTripAtRandomAngles) {
   for (int i = 0; i < 1000; ++i) {
     const Vec3 rpy = RandomRpy(rng);
     const Vec3 back = RpyFromRotation(RotationFromRpy(rpy));
-    EXPECT_LT(MaxAbsDiff(WrapRpyDiff(back, rpy), Vec3::Zero()), 1e-12) << rpy.transpose();
+    // Roll and yaw come from atan2 of matrix entries of size cos(pitch): near gimbal lock their
+    // rounding error grows as eps / cos(pitch) (a draw 1e-4 rad from -pi/2 is off by 1.3e-12
+    // in the clang build), so the bound carries that term.
+    const double tolerance = 1e-12 + 1e-15 / std::abs(std::cos(rpy.y()));
+    EXPECT_LT(MaxAbsDiff(WrapRpyDiff(back, rpy), Vec3::Zero()), tolerance) << rpy.transpose();
   }
 }
 
