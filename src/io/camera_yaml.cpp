@@ -5,6 +5,7 @@
 
 #include "camnet/io/camera_yaml.h"
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -64,6 +65,7 @@ class CameraFileReader {
       text = "%YAML:1.0\n" + text;
       added_lines = 1;
     }
+    if (text[first] != '<' && text[first] != '{') CheckYamlSyntax(text, added_lines);
     try {
       storage_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } catch (const cv::Exception& e) {
@@ -76,6 +78,22 @@ class CameraFileReader {
     if (root.empty() || root.isNone()) Fail("file is empty");
     if (!root.isMap()) Fail("expected a mapping of keys at the top level");
     return root;
+  }
+
+  // OpenCV 4.6's FileStorage YAML parser can loop forever on malformed text (found by fuzzing:
+  // a line of dashes, then a bad mapping line), so YAML text must first parse with yaml-cpp,
+  // which reports the line and column; OpenCV then only reads well-formed YAML. OpenCV's
+  // "%YAML:1.0" directive is not YAML 1.2 syntax: it is blanked, keeping the line count.
+  void CheckYamlSyntax(std::string text, int added_lines) const {
+    if (text.rfind("%YAML:", 0) == 0) text.erase(0, text.find('\n'));
+    try {
+      YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      if (e.mark.is_null()) Fail(e.msg + " (not a valid OpenCV FileStorage file)");
+      throw ConfigError(path_.string() + ":" + std::to_string(e.mark.line + 1 - added_lines) +
+                        ": " + e.msg + " at column " + std::to_string(e.mark.column + 1) +
+                        " (not a valid OpenCV FileStorage file)");
+    }
   }
 
   // OpenCV 4.6 reports parse errors with the function name in `err` and "(<line>): <what>" in

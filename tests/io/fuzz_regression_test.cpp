@@ -50,5 +50,19 @@ TEST_F(FuzzRegression, CameraYamlWithANulByteIsRefusedWithItsLine) {
   }
 }
 
+// OpenCV's FileStorage YAML parser never returned on this one (a line of dashes, then a bad
+// mapping line); the text is now checked as YAML first.
+TEST_F(FuzzRegression, CameraYamlThatHangsOpenCvIsRefusedWithItsLine) {
+  const fs::path file = Input("camera_yaml", "regression-opencv-hang", "cam0.yaml");
+  try {
+    ReadCameraYaml(file);
+    ADD_FAILURE() << "read succeeded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() +
+                                         ":2: illegal map value at column 6 (not a valid "
+                                         "OpenCV FileStorage file)");
+  }
+}
+
 }  // namespace
 }  // namespace camnet
