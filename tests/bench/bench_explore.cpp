@@ -8,6 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "camnet/estimation/ekf/ekf.h"
@@ -112,14 +114,22 @@ Belief HalfExploredWithBelief(const CameraGraph& world) {
       b.ekf->Propagate(t += 1000000000LL, step, odometry.IncrementCovariance(step));
       robot = next;
     }
-    const Pose3 camera = LookAtPose(Vec3(p.x() + 1.5, p.y(), 2.1), Vec3(p.x(), p.y(), 0.5));
-    const Pose3 z = PredictVisitMeasurement(robot, camera);
+    // The camera 1.5 m from the place at the first azimuth from which the target is decoded.
+    Pose3 camera = Pose3::Identity(), z = Pose3::Identity();
+    std::optional<VisitNoise> noise;
+    for (int k = 0; k < 8 && !noise; ++k) {
+      const double a = k * 0.7853981633974483;
+      camera = LookAtPose(Vec3(p.x() + 1.5 * std::cos(a), p.y() + 1.5 * std::sin(a), 2.1),
+                          Vec3(p.x(), p.y(), 0.5));
+      z = PredictVisitMeasurement(robot, camera);
+      noise = PredictVisitNoise(Webcam(), std::nullopt, target, z, 0.3);
+    }
+    if (!noise) throw std::runtime_error("no azimuth sees the target");
     Observation o;
     o.measurement.cam = node;
     o.measurement.t_ns = t;
     o.measurement.T_cam_robot = z;
-    o.measurement.covariance =
-        PredictVisitNoise(Webcam(), std::nullopt, target, z, 0.3).value().per_image;
+    o.measurement.covariance = noise->per_image;
     b.ekf->AddCamera(o, nullptr);
     b.state.node_pose[node] = robot;
     b.state.node_in_camera[node] = z;
