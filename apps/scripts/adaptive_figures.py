@@ -22,10 +22,11 @@ Exits non-zero with a message naming the file when an input is missing or malfor
 """
 
 import argparse
-import json
 import os
 import statistics
 import sys
+
+import study_json
 
 import matplotlib
 
@@ -43,22 +44,11 @@ FORECASTS = [
 
 
 def fail(message):
-    print(f"adaptive_figures: {message}", file=sys.stderr)
-    sys.exit(1)
+    study_json.fail("adaptive_figures", message)
 
 
 def load(path):
-    try:
-        with open(path) as f:
-            study = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        fail(f"{path}: {e}")
-    if not isinstance(study, dict) or study.get("format") != "camnet-explore-study":
-        fail(f"{path}: not a camnet explore study (key 'format')")
-    for key in ("summary", "runs", "options"):
-        if key not in study:
-            fail(f"{path}: key '{key}' missing")
-    return study
+    return study_json.load_study(path, "adaptive_figures")
 
 
 def fmt(iv, digits):

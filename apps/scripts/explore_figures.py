@@ -19,10 +19,11 @@ Exits non-zero with a message naming the file when an input is missing or malfor
 """
 
 import argparse
-import json
 import math
 import os
 import sys
+
+import study_json
 
 import matplotlib
 
@@ -40,22 +41,11 @@ COLOURS = {"depth": "tab:red", "nearest": "tab:blue", "origin": "tab:green"}
 
 
 def fail(message):
-    print(f"explore_figures: {message}", file=sys.stderr)
-    sys.exit(1)
+    study_json.fail("explore_figures", message)
 
 
 def load(path):
-    try:
-        with open(path) as f:
-            study = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        fail(f"{path}: {e}")
-    if not isinstance(study, dict) or study.get("format") != "camnet-explore-study":
-        fail(f"{path}: not a camnet explore study (key 'format')")
-    for key in ("summary", "runs", "options"):
-        if key not in study:
-            fail(f"{path}: key '{key}' missing")
-    return study
+    return study_json.load_study(path, "explore_figures")
 
 
 def strategies(cells):

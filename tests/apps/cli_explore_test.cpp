@@ -190,5 +190,42 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
   EXPECT_NE(r.exit_code, 0);
 }
 
+// A lambda sweep of the adaptive strategy beside Return-to-Nearest: each adaptive run decides
+// on its back-end and carries its forecasts' medians and a verdict field; the script writes the
+// table, the forecasts' honesty and the Pareto plot; bad strategy specs are refused.
+TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
+  const fs::path d = Workspace();
+  auto r =
+      RunCamnet(Cat({"experiment explore --world-class delaunay --sizes 6 --seeds 2 "
+                     "--strategies nearest,adaptive@0.2,adaptive@2 --threads 1 --out ",
+                     Quoted(d / "sweep.json")}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json study = ReadJson(d / "sweep.json");
+  int adaptive = 0;
+  for (const nlohmann::json& run : study.at("runs")) {
+    if (run.at("strategy").get<std::string>().rfind("adaptive", 0) != 0) continue;
+    ++adaptive;
+    EXPECT_EQ(run.at("driven_by"), "ekf");
+    EXPECT_TRUE(run.at("forecast_new_camera_trace_ratio_median").is_number()) << run.dump();
+  }
+  EXPECT_EQ(adaptive, 4);
+  EXPECT_EQ(study.at("options").at("adaptive").at("criterion"), "d");
+  r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/adaptive_figures.py --out ",
+                                   Quoted(d / "figs"), " ", Quoted(d / "sweep.json")}));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("nearest"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(d / "figs" / "adaptive.md"));
+  EXPECT_TRUE(fs::exists(d / "figs" / "pareto_delaunay_6_ekf.png"));
+  for (const char* bad : {"adaptive@x", "nearest@0.1", "greedy"}) {
+    r =
+        RunCamnet(Cat({"experiment explore --world-class delaunay --sizes 6 --seeds 1 "
+                       "--strategies ",
+                       bad, " --out ", Quoted(d / "bad.json")}));
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d / "bad.json"));
+  }
+}
+
 }  // namespace
 }  // namespace camnet

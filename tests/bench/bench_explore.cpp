@@ -77,14 +77,6 @@ void BM_Decision(benchmark::State& state, const std::string& strategy_name, bool
   state.counters["edges"] = static_cast<double>(world.edges.size());
 }
 
-CameraModel Webcam() {
-  CameraModel cam;
-  cam.width = 640;
-  cam.height = 480;
-  cam.params << 790, 790, 320, 240, 0, 0, 0, 0, 0;
-  return cam;
-}
-
 // The half-explored graph with what the adaptive strategy reads: an EKF that drove node to
 // node in the order they were found and mapped the camera over each, the places seen from
 // their cameras, the cameras' intrinsics (1 % focal, 2 px principal point uncertain).
@@ -122,7 +114,7 @@ Belief HalfExploredWithBelief(const CameraGraph& world) {
       camera = LookAtPose(Vec3(p.x() + 1.5 * std::cos(a), p.y() + 1.5 * std::sin(a), 2.1),
                           Vec3(p.x(), p.y(), 0.5));
       z = PredictVisitMeasurement(robot, camera);
-      noise = PredictVisitNoise(Webcam(), std::nullopt, target, z, 0.3);
+      noise = PredictVisitNoise(DefaultWebcam(), std::nullopt, target, z, 0.3);
     }
     if (!noise) throw std::runtime_error("no azimuth sees the target");
     Observation o;
@@ -134,7 +126,7 @@ Belief HalfExploredWithBelief(const CameraGraph& world) {
     b.state.node_pose[node] = robot;
     b.state.node_in_camera[node] = z;
     KnownIntrinsics k;
-    k.camera = Webcam();
+    k.camera = DefaultWebcam();
     k.covariance.diagonal().head<4>() << 62.4, 62.4, 4.0, 4.0;
     b.state.intrinsics[node] = k;
   }

@@ -17,14 +17,6 @@
 namespace camnet {
 namespace {
 
-CameraModel Webcam() {
-  CameraModel cam;
-  cam.width = 640;
-  cam.height = 480;
-  cam.params << 790, 790, 320, 240, 0, 0, 0, 0, 0;
-  return cam;
-}
-
 std::shared_ptr<const TargetModel> Target() {
   static const auto target = std::make_shared<const TargetModel>(
       LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml"));
@@ -45,7 +37,7 @@ struct Corridor {
 void Measure(Ekf* ekf, int cam, double cam_x, const Pose2& robot, bool add) {
   const Pose3 z = PredictVisitMeasurement(robot, CameraOver(cam_x));
   const std::optional<VisitNoise> noise =
-      PredictVisitNoise(Webcam(), std::nullopt, *Target(), z, 0.3);
+      PredictVisitNoise(DefaultWebcam(), std::nullopt, *Target(), z, 0.3);
   ASSERT_TRUE(noise.has_value());
   Observation o;
   o.measurement.cam = cam;
@@ -83,7 +75,7 @@ std::unique_ptr<Corridor> MakeCorridor(double drift_sigma_m) {
   for (const auto& [cam, node] : s.camera_node) {
     const Pose2 at = s.node_pose[node];
     s.node_in_camera[node] = PredictVisitMeasurement(at, CameraOver(at.x));
-    s.intrinsics[cam].camera = Webcam();
+    s.intrinsics[cam].camera = DefaultWebcam();
   }
   return c;
 }

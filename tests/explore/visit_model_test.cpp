@@ -91,17 +91,9 @@ TEST(VisitModel, PlacementInvertsTheMeasurementAndItsJacobiansMatch) {
   }
 }
 
-CameraModel Webcam() {
-  CameraModel cam;
-  cam.width = 640;
-  cam.height = 480;
-  cam.params << 790, 790, 320, 240, 0, 0, 0, 0, 0;
-  return cam;
-}
-
 TEST(VisitModel, ImageNoiseIsThePixelNoiseThroughTheCornersJacobian) {
   const TargetModel target = LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
-  const CameraModel cam = Webcam();
+  const CameraModel cam = DefaultWebcam();
   const Pose2 r = RobotAt(0.0, 0.0, 0.4);
   const Pose3 c = CameraAbove(r, 1.6, 1.5, 2.0);
   const Pose3 z = PredictVisitMeasurement(r, c);
@@ -158,8 +150,9 @@ TEST(VisitModel, NoNoiseWhereTheTargetIsOutOfView) {
   const Pose2 r = RobotAt(0.0, 0.0, 0.0);
   Pose3 c = CameraAbove(r, 1.9, 1.5, 0.0);
   c = Compose(c, Pose3(Eigen::AngleAxisd(3.0, Vec3::UnitY())));  // looking away
-  EXPECT_FALSE(PredictVisitNoise(Webcam(), std::nullopt, target, PredictVisitMeasurement(r, c), 0.3)
-                   .has_value());
+  EXPECT_FALSE(
+      PredictVisitNoise(DefaultWebcam(), std::nullopt, target, PredictVisitMeasurement(r, c), 0.3)
+          .has_value());
 }
 
 }  // namespace
