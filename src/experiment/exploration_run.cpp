@@ -65,6 +65,40 @@ NavigationOutcome Navigate(const ExplorationWorld& world, double path_m, int ori
 
 }  // namespace
 
+ForecastSummary SummarizeForecasts(const std::vector<DecisionRecord>& decisions) {
+  std::vector<double> map_ratio, new_ratio, robot_ratio, reduction_ratio;
+  for (const DecisionRecord& d : decisions) {
+    if (std::isfinite(d.predicted_robot_trace) && d.predicted_robot_trace > 0.0) {
+      robot_ratio.push_back(d.realized_robot_trace / d.predicted_robot_trace);
+    }
+    const double predicted_cut = d.map_trace_before - d.predicted_map_trace;
+    if (std::isfinite(predicted_cut) && predicted_cut >= 0.01 * d.map_trace_before) {
+      reduction_ratio.push_back((d.map_trace_before - d.realized_map_trace) / predicted_cut);
+    }
+    if (std::isfinite(d.predicted_map_trace) && d.predicted_map_trace > 0.0) {
+      map_ratio.push_back(d.realized_map_trace / d.predicted_map_trace);
+    }
+    if (std::isfinite(d.predicted_new_trace) && d.predicted_new_trace > 0.0) {
+      new_ratio.push_back(d.realized_new_trace / d.predicted_new_trace);
+    }
+  }
+  ForecastSummary out;
+  out.forecasts = static_cast<int>(map_ratio.size());
+  out.map_ratio = Median(map_ratio);
+  out.new_camera_ratio = Median(new_ratio);
+  out.robot_ratio = Median(robot_ratio);
+  out.reduction_ratio = Median(reduction_ratio);
+  out.reductions = static_cast<int>(reduction_ratio.size());
+  return out;
+}
+
+std::vector<std::pair<const char*, double*>> ForecastRatioFields(ForecastSummary* s) {
+  return {{"forecast_map_trace_ratio_median", &s->map_ratio},
+          {"forecast_new_camera_trace_ratio_median", &s->new_camera_ratio},
+          {"forecast_robot_trace_ratio_median", &s->robot_ratio},
+          {"forecast_map_reduction_ratio_median", &s->reduction_ratio}};
+}
+
 int FirstMappedCamera(const MapEstimate& map) {
   int first = -1;
   std::int64_t t = 0;
@@ -168,28 +202,7 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.planner_seconds_mean = FiniteMean(planner);
   out.planner_seconds_max =
       planner.empty() ? 0.0 : *std::max_element(planner.begin(), planner.end());
-  std::vector<double> map_ratio, new_ratio, robot_ratio, reduction_ratio;
-  for (const DecisionRecord& d : out.run.decisions) {
-    if (std::isfinite(d.predicted_robot_trace) && d.predicted_robot_trace > 0.0) {
-      robot_ratio.push_back(d.realized_robot_trace / d.predicted_robot_trace);
-    }
-    const double predicted_cut = d.map_trace_before - d.predicted_map_trace;
-    if (std::isfinite(predicted_cut) && predicted_cut >= 0.01 * d.map_trace_before) {
-      reduction_ratio.push_back((d.map_trace_before - d.realized_map_trace) / predicted_cut);
-    }
-    if (std::isfinite(d.predicted_map_trace) && d.predicted_map_trace > 0.0) {
-      map_ratio.push_back(d.realized_map_trace / d.predicted_map_trace);
-    }
-    if (std::isfinite(d.predicted_new_trace) && d.predicted_new_trace > 0.0) {
-      new_ratio.push_back(d.realized_new_trace / d.predicted_new_trace);
-    }
-  }
-  out.forecasts = static_cast<int>(map_ratio.size());
-  out.forecast_map_ratio_median = Median(map_ratio);
-  out.forecast_new_ratio_median = Median(new_ratio);
-  out.forecast_robot_ratio_median = Median(robot_ratio);
-  out.forecast_reduction_ratio_median = Median(reduction_ratio);
-  out.forecast_reductions = static_cast<int>(reduction_ratio.size());
+  out.forecast = SummarizeForecasts(out.run.decisions);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -219,12 +232,10 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   j["origin_node"] = o.run.origin_node;
   j["stopped_by_limit"] = o.run.stopped_by_limit;
   j["verdict"] = o.run.verdict;
-  j["forecasts"] = o.forecasts;
-  j["forecast_map_trace_ratio_median"] = Number(o.forecast_map_ratio_median);
-  j["forecast_new_camera_trace_ratio_median"] = Number(o.forecast_new_ratio_median);
-  j["forecast_robot_trace_ratio_median"] = Number(o.forecast_robot_ratio_median);
-  j["forecast_map_reduction_ratio_median"] = Number(o.forecast_reduction_ratio_median);
-  j["forecast_reductions"] = o.forecast_reductions;
+  j["forecasts"] = o.forecast.forecasts;
+  ForecastSummary forecast = o.forecast;
+  for (const auto& [key, value] : ForecastRatioFields(&forecast)) j[key] = Number(*value);
+  j["forecast_reductions"] = o.forecast.reductions;
   if (with_timing) {
     j["planner_seconds_per_decision_mean"] = Number(o.planner_seconds_mean);
     j["planner_seconds_per_decision_max"] = o.planner_seconds_max;

@@ -137,10 +137,7 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
       run.planner_seconds_mean = o.planner_seconds_mean;
       run.planner_seconds_max = o.planner_seconds_max;
       run.run_seconds = o.seconds;
-      run.forecast_map_ratio = o.forecast_map_ratio_median;
-      run.forecast_new_ratio = o.forecast_new_ratio_median;
-      run.forecast_robot_ratio = o.forecast_robot_ratio_median;
-      run.forecast_reduction_ratio = o.forecast_reduction_ratio_median;
+      run.forecast = o.forecast;
       run.verdict = o.run.verdict;
       const GroundTruth& truth = *o.truth.groundtruth;
       for (const std::string& b : scored) {

@@ -73,10 +73,8 @@ Json RunJson(const ExploreStudyRun& r, bool with_timing) {
          {"distance_m", r.distance_m}};
   if (!r.driven_by.empty()) {
     j["driven_by"] = r.driven_by;
-    j["forecast_map_trace_ratio_median"] = Number(r.forecast_map_ratio);
-    j["forecast_new_camera_trace_ratio_median"] = Number(r.forecast_new_ratio);
-    j["forecast_robot_trace_ratio_median"] = Number(r.forecast_robot_ratio);
-    j["forecast_map_reduction_ratio_median"] = Number(r.forecast_reduction_ratio);
+    ForecastSummary forecast = r.forecast;
+    for (const auto& [key, value] : ForecastRatioFields(&forecast)) j[key] = Number(*value);
     j["verdict"] = r.verdict;
   }
   if (with_timing) {
@@ -103,10 +101,9 @@ ExploreStudyRun RunFrom(const Json& j) {
   r.distance_m = j.at("distance_m").get<double>();
   if (j.contains("driven_by")) {
     r.driven_by = j["driven_by"].get<std::string>();
-    r.forecast_map_ratio = ReadNumber(j.at("forecast_map_trace_ratio_median"));
-    r.forecast_new_ratio = ReadNumber(j.at("forecast_new_camera_trace_ratio_median"));
-    r.forecast_robot_ratio = ReadNumber(j.at("forecast_robot_trace_ratio_median"));
-    r.forecast_reduction_ratio = ReadNumber(j.at("forecast_map_reduction_ratio_median"));
+    for (const auto& [key, value] : ForecastRatioFields(&r.forecast)) {
+      *value = ReadNumber(j.at(key));
+    }
     r.verdict = j.value("verdict", "");
   }
   r.planner_seconds_mean =

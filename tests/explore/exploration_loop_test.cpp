@@ -77,9 +77,12 @@ TEST(ExplorationLoop, AdaptiveMapsEveryCameraAndItsForecastsHoldUp) {
   const ExploreOutcome& o = Outcome("adaptive");
   EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
   EXPECT_FALSE(o.run.stopped_by_limit);
-  EXPECT_GE(o.forecasts, 5);
-  EXPECT_NEAR(o.forecast_map_ratio_median, 1.0, 0.2);
-  EXPECT_NEAR(o.forecast_new_ratio_median, 1.0, 0.3);
+  EXPECT_GE(o.forecast.forecasts, 5);
+  EXPECT_NEAR(o.forecast.map_ratio, 1.0, 0.2);
+  EXPECT_NEAR(o.forecast.new_camera_ratio, 1.0, 0.3);
+  // What a decision turns on: the robot where the plan ends (the whole map's trace barely
+  // moves on an exploring plan, so its ratio alone says little).
+  EXPECT_NEAR(o.forecast.robot_ratio, 1.0, 0.3);
   for (const DecisionRecord& d : o.run.decisions) {
     EXPECT_TRUE(std::isfinite(d.predicted_map_trace)) << d.reason;
   }
@@ -104,7 +107,8 @@ TEST(ExplorationLoop, AdaptiveDecidesOnTheLiveSmootherToo) {
   int resolved = 0;
   for (const DecisionRecord& d : o.run.decisions) resolved += d.resolve_s > 0.0;
   EXPECT_EQ(resolved, static_cast<int>(o.run.decisions.size()));
-  EXPECT_NEAR(o.forecast_map_ratio_median, 1.0, 0.3);
+  EXPECT_NEAR(o.forecast.map_ratio, 1.0, 0.3);
+  EXPECT_NEAR(o.forecast.robot_ratio, 1.0, 0.3);
 }
 
 TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {

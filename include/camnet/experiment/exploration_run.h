@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "camnet/eval/metrics.h"
@@ -47,6 +48,22 @@ struct NavigationOutcome {
   double final_sigma3_area_m2 = 0.0;  // the robot's 3-sigma x-y ellipse there
 };
 
+// A predicting strategy's forecasts against what driving gave: the median over decisions of
+// realized / predicted position trace (cameras mapped at the decision; the camera found; the
+// robot at the plan's end), and of realized / predicted reduction of the map's trace (over the
+// plans forecast to reduce it by 1 % or more); NaN when none.
+struct ForecastSummary {
+  double map_ratio = 0.0;
+  double new_camera_ratio = 0.0;
+  double robot_ratio = 0.0;
+  double reduction_ratio = 0.0;
+  int forecasts = 0;   // decisions with a forecast
+  int reductions = 0;  // of them forecast to cut the map's trace by 1 % or more
+};
+ForecastSummary SummarizeForecasts(const std::vector<DecisionRecord>& decisions);
+// The four medians by their JSON keys (explore.json and the study's runs), in that order.
+std::vector<std::pair<const char*, double*>> ForecastRatioFields(ForecastSummary* summary);
+
 struct CameraOutcome {
   int cam = 0;
   int node = 0;                 // where the robot found it
@@ -75,17 +92,8 @@ struct ExploreOutcome {
   double camera_sigma3_area_m2_mean = 0.0;  // NaN with no camera mapped
   double planner_seconds_mean = 0.0;        // per decision
   double planner_seconds_max = 0.0;
-  double seconds = 0.0;  // the whole run
-  // A predicting strategy's forecasts against what driving gave: the median over decisions of
-  // realized / predicted position trace (cameras mapped at the decision; the camera found;
-  // the robot at the plan's end), and of realized / predicted reduction of the map's trace
-  // (over the plans forecast to reduce it by 1 % or more); NaN when none.
-  double forecast_map_ratio_median = 0.0;
-  double forecast_new_ratio_median = 0.0;
-  double forecast_robot_ratio_median = 0.0;
-  double forecast_reduction_ratio_median = 0.0;
-  int forecast_reductions = 0;
-  int forecasts = 0;
+  double seconds = 0.0;      // the whole run
+  ForecastSummary forecast;  // a predicting strategy's forecasts against what driving gave
   std::optional<NavigationOutcome> navigation;
   // The map the back-end gave (results.ekf's or results.smoother's), and the joint covariance
   // of its cameras (empty when it could not be computed).

@@ -90,10 +90,7 @@ struct ExploreStudyRun {
   // For a strategy that reads the belief: the back-end it decided on (its only score), the
   // medians of its forecasts' realized / predicted traces, and its verdict. Empty otherwise.
   std::string driven_by;
-  double forecast_map_ratio = 0.0;
-  double forecast_new_ratio = 0.0;
-  double forecast_robot_ratio = 0.0;
-  double forecast_reduction_ratio = 0.0;
+  ForecastSummary forecast;  // its medians (the counts are not recorded in the study)
   std::string verdict;
   std::map<std::string, ExploreStudyScore> scores;  // by back-end name
   // The world's graph (for drawing Fig. 9): node positions and edges (node pairs).
