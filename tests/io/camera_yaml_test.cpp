@@ -246,16 +246,17 @@ TEST_F(CameraYamlTest, WrongShapesAndValuesAreNamed) {
                             "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
                             "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 4\n  dt: d\n"
                             "  data: [800., 0., 320., 0., 0., 790., 240., 0., 0., 0., 1., 0.]\n"),
-                  "camera_matrix must be 3x3, got 3x4");
+                  "camera_matrix: must be 3x3, got 3x4");
   const std::string d3 =
       "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: 3\n  dt: d\n"
       "  data: [0.1, 0.01, 0.]\n";
-  ExpectReadError(WriteText("d3.yaml", kValidHeader + d3), "distortion_coefficients must have");
+  ExpectReadError(WriteText("d3.yaml", kValidHeader + d3),
+                  "distortion_coefficients: must have 4, 5, 8, 12 or 14");
   const std::string d_count =
       "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: 5\n  dt: d\n"
       "  data: [0.1, 0.01, 0.]\n";
   ExpectReadError(WriteText("d_count.yaml", kValidHeader + d_count),
-                  "distortion_coefficients.data has 3 numbers but the matrix is 1x5");
+                  "distortion_coefficients.data: has 3 numbers but the matrix is 1x5");
   const std::string d8 =
       "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: 8\n  dt: d\n"
       "  data: [0.1, 0.01, 0., 0., 0., 0.5, 0., 0.]\n";
@@ -266,11 +267,11 @@ TEST_F(CameraYamlTest, WrongShapesAndValuesAreNamed) {
   ExpectReadError(WriteText("std.yaml", kValidHeader + d5 +
                                             "intrinsics_std: !!opencv-matrix\n  rows: 1\n"
                                             "  cols: 4\n  dt: d\n  data: [1., 1., 1., 1.]\n"),
-                  "intrinsics_std must have 9 entries");
+                  "intrinsics_std: must have 9 entries");
   ExpectReadError(WriteText("fisheye.yaml", kValidHeader + d5 + "distortion_model: equidistant\n"),
-                  "distortion_model 'equidistant'");
+                  "distortion_model: 'equidistant'");
   ExpectReadError(WriteText("width.yaml", "%YAML:1.0\n---\nimage_width: wide\nimage_height: 480\n"),
-                  "image_width must be an integer");
+                  "image_width: expected an integer, got 'wide'");
   ExpectReadError(WriteText("size.yaml", "%YAML:1.0\n---\nimage_width: 0\nimage_height: 480\n"),
                   "image_width and image_height must be positive");
   ExpectReadError(WriteText("skew.yaml",
@@ -278,7 +279,7 @@ TEST_F(CameraYamlTest, WrongShapesAndValuesAreNamed) {
                             "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
                             "  data: [800., 2., 320., 0., 790., 240., 0., 0., 1.]\n" +
                                 d5),
-                  "camera_matrix has skew");
+                  "camera_matrix: has skew");
   ExpectReadError(WriteText("fx.yaml",
                             "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
                             "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
@@ -289,20 +290,96 @@ TEST_F(CameraYamlTest, WrongShapesAndValuesAreNamed) {
                             "%YAML:1.0\n---\nimage_width: 640\n"
                             "image_height: 480\ncamera_matrix: 800\n" +
                                 d5),
-                  "camera_matrix must be a matrix");
+                  "camera_matrix: must be a matrix");
 }
 
 TEST_F(CameraYamlTest, NonYamlIsRejectedWithTheFileAndLine) {
-  // The syntax error is on line 4; a file without the %YAML line (parsed with one prepended)
-  // must still report its own line numbers.
+  // The syntax error is on line 4 (OpenCV's "%YAML:1.0" line counts); a file without it must
+  // report its own line numbers too.
   const fs::path garbage =
       WriteText("garbage.yaml", "%YAML:1.0\n---\nimage_width: [1, 2\n  ]]: {{\n");
-  ExpectReadError(garbage, "not a valid OpenCV FileStorage file");
-  ExpectReadError(garbage, "garbage.yaml:4: ");
+  ExpectReadError(garbage, "YAML syntax error");
+  ExpectReadError(garbage, "garbage.yaml:4:");
   const fs::path headless = WriteText("headless.yaml", "image_width: 1\n\x01\x02: :\n");
-  ExpectReadError(headless, "headless.yaml:2: ");
+  ExpectReadError(headless, "headless.yaml:2:");
   ExpectReadError(WriteText("empty.yaml", " \n"), "file is empty");
+  ExpectReadError(WriteText("header_only.yaml", "%YAML:1.0\n---\n"), "empty document");
   ExpectReadError(WriteText("list.yaml", "%YAML:1.0\n---\n- 1\n- 2\n"), "expected a mapping");
+  ExpectReadError(WriteText("cam.xml", "<?xml version=\"1.0\"?>\n<opencv_storage>\n"),
+                  "an XML file");
+}
+
+TEST_F(CameraYamlTest, ErrorsNameTheLineColumnAndKey) {
+  // A bad number in the middle of a matrix: its own line and column, and its index.
+  ExpectReadError(
+      WriteText("k_nan.yaml", std::string(kValidHeader) +
+                                  "distortion_coefficients: !!opencv-matrix\n"
+                                  "  rows: 1\n  cols: 5\n  dt: d\n"
+                                  "  data: [0.1, 0.01,\n     zero, 0., 0.]\n"),
+      "k_nan.yaml:15:6: distortion_coefficients.data[2]: expected a number, got 'zero'");
+  ExpectReadError(WriteText("k_rows.yaml",
+                            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                            "camera_matrix: !!opencv-matrix\n  rows: 3\n"
+                            "  cols: 3\n  dt: d\n"),
+                  "k_rows.yaml:5:16: camera_matrix: missing key 'data'");
+  // Multi-channel matrices are images, not camera parameters.
+  ExpectReadError(WriteText("k_3d.yaml",
+                            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                            "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 1\n  dt: 3d\n"
+                            "  data: [800., 0., 320., 0., 790., 240., 0., 0., 1.]\n"),
+                  "k_3d.yaml:8:7: camera_matrix.dt: '3d' is not a single-channel OpenCV type");
+}
+
+// A file OpenCV's own writer made, with values that need every digit and OpenCV's line
+// wrapping of long data sequences: camnet must read exactly what OpenCV's reader reads.
+TEST_F(CameraYamlTest, ReadsWhatOpenCvReadsFromItsOwnFiles) {
+  for (int trial = 0; trial < 50; ++trial) {
+    const CameraCalibrationFile random = RandomFile(1000 + trial);
+    const fs::path path = dir_ / ("opencv_" + std::to_string(trial) + ".yml");
+    cv::Mat D(1, 14, CV_64F, cv::Scalar(0.0));
+    for (int i = 0; i < 5; ++i) D.at<double>(0, i) = random.camera.Distortion()[i];
+    cv::Mat K(3, 3, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) K.at<double>(r, c) = random.camera.K()(r, c);
+    {
+      cv::FileStorage storage(path.string(), cv::FileStorage::WRITE);
+      storage << "calibration_time"
+              << "now"
+              << "nframes" << 17;
+      storage << "image_width" << random.camera.width << "image_height" << random.camera.height;
+      storage << "flags" << 0 << "camera_matrix" << K << "distortion_coefficients" << D;
+      storage << "avg_reprojection_error" << *random.rms_px;
+      storage << "per_view_errors" << cv::Mat(1, 17, CV_64F, cv::Scalar(0.25));
+    }
+    cv::FileStorage reference(path.string(), cv::FileStorage::READ);
+    cv::Mat K_ref, D_ref;
+    reference["camera_matrix"] >> K_ref;
+    reference["distortion_coefficients"] >> D_ref;
+    const CameraCalibrationFile read = ReadCameraYaml(path);
+    EXPECT_EQ(read.camera.width, static_cast<int>(reference["image_width"]));
+    EXPECT_EQ(read.camera.height, static_cast<int>(reference["image_height"]));
+    EXPECT_EQ(read.camera.fx(), K_ref.at<double>(0, 0));
+    EXPECT_EQ(read.camera.fy(), K_ref.at<double>(1, 1));
+    EXPECT_EQ(read.camera.cx(), K_ref.at<double>(0, 2));
+    EXPECT_EQ(read.camera.cy(), K_ref.at<double>(1, 2));
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(read.camera.Distortion()[i], D_ref.at<double>(0, i));
+    EXPECT_EQ(*read.rms_px, static_cast<double>(reference["avg_reprojection_error"]));
+    EXPECT_EQ(read.num_images, 17);
+  }
+}
+
+TEST_F(CameraYamlTest, RoundTripIsBitExactOverManyCameras) {
+  for (int trial = 0; trial < 200; ++trial) {
+    const CameraCalibrationFile written = RandomFile(5000 + trial);
+    const fs::path path = dir_ / "cam.yaml";
+    WriteCameraYaml(path, written);
+    const CameraCalibrationFile read = ReadCameraYaml(path);
+    for (int i = 0; i < kNumIntrinsics; ++i) {
+      EXPECT_EQ(read.camera.params[i], written.camera.params[i]) << "trial " << trial << " " << i;
+      EXPECT_EQ((*read.param_std)[i], (*written.param_std)[i]) << "trial " << trial << " " << i;
+    }
+    EXPECT_EQ(*read.rms_px, *written.rms_px);
+  }
 }
 
 }  // namespace

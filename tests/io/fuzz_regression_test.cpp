@@ -50,17 +50,26 @@ TEST_F(FuzzRegression, CameraYamlWithANulByteIsRefusedWithItsLine) {
   }
 }
 
-// OpenCV's FileStorage YAML parser never returned on this one (a line of dashes, then a bad
-// mapping line); the text is now checked as YAML first.
+// OpenCV 4.6's FileStorage YAML parser never returned on these two. Camera files are now read
+// with yaml-cpp (src/io/camera_yaml_reader.cpp): the first is not YAML (a line of dashes, then
+// a bad mapping line); the second is well-formed YAML, a mapping without the camera's keys.
 TEST_F(FuzzRegression, CameraYamlThatHangsOpenCvIsRefusedWithItsLine) {
   const fs::path file = Input("camera_yaml", "regression-opencv-hang", "cam0.yaml");
   try {
     ReadCameraYaml(file);
     ADD_FAILURE() << "read succeeded";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), file.string() +
-                                         ":2: illegal map value at column 6 (not a valid "
-                                         "OpenCV FileStorage file)");
+    EXPECT_EQ(std::string(e.what()), file.string() + ":2:6: YAML syntax error: illegal map value");
+  }
+}
+
+TEST_F(FuzzRegression, WellFormedYamlThatHangsOpenCvIsRefusedWithItsKey) {
+  const fs::path file = Input("camera_yaml", "regression-opencv-hang-2", "cam0.yaml");
+  try {
+    ReadCameraYaml(file);
+    ADD_FAILURE() << "read succeeded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":1:1: missing key 'image_width'");
   }
 }
 

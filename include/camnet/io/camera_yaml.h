@@ -41,10 +41,11 @@ struct CameraCalibrationFile {
 // negative or non-finite, std::runtime_error if the file cannot be written.
 void WriteCameraYaml(const std::filesystem::path& path, const CameraCalibrationFile& file);
 
-// Reads and validates a camera file. Throws camnet::ConfigError
-// (camnet/config/config_node.h) naming the file and the key, e.g.
-// "cam0.yaml: missing key 'camera_matrix'", "cam0.yaml: camera_matrix must be 3x3, got 3x4",
-// or "cam0.yaml: not a valid OpenCV FileStorage file (...)".
+// Reads and validates a camera file with yaml-cpp (OpenCV's FileStorage parser is not used: it
+// can hang on malformed text). Throws camnet::ConfigError (camnet/config/config_node.h) naming
+// the file, line, column and key, e.g. "cam0.yaml:3:1: missing key 'camera_matrix'",
+// "cam0.yaml:5:3: camera_matrix: must be 3x3, got 3x4" or
+// "cam0.yaml:4:9: YAML syntax error: ...". OpenCV's XML form is refused.
 CameraCalibrationFile ReadCameraYaml(const std::filesystem::path& path);
 
 }  // namespace camnet
