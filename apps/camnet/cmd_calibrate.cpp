@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -135,21 +136,30 @@ void WriteResult(const std::filesystem::path& path, const CalibrationResult& r,
   WriteCameraYaml(path, file);
 }
 
-// The image size of camera `cam`: --image-size, else its first image file, else the ground
-// truth; nullopt when none says.
-std::optional<std::pair<int, int>> ImageSize(const CalibrateOptions& cli, const Dataset& dataset,
-                                             const std::filesystem::path& dir, int cam) {
-  if (!cli.image_size.empty()) return ParseSize(cli.image_size, "--image-size");
-  if (const auto it = dataset.images.find(cam); it != dataset.images.end() && !it->second.empty()) {
-    const GrayImage image = LoadGrayImage(ImagePath(dir, cam, it->second.front()));
-    return std::make_pair(image.width, image.height);
-  }
-  if (dataset.groundtruth) {
-    for (const CameraTruth& truth : dataset.groundtruth->cameras) {
-      if (truth.cam == cam) return std::make_pair(truth.camera.width, truth.camera.height);
+// The image size of every camera: --image-size, else what the dataset tells (its first image's
+// PNG header, else the ground truth: KnownImageSizes), else its first image decoded (an image
+// format other than PNG). A camera missing from the map has no known size. The detections are
+// checked against these sizes (a corner outside its image is an error naming the line).
+std::map<int, KnownImageSize> ImageSizes(const CalibrateOptions& cli, const Dataset& dataset,
+                                         const std::filesystem::path& dir) {
+  std::map<int, KnownImageSize> sizes;
+  if (!cli.image_size.empty()) {
+    const auto [width, height] = ParseSize(cli.image_size, "--image-size");
+    for (const int cam : dataset.cameras) {
+      sizes[cam] = KnownImageSize{{width, height}, "--image-size " + cli.image_size};
+    }
+  } else {
+    sizes = KnownImageSizes(dataset, dir);
+    for (const int cam : dataset.cameras) {
+      const auto it = dataset.images.find(cam);
+      if (sizes.count(cam) != 0 || it == dataset.images.end() || it->second.empty()) continue;
+      const std::filesystem::path first = ImagePath(dir, cam, it->second.front());
+      const GrayImage image = LoadGrayImage(first);
+      sizes[cam] = KnownImageSize{{image.width, image.height}, first.string()};
     }
   }
-  return std::nullopt;
+  CheckDetectionsInsideImages(dir, sizes);
+  return sizes;
 }
 
 // The output folder of dataset mode is replaced as a whole, so it may only hold what an earlier
@@ -203,18 +213,19 @@ int RunDataset(const CalibrateOptions& cli) {
     std::string reason;
   };
   std::vector<Row> rows;
+  const std::map<int, KnownImageSize> sizes = ImageSizes(cli, dataset, dir);
   for (int cam : dataset.cameras) {
     Row row;
     row.cam = cam;
-    const auto size = ImageSize(cli, dataset, dir, cam);
-    if (!size) {
+    const auto size = sizes.find(cam);
+    if (size == sizes.end()) {
       row.reason = "image size unknown (no images, no ground truth): pass --image-size WxH";
       rows.push_back(row);
       continue;
     }
-    const CalibrationData data =
-        MakeTagCalibrationData(target, CalibrationObservations(dataset, cam), cam, size->first,
-                               size->second, cli.max_images, options.min_points_per_view);
+    const CalibrationData data = MakeTagCalibrationData(
+        target, CalibrationObservations(dataset, cam), cam, size->second.size.width,
+        size->second.size.height, cli.max_images, options.min_points_per_view);
     row.result = CalibrateCamera(data, options);
     if (!row.result->ok()) row.reason = row.result->message;
     rows.push_back(std::move(row));

@@ -184,7 +184,14 @@ std::vector<TagDetection> TagDetector::DetectAll(const GrayImageView& image) {
         tag.center = DiagonalsCrossing(tag.corners);
       }
     }
-    tags.push_back(tag);
+    // A quad's corners come from fitted lines and can land a fraction of a pixel past the
+    // border for a tag cut by it; a corner outside the image was not seen, and datasets refuse
+    // one (ReadDetectionsCsv), so such a tag is not reported.
+    const bool inside = std::all_of(tag.corners.begin(), tag.corners.end(), [&](const auto& c) {
+      return c.x() >= -0.5 && c.x() <= image.width - 0.5 && c.y() >= -0.5 &&
+             c.y() <= image.height - 0.5;
+    });
+    if (inside) tags.push_back(tag);
   }
   apriltag_detections_destroy(detections);
 

@@ -1,7 +1,11 @@
 // detections.csv: one row per tag corner, "#cam,t_ns,tag_id,corner,u,v".
 
 #include <array>
+#include <iomanip>
+#include <locale>
+#include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -10,6 +14,7 @@
 #include "camnet/io/csv_format.h"
 #include "camnet/io/csv_reader.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_layout.h"
 #include "io/dataset_files.h"
 
 namespace camnet {
@@ -29,7 +34,34 @@ void WriteDetectionsCsv(const std::filesystem::path& file,
   WriteFileAtomically(file, text);
 }
 
-std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& file) {
+namespace {
+
+std::string ShortNumber(double value) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << std::setprecision(10) << value;
+  return out.str();
+}
+
+// Fails unless (u, v) lies in the image (OpenCV convention: pixel centres on integers).
+void CheckInsideImage(const CsvReader& csv, int cam, int tag_id, int corner, double u, double v,
+                      const std::map<int, KnownImageSize>& image_sizes) {
+  const auto it = image_sizes.find(cam);
+  if (it == image_sizes.end()) return;
+  const ImageSize& size = it->second.size;
+  if (u >= -0.5 && u <= size.width - 0.5 && v >= -0.5 && v <= size.height - 0.5) return;
+  csv.Fail("corner " + std::to_string(corner) + " of tag " + std::to_string(tag_id) + " at (" +
+           ShortNumber(u) + ", " + ShortNumber(v) + ") px lies outside the " +
+           std::to_string(size.width) + "x" + std::to_string(size.height) + " image of camera " +
+           std::to_string(cam) + " (u in [-0.5, " + ShortNumber(size.width - 0.5) +
+           "], v in [-0.5, " + ShortNumber(size.height - 0.5) + "]; size from " +
+           it->second.source + ")");
+}
+
+}  // namespace
+
+std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& file,
+                                                const std::map<int, KnownImageSize>& image_sizes) {
   CsvReader csv(file, dataset_files::kDetectionsHeader);
   std::vector<ImageObservation> out;
   // (cam, t_ns) pairs already closed, so an image split over distant rows is caught.
@@ -60,6 +92,7 @@ std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& fil
     if (cam < 0) csv.Fail("cam must be >= 0, got " + std::to_string(cam));
     if (tag_id < 0) csv.Fail("tag_id must be >= 0, got " + std::to_string(tag_id));
     if (corner < 0 || corner > 3) csv.Fail("corner must be 0..3, got " + std::to_string(corner));
+    CheckInsideImage(csv, cam, tag_id, corner, u, v, image_sizes);
 
     const bool same_image = !out.empty() && out.back().cam == cam && out.back().t_ns == t_ns;
     if (!same_image) {
@@ -99,6 +132,10 @@ std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& fil
   }
   finish_tag(csv.line());
   return out;
+}
+
+std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& file) {
+  return ReadDetectionsCsv(file, {});
 }
 
 }  // namespace camnet

@@ -132,14 +132,6 @@ Dataset ReadDataset(const fs::path& dir) {
     if (!records.empty()) d.images[cam] = std::move(records);
   }
 
-  const fs::path detections = dir / dataset_files::kDetectionsCsv;
-  if (counts.detection_rows) {
-    d.detections = ReadDetectionsCsv(detections);
-    CheckDetections(detections, *d.detections, *counts.detection_rows, cams, target);
-  } else if (fs::exists(detections)) {
-    ThrowFileError(detections, 0, "present, but dataset.yaml's contents has no detection_rows");
-  }
-
   if (counts.groundtruth_poses) {
     const fs::path gt = dir / dataset_files::kGroundTruthDir;
     GroundTruth truth;
@@ -160,6 +152,15 @@ Dataset ReadDataset(const fs::path& dir) {
       }
     }
     d.groundtruth = std::move(truth);
+  }
+  // After the ground truth: a detected corner must lie inside its camera's image, whose size
+  // the images or the ground truth tell.
+  const fs::path detections = dir / dataset_files::kDetectionsCsv;
+  if (counts.detection_rows) {
+    d.detections = ReadDetectionsCsv(detections, KnownImageSizes(d, dir));
+    CheckDetections(detections, *d.detections, *counts.detection_rows, cams, target);
+  } else if (fs::exists(detections)) {
+    ThrowFileError(detections, 0, "present, but dataset.yaml's contents has no detection_rows");
   }
   d.id = DatasetIdentity(dir, d.cameras);
   return d;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -113,6 +114,40 @@ struct MappingSession::Impl {
     }
   }
 
+  // A corner outside its camera's image is no detection of that camera (datasets refuse the
+  // same: ReadDetectionsCsv with sizes). A camera whose size nothing tells yet is not checked
+  // (the tracker asks for it when it needs it, and fails then).
+  void CheckInsideImage(const ImageObservation& observation) {
+    if (observation.tags.empty()) return;
+    const int cam = observation.cam;
+    auto known = image_sizes.find(cam);
+    if (known == image_sizes.end()) known = setup_sizes.find(cam);
+    if (known == setup_sizes.end()) {
+      try {
+        known = setup_sizes.emplace(cam, setup.image_size(cam)).first;
+      } catch (const std::runtime_error&) {
+        return;
+      }
+    }
+    const ImageSize size = known->second;
+    for (const TagObservation& tag : observation.tags) {
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d& c = tag.corners[k];
+        if (c.x() >= -0.5 && c.x() <= size.width - 0.5 && c.y() >= -0.5 &&
+            c.y() <= size.height - 0.5) {
+          continue;
+        }
+        std::ostringstream msg;
+        msg << "detections of camera " << cam << " at " << observation.t_ns << " ns: corner " << k
+            << " of tag " << tag.tag_id << " at (" << c.x() << ", " << c.y()
+            << ") px lies outside the " << size.width << "x" << size.height << " image of camera "
+            << cam << " (u in [-0.5, " << size.width - 0.5 << "], v in [-0.5, " << size.height - 0.5
+            << "])";
+        throw std::invalid_argument(msg.str());
+      }
+    }
+  }
+
   void CheckTime(std::int64_t t_ns, const char* what) {
     if (any_event && t_ns < t_latest_ns) {
       throw std::invalid_argument(std::string(what) + " at " + std::to_string(t_ns) +
@@ -181,6 +216,7 @@ struct MappingSession::Impl {
   CameraTracker tracker;
   std::unique_ptr<TagDetector> detector;  // built at the first image
   std::map<int, ImageSize> image_sizes;   // of each camera's first image
+  std::map<int, ImageSize> setup_sizes;   // what setup.image_size told, asked once per camera
   std::unique_ptr<Ekf> ekf;
   std::unique_ptr<EstimatorFeed> feed;
   std::unique_ptr<NetworkSmoother> smoother;
@@ -239,6 +275,7 @@ void MappingSession::AddImage(int cam, std::int64_t t_ns, const GrayImage& image
 void MappingSession::AddDetections(const ImageObservation& observation) {
   Impl& s = *impl_;
   s.CheckTime(observation.t_ns, "detections");
+  s.CheckInsideImage(observation);
   const int cam = observation.cam;
   const CameraTracker::Step step = s.tracker.Add(observation);
   const bool delayed = s.options.config.pipeline.delayed_camera_placement;

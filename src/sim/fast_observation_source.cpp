@@ -43,12 +43,18 @@ ImageObservation FastObservationSource::Observe(const ObservationRequest& reques
   for (const ProjectedTag& tag : visibility_.Visible(camera, Lift(request.T_world_robot))) {
     TagObservation t;
     t.tag_id = tag.tag_id;
+    bool inside = true;
     for (int k = 0; k < 4; ++k) {
       const double du = noise(rng) * options_.pixel_sigma;
       const double dv = noise(rng) * options_.pixel_sigma;
       t.corners[k] = tag.corners[k] + Eigen::Vector2d(du, dv);
+      inside = inside && camera.camera.InImage(t.corners[k]);
     }
-    obs.tags.push_back(t);
+    // A detector reports only corners inside its image (the dataset reader refuses any other),
+    // so noise that pushes a corner over the border (only with image_margin_px of a few
+    // pixel_sigma or less) loses the tag. All four draws are made first: the other tags' noise
+    // stays the same.
+    if (inside) obs.tags.push_back(t);
   }
   return obs;
 }

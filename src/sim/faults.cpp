@@ -69,8 +69,26 @@ void FaultOptions::Validate() const {
   }
 }
 
-int ApplyOutliers(const FaultOptions& faults, const TargetModel& target, std::uint64_t seed,
-                  ImageObservation* observation) {
+namespace {
+
+// `corner` moved by `displacement`, reflected back at the image border it would cross (a
+// detector reports only corners inside its image), so the distance is kept whenever the
+// displacement is less than the image's half size; clamped to the image if it is still out.
+Eigen::Vector2d DisplaceInsideImage(const Eigen::Vector2d& corner, Eigen::Vector2d displacement,
+                                    const CameraModel& camera) {
+  const Eigen::Vector2d low(-0.5, -0.5);
+  const Eigen::Vector2d high(camera.width - 0.5, camera.height - 0.5);
+  for (int i = 0; i < 2; ++i) {
+    const double moved = corner[i] + displacement[i];
+    if (moved < low[i] || moved > high[i]) displacement[i] = -displacement[i];
+  }
+  return (corner + displacement).cwiseMax(low).cwiseMin(high);
+}
+
+}  // namespace
+
+int ApplyOutliers(const FaultOptions& faults, const TargetModel& target, const CameraModel& camera,
+                  std::uint64_t seed, ImageObservation* observation) {
   if (faults.wrong_tag_id_fraction <= 0.0 && faults.corrupted_corner_fraction <= 0.0) return 0;
   std::mt19937_64 rng(seed ^ kOutlierSalt);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -94,7 +112,10 @@ int ApplyOutliers(const FaultOptions& faults, const TargetModel& target, std::ui
     } else if (u < faults.wrong_tag_id_fraction + faults.corrupted_corner_fraction) {
       for (Eigen::Vector2d& corner : tag.corners) {
         const double angle = 2.0 * std::numbers::pi * uniform(rng);
-        corner += faults.corner_displacement_px * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+        corner = DisplaceInsideImage(
+            corner,
+            faults.corner_displacement_px * Eigen::Vector2d(std::cos(angle), std::sin(angle)),
+            camera);
       }
       ++changed;
     }

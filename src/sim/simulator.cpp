@@ -162,7 +162,8 @@ bool Simulator::TakeImage(int cam) {
   images_.push_back(request);
   ImageObservation obs = source_->Observe(request);
   if (cam != calibrating_)
-    outlier_tags_ += ApplyOutliers(options_.faults, target_, request.seed, &obs);
+    outlier_tags_ += ApplyOutliers(options_.faults, target_, FindCamera(cameras_, cam).camera,
+                                   request.seed, &obs);
   const bool any = !obs.tags.empty();
   if (any) observations_.push_back(std::move(obs));
   return any;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "apps/cli_support.h"
+#include "camnet/io/png.h"
 
 namespace camnet::testing {
 namespace {
@@ -25,8 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BadInput {
-  const char* command;   // camnet arguments, with placeholders
-  const char* expected;  // a fragment of the message, with placeholders
+  std::string command;   // camnet arguments, with placeholders
+  std::string expected;  // a fragment of the message, with placeholders
 };
 
 std::string Substitute(std::string text, const std::map<std::string, std::string>& values) {
@@ -393,6 +394,67 @@ TEST_F(BadInputTable, FilesThatDoNotBelongTogetherAreRefused) {
        "--repair-information"},
       {"posegraph --g2o '{W}/negative.g2o' --out '{W}/o.g2o' --repair-information",
        "negative.g2o:3:20: information matrix cannot be repaired"},
+  });
+}
+
+// Detections belong to their images: a corner outside its camera's image (whose size the
+// images, the ground truth or --image-size tell) is refused with the line, the corner and the
+// size, by every command that reads the dataset; images of another size than the ground
+// truth's are refused too. (`calibrate` accepted 8x8 images with corners at u = 274.)
+TEST_F(BadInputTable, DetectionsOutsideTheirImagesAreRefused) {
+  MakeDataset(/*results=*/true);
+  const auto edit = [&](const fs::path& file, const std::string& from, const std::string& to) {
+    std::string text = ReadBytes(file);
+    ASSERT_NE(text.find(from), std::string::npos) << from << " not in " << file;
+    text.replace(text.find(from), from.size(), to);
+    WriteText(file, text);
+  };
+  // Camera 0's ground truth says 8x8.
+  fs::copy(w_ / "data", w_ / "tiny_truth", fs::copy_options::recursive);
+  edit(w_ / "tiny_truth/groundtruth/cameras.yaml", "resolution: [640, 480]", "resolution: [8, 8]");
+  // Camera 0 has one 8x8 image (and the ground truth 640x480, or 8x8 too).
+  GrayImage tiny;
+  tiny.width = 8;
+  tiny.height = 8;
+  tiny.pixels.assign(64, 200);
+  for (const char* name : {"tiny_images", "mismatch"}) {
+    const fs::path dir = w_ / name;
+    fs::copy(w_ / "data", dir, fs::copy_options::recursive);
+    WriteText(dir / "cam0/data.csv", "#timestamp [ns],filename\n30151179166,30151179166.png\n");
+    WritePng(dir / "cam0/data/30151179166.png", tiny);
+    edit(dir / "dataset.yaml", "{id: 0, images: 0}", "{id: 0, images: 1}");
+  }
+  edit(w_ / "tiny_images/groundtruth/cameras.yaml", "resolution: [640, 480]", "resolution: [8, 8]");
+  // A live run whose setup says 8x8 and whose first event is a detection at u = 274.
+  WriteText(w_ / "setup8.yaml", "target: target.yaml\nimage_size: [8, 8]\n");
+  {
+    std::string rows;
+    for (int k = 0; k < 4; ++k) {
+      rows += "detection,0,1000000000,0," + std::to_string(k) + "," + std::to_string(274 + k) +
+              ",3.5\n";
+    }
+    WriteText(w_ / "outside.events", rows);
+  }
+  const std::string outside =
+      "px lies outside the 8x8 image of camera 0 (u in [-0.5, 7.5], v in "
+      "[-0.5, 7.5]; size from ";
+  Run({
+      {"calibrate --dataset '{W}/tiny_truth' --out '{W}/c'",
+       "tiny_truth/detections.csv:2: corner 0 of tag 0 at ("},
+      {"calibrate --dataset '{W}/tiny_images' --out '{W}/c'",
+       outside + "{W}/tiny_images/cam0/data/30151179166.png)"},
+      {"calibrate --dataset '{D}' --image-size 8x8 --out '{W}/c'", outside + "--image-size 8x8)"},
+      {"map --dataset '{W}/tiny_truth' --out '{W}/m'",
+       outside + "{W}/tiny_truth/groundtruth/cameras.yaml (resolution of camera 0))"},
+      {"compare --dataset '{W}/tiny_images' --out '{W}/m'", outside},
+      {"eval --dataset '{W}/tiny_truth' --results '{R}'", outside},
+      {"online --setup '{W}/setup8.yaml' --out '{W}/o' < '{W}/outside.events'",
+       "stdin:1: detections of camera 0 at 1000000000 ns: corner 0 of tag 0 at (274, 3.5) px lies "
+       "outside the 8x8 image of camera 0"},
+      {"map --dataset '{W}/mismatch' --out '{W}/m'",
+       "mismatch/cam0/data/30151179166.png: the image is 8x8 px, but {W}/mismatch/groundtruth/"
+       "cameras.yaml gives camera 0 a resolution of 640x480: the images and the ground truth do "
+       "not belong together"},
   });
 }
 

@@ -6,6 +6,8 @@
 
 #include "camnet/config/config_node.h"
 #include "camnet/io/dataset.h"
+#include "camnet/io/dataset_layout.h"
+#include "camnet/io/png.h"
 #include "dataset_test_util.h"
 
 namespace camnet {
@@ -176,6 +178,63 @@ TEST_F(MalformedDataset, DetectionCornerOutOfRange) {
   for (int k = 0; k < 3; ++k) at = row.find(',', at) + 1;
   ReplaceLine("detections.csv", 2, row.substr(0, at) + "4" + row.substr(row.find(',', at)));
   EXPECT_THAT(Error(), MatchesRegex(".*detections\\.csv:2: corner must be 0..3, got 4"));
+}
+
+// Row `n` of detections.csv with its u (field 5) replaced.
+std::string WithU(const std::string& row, const std::string& u) {
+  std::size_t at = 0;
+  for (int k = 0; k < 4; ++k) at = row.find(',', at) + 1;
+  return row.substr(0, at) + u + row.substr(row.find(',', at));
+}
+
+// The synthetic dataset's images are empty files (no PNG header), so its sizes come from the
+// ground truth: 640x480 for every camera, which spans u in [-0.5, 639.5] (OpenCV convention).
+TEST_F(MalformedDataset, DetectionCornerOutsideItsImage) {
+  const std::string row = Line("detections.csv", 3);  // corner 1 of the first tag, camera 0
+  ReplaceLine("detections.csv", 3, WithU(row, "639.5"));
+  EXPECT_EQ(Error(), "");  // on the border: inside
+  ReplaceLine("detections.csv", 3, WithU(row, "-0.5"));
+  EXPECT_EQ(Error(), "");
+  ReplaceLine("detections.csv", 3, WithU(row, "639.75"));
+  EXPECT_THAT(Error(),
+              MatchesRegex(".*detections\\.csv:3: corner 1 of tag [0-9]+ at \\(639\\.75, "
+                           "[0-9.]+\\) px lies outside the 640x480 image of camera 0 \\(u in "
+                           "\\[-0\\.5, 639\\.5\\], v in \\[-0\\.5, 479\\.5\\]; size from "
+                           ".*groundtruth/cameras\\.yaml \\(resolution of camera 0\\)\\)"));
+  ReplaceLine("detections.csv", 3, WithU(row, "-0.75"));
+  EXPECT_THAT(Error(), HasSubstr("detections.csv:3: corner 1 of tag"));
+}
+
+// `camnet calibrate` used to accept 8x8 images with detections at u = 274: the size of a
+// camera's images (its first PNG's header) must be the ground truth's, and hold its corners.
+TEST_F(MalformedDataset, ImagesOfAnotherSizeThanTheGroundTruth) {
+  GrayImage tiny;
+  tiny.width = 8;
+  tiny.height = 8;
+  tiny.pixels.assign(64, 128);
+  WritePng(dir_ / "cam0/data/1500000000.png", tiny);
+  EXPECT_THAT(Error(), MatchesRegex(".*cam0/data/1500000000\\.png: the image is 8x8 px, but "
+                                    ".*groundtruth/cameras\\.yaml gives camera 0 a resolution of "
+                                    "640x480: the images and the ground truth do not belong "
+                                    "together"));
+  Edit("groundtruth/cameras.yaml", "resolution: [640, 480]", "resolution: [8, 8]");
+  EXPECT_THAT(Error(), MatchesRegex(".*detections\\.csv:2: corner 0 of tag [0-9]+ at .* px lies "
+                                    "outside the 8x8 image of camera 0 .*size from "
+                                    ".*cam0/data/1500000000\\.png\\)"));
+}
+
+TEST_F(MalformedDataset, ReadDetectionsCsvChecksTheCamerasItIsGivenASizeFor) {
+  const fs::path file = dir_ / "detections.csv";
+  const std::size_t all = ReadDetectionsCsv(file).size();
+  EXPECT_EQ(ReadDetectionsCsv(file, {{42, KnownImageSize{{8, 8}, "nowhere"}}}).size(), all);
+  try {
+    ReadDetectionsCsv(file, {{3, KnownImageSize{{8, 8}, "--image-size 8x8"}}});
+    ADD_FAILURE() << "camera 3's corners lie outside 8x8";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), MatchesRegex(".*detections\\.csv:[0-9]+: corner [0-3] of tag [0-9]+ at "
+                                       ".* lies outside the 8x8 image of camera 3 .*size from "
+                                       "--image-size 8x8\\)"));
+  }
 }
 
 TEST_F(MalformedDataset, DetectionsPresentButNotListed) {

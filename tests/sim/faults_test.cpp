@@ -30,6 +30,14 @@ TargetModel PaperTarget() {
   return LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
 }
 
+// A 1000x1000 px camera, larger than any displacement of these tests.
+CameraModel PinholeCamera(int width, int height) {
+  Eigen::Matrix3d K;
+  K << 800, 0, 0.5 * width, 0, 800, 0.5 * height, 0, 0, 1;
+  return CameraModel::FromKD(width, height, K, DistortionVector::Zero());
+}
+CameraModel BigCamera() { return PinholeCamera(1000, 1000); }
+
 // An image showing the first 10 tags of the target, corners at (id, k).
 ImageObservation TenTags() {
   ImageObservation obs;
@@ -53,7 +61,7 @@ TEST(Faults, OutliersHitTheirFractionWithWrongIdsOffTheImageAndCornersAtTheDista
   for (std::uint64_t seed = 1; seed <= 2000; ++seed) {
     const ImageObservation before = TenTags();
     ImageObservation after = before;
-    const int changed = ApplyOutliers(faults, target, seed, &after);
+    const int changed = ApplyOutliers(faults, target, BigCamera(), seed, &after);
     ASSERT_EQ(after.tags.size(), before.tags.size());
     std::set<int> ids;
     int counted = 0;
@@ -84,9 +92,38 @@ TEST(Faults, OutliersHitTheirFractionWithWrongIdsOffTheImageAndCornersAtTheDista
   EXPECT_EQ(tags, 20000);
 }
 
+// A detector reports only corners inside its image: a displacement over the border is
+// reflected back (same distance), and one larger than the image is clamped into it.
+TEST(Faults, DisplacedCornersStayInsideTheImage) {
+  const TargetModel target = PaperTarget();
+  FaultOptions faults;
+  faults.corrupted_corner_fraction = 1.0;
+  const CameraModel small = PinholeCamera(64, 48);
+  for (const double distance : {20.0, 500.0}) {
+    faults.corner_displacement_px = distance;
+    for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+      ImageObservation obs;
+      TagObservation t;
+      t.tag_id = target.tags()[0].id;
+      // Corners on the border and in the corners of the image.
+      t.corners = {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(63.5, -0.5),
+                   Eigen::Vector2d(63.5, 47.5), Eigen::Vector2d(10.0, 47.5)};
+      obs.tags.push_back(t);
+      const ImageObservation before = obs;
+      ASSERT_EQ(ApplyOutliers(faults, target, small, seed, &obs), 1);
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_TRUE(small.InImage(obs.tags[0].corners[k])) << obs.tags[0].corners[k].transpose();
+        if (distance < 24.0) {
+          EXPECT_NEAR((obs.tags[0].corners[k] - before.tags[0].corners[k]).norm(), distance, 1e-9);
+        }
+      }
+    }
+  }
+}
+
 TEST(Faults, NoFaultsChangeNothing) {
   ImageObservation obs = TenTags();
-  EXPECT_EQ(ApplyOutliers(FaultOptions{}, PaperTarget(), 7, &obs), 0);
+  EXPECT_EQ(ApplyOutliers(FaultOptions{}, PaperTarget(), BigCamera(), 7, &obs), 0);
   EXPECT_FALSE(FaultOptions{}.Any());
 }
 

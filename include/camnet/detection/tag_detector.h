@@ -67,7 +67,9 @@ class TagDetector {
   TagDetector& operator=(const TagDetector&) = delete;
 
   // Every tag libapriltag decodes, in OpenCV pixels, sorted by id then by the
-  // first corner. No filter is applied, min_decision_margin included. An image
+  // first corner. No filter is applied, min_decision_margin included, except
+  // that a tag with a corner outside the image (u in [-0.5, width - 0.5], v in
+  // [-0.5, height - 0.5]) is not reported: it was not seen whole. An image
   // too small to hold a tag gives none (libapriltag 3.3 would crash on it).
   // The caller's pixels are never modified. Throws std::invalid_argument for
   // an unusable view (CheckGrayImageView).

@@ -94,7 +94,9 @@ struct Dataset {
 
 // Reads a dataset folder. Throws ConfigError "file:line: what is wrong" for a
 // missing, malformed or truncated file, a version it does not know, or data
-// that contradicts itself (times going backwards, unknown cameras, ...).
+// that contradicts itself (times going backwards, unknown cameras, a detected
+// corner outside its camera's image, images whose size is not the ground
+// truth's, ...).
 Dataset ReadDataset(const std::filesystem::path& dir);
 
 // Creates `dir` (and parents) and writes every part of `d` that is present.
@@ -111,7 +113,8 @@ void WriteDetectionsCsv(const std::filesystem::path& file,
                         const std::vector<ImageObservation>& observations);
 // Groups rows back into one ImageObservation per (cam, t_ns) and one tag per
 // id, in file order. Throws ConfigError for malformed rows, a tag without all
-// four corners, or a repeated corner.
+// four corners, or a repeated corner. (The overload of camnet/io/dataset_layout.h
+// checks the corners against the images' sizes too.)
 std::vector<ImageObservation> ReadDetectionsCsv(const std::filesystem::path& file);
 
 }  // namespace camnet

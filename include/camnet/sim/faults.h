@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "camnet/camera/camera_model.h"
 #include "camnet/core/image_observation.h"
 
 namespace camnet {
@@ -61,9 +62,11 @@ struct FaultOptions {
 // The outliers of one image, drawn from `seed` (the image's seed): each tag is independently
 // given a wrong id (an id on `target` not otherwise in the image) with probability
 // wrong_tag_id_fraction, else displaced corners with probability corrupted_corner_fraction.
-// Returns the number of tags changed.
-int ApplyOutliers(const FaultOptions& faults, const TargetModel& target, std::uint64_t seed,
-                  ImageObservation* observation);
+// A displaced corner stays inside `camera`'s image: a displacement that would cross the border
+// is reflected at it (the distance is kept while it is under half the image size). Returns the
+// number of tags changed.
+int ApplyOutliers(const FaultOptions& faults, const TargetModel& target, const CameraModel& camera,
+                  std::uint64_t seed, ImageObservation* observation);
 
 // Whether camera `cam` takes an image at `t_ns` (`start_ns` is the run's start).
 bool ImageMissing(const FaultOptions& faults, int cam, std::int64_t t_ns, std::int64_t start_ns);
