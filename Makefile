@@ -13,12 +13,16 @@ CAMNET := $(BUILD_DIR)/bin/camnet
 FUZZ_SECONDS ?= 600
 KILLS ?= 52
 
-.PHONY: all deps configure build test demo bench format clean fuzz killtest
+.PHONY: all deps deps-asan configure build test demo bench format clean fuzz killtest
 
 all: build
 
+# The asan preset and make fuzz also need clang with its sanitizer and libFuzzer runtimes.
 deps:
-	@bash apps/scripts/install_deps.sh
+	@bash apps/scripts/install_deps.sh $(if $(filter asan,$(PRESET)),asan)
+
+deps-asan:
+	@bash apps/scripts/install_deps.sh asan
 
 configure:
 	@cmake --preset $(PRESET) >/dev/null
@@ -29,7 +33,7 @@ build: configure
 test: deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-fuzz: deps
+fuzz: deps-asan
 	@cmake --preset asan >/dev/null
 	@cmake --build build/asan -j $(JOBS) --target fuzz_targets
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) bash apps/scripts/fuzz.sh build/asan $(FUZZ_TARGETS)

@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages camnet needs that are not installed yet.
-# Idempotent: prints nothing to install when everything is present.
+#   install_deps.sh          what the release and debug builds need
+#   install_deps.sh asan     that, plus the sanitizer and fuzzing toolchain (`make test
+#                            PRESET=asan` and `make fuzz` pass it): clang, its runtime libraries
+#                            with ASan, UBSan and libFuzzer (libclang-rt-dev, Debian 12:
+#                            libclang-rt-14-dev) and llvm (llvm-symbolizer, for stack traces)
+# Idempotent: one line and nothing installed when everything is present.
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +14,15 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libgtest-dev libgmock-dev
   libbenchmark-dev python3-matplotlib python3-yaml
 )
+for extra in "$@"; do
+  case "$extra" in
+    asan) PACKAGES+=(clang libclang-rt-dev llvm) ;;
+    *)
+      echo "deps: unknown extra '$extra' (expected: asan)" >&2
+      exit 2
+      ;;
+  esac
+done
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
