@@ -194,6 +194,8 @@ int RunDataset(const CalibrateOptions& cli) {
               << "` first)\n";
     return 1;
   }
+  // Before anything is printed: a corner outside its image is an input error.
+  const std::map<int, KnownImageSize> sizes = ImageSizes(cli, dataset, dir);
   const TargetModel target = LoadTarget(dataset.target_config);
   const CalibrationOptions options = LoadOptions(cli);
   // The output folder is written after every camera is calibrated, staged in "<out>.partial"
@@ -213,7 +215,6 @@ int RunDataset(const CalibrateOptions& cli) {
     std::string reason;
   };
   std::vector<Row> rows;
-  const std::map<int, KnownImageSize> sizes = ImageSizes(cli, dataset, dir);
   for (int cam : dataset.cameras) {
     Row row;
     row.cam = cam;
