@@ -167,7 +167,10 @@ TEST_F(MalformedDataset, DetectionUnknownCamera) {
   std::string text = ReadText(dir_ / "detections.csv");
   for (int n = 2; n <= 5; ++n) {
     const std::string row = Line("detections.csv", n);
-    ReplaceLine("detections.csv", n, "5" + row.substr(row.find(',')));
+    // Appended, not "5" + row.substr(...): GCC 12 warns a false -Wrestrict on that.
+    std::string moved(1, '5');
+    moved.append(row, row.find(','));
+    ReplaceLine("detections.csv", n, moved);
   }
   EXPECT_THAT(Error(), MatchesRegex(".*detections\\.csv:2: camera 5 is not in dataset.yaml"));
 }
