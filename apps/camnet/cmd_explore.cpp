@@ -89,7 +89,12 @@ void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* a) {
   cmd.add_option("--criterion", a->criterion,
                  "adaptive/bound: d (log det of the cameras' position covariance) or a (its "
                  "trace)")
-      ->check(CLI::IsMember({"d", "a"}))
+      ->check(CLI::IsMember({"d", "a", "area"}))
+      ->capture_default_str();
+  cmd.add_option("--lambda-units", a->lambda_units,
+                 "adaptive: 'absolute' (lambda in criterion units per metre) or 'relative' "
+                 "(criterion per camera per mean edge length)")
+      ->check(CLI::IsMember({"absolute", "relative"}))
       ->capture_default_str();
   cmd.add_option("--lambda", a->lambda,
                  "adaptive/bound: weight of distance (nats/m for d, m^2/m for a; default " +
@@ -124,6 +129,7 @@ AdaptiveOptions ToAdaptiveOptions(const AdaptiveArgs& a) {
   o.criterion = ParseInformationCriterion(a.criterion);
   if (a.lambda >= 0.0) o.lambda_start = o.lambda_end = a.lambda;
   if (a.lambda_end >= 0.0) o.lambda_end = a.lambda_end;
+  o.lambda_relative = a.lambda_units == "relative";
   o.horizon = a.horizon;
   o.robot_sigma_cap_m = a.robot_sigma_cap_m;
   o.bound_sigma3_m = a.bound_m;

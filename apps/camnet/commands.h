@@ -37,6 +37,7 @@ struct AdaptiveArgs {
   std::string criterion = "d";
   double lambda = -1.0;      // < 0: the default
   double lambda_end = -1.0;  // < 0: as lambda
+  std::string lambda_units = "absolute";
   int horizon = 2;
   double robot_sigma_cap_m = 1.0e9;
   double bound_m = 0.10;

@@ -119,12 +119,14 @@ ExploreStudyRun RunFrom(const Json& j) {
 }
 
 Json AdaptiveJson(const AdaptiveOptions& a) {
-  return Json{{"criterion", a.criterion == InformationCriterion::kLogDet ? "d" : "a"},
+  return Json{{"criterion", InformationCriterionName(a.criterion)},
               {"lambda_start", a.lambda_start},
               {"lambda_end", a.lambda_end},
+              {"lambda_relative", a.lambda_relative},
               {"horizon", a.horizon},
               {"frontiers", a.frontiers},
               {"detour_cameras", a.detour_cameras},
+              {"arrivals", a.arrivals},
               {"robot_sigma_cap_m", a.robot_sigma_cap_m},
               {"bound_sigma3_m", a.bound_sigma3_m},
               {"images_per_visit", a.prediction.images_per_visit}};
@@ -135,9 +137,11 @@ AdaptiveOptions AdaptiveFrom(const Json& j) {
   a.criterion = ParseInformationCriterion(j.at("criterion").get<std::string>());
   a.lambda_start = j.at("lambda_start").get<double>();
   a.lambda_end = j.at("lambda_end").get<double>();
+  a.lambda_relative = j.value("lambda_relative", false);
   a.horizon = j.at("horizon").get<int>();
   a.frontiers = j.at("frontiers").get<int>();
   a.detour_cameras = j.at("detour_cameras").get<int>();
+  a.arrivals = j.value("arrivals", AdaptiveOptions{}.arrivals);
   a.robot_sigma_cap_m = j.at("robot_sigma_cap_m").get<double>();
   a.bound_sigma3_m = j.at("bound_sigma3_m").get<double>();
   a.prediction.images_per_visit = j.at("images_per_visit").get<int>();

@@ -115,18 +115,39 @@ class Adaptive final : public Strategy {
 
   double Uncertainty(const BeliefSnapshot& b) const {
     const Eigen::MatrixXd W = CameraPositionCovariance(b);
-    return options_.criterion == InformationCriterion::kLogDet ? LogDet(W) : W.trace();
+    switch (options_.criterion) {
+      case InformationCriterion::kLogDet:
+        return LogDet(W);
+      case InformationCriterion::kTrace:
+        return W.trace();
+      case InformationCriterion::kArea:
+        break;
+    }
+    double sum = 0.0;
+    for (int k = 0; 3 * k < W.rows(); ++k) {
+      const Mat2 xy = W.block<2, 2>(3 * k, 3 * k);
+      sum += 9.0 * M_PI * std::sqrt(std::max(xy.determinant(), 0.0));
+    }
+    return sum;
   }
 
   std::optional<Plan> Explore(const ExplorationState& state, const BeliefSnapshot& now) {
     const bool forced = RobotSigma(now) > options_.robot_sigma_cap_m;
-    const double lambda = Lambda(state);
+    double lambda = Lambda(state);
+    double u_scale = 1.0;
+    if (options_.lambda_relative) {
+      // Log det is already free of the map's scale (a camera's gain in nats is a ratio).
+      if (options_.criterion != InformationCriterion::kLogDet) {
+        u_scale = std::max(Uncertainty(now) / std::max(now.NumCameras(), 1), 1e-12);
+      }
+      lambda /= std::max(state.graph.MeanEdgeLength(), 1e-3);
+    }
     std::optional<Plan> best;
     double best_cost = std::numeric_limits<double>::infinity();
     for (const CandidatePlan& c : planner_.ExplorationCandidates(state, now)) {
       if (forced && c.stops == 0 && planner_.HasDetours()) continue;
       const BeliefSnapshot after = planner_.Forecast(state, now, c);
-      const double cost = Uncertainty(after) + lambda * c.route.length_m;
+      const double cost = Uncertainty(after) / u_scale + lambda * c.route.length_m;
       if (cost < best_cost) {
         best_cost = cost;
         best = MakePlan(c, now, after);
@@ -244,6 +265,7 @@ void AdaptiveOptions::Validate() const {
   }
   if (frontiers < 1) throw std::invalid_argument("AdaptiveOptions: frontiers < 1");
   if (detour_cameras < 1) throw std::invalid_argument("AdaptiveOptions: detour_cameras < 1");
+  if (arrivals < 1) throw std::invalid_argument("AdaptiveOptions: arrivals < 1");
   if (!(pixel_sigma_px > 0.0)) {
     throw std::invalid_argument("AdaptiveOptions: pixel_sigma_px must be > 0");
   }
@@ -253,7 +275,20 @@ void AdaptiveOptions::Validate() const {
 InformationCriterion ParseInformationCriterion(const std::string& name) {
   if (name == "d") return InformationCriterion::kLogDet;
   if (name == "a") return InformationCriterion::kTrace;
-  throw std::invalid_argument("unknown criterion '" + name + "' (known: d, a)");
+  if (name == "area") return InformationCriterion::kArea;
+  throw std::invalid_argument("unknown criterion '" + name + "' (known: d, a, area)");
+}
+
+std::string InformationCriterionName(InformationCriterion c) {
+  switch (c) {
+    case InformationCriterion::kLogDet:
+      return "d";
+    case InformationCriterion::kTrace:
+      return "a";
+    case InformationCriterion::kArea:
+      return "area";
+  }
+  return "d";
 }
 
 std::unique_ptr<Strategy> MakeAdaptiveStrategy(std::shared_ptr<const TargetModel> target,

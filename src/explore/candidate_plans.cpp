@@ -102,6 +102,11 @@ std::vector<Route> CandidatePlanner::Arrivals(const ExplorationState& state, int
     route->to = v;
     out.push_back(*route);
   }
+  // The shortest few: on a complete graph every mapped neighbour is a direction, and the
+  // candidates would grow as n^2.
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Route& a, const Route& b) { return a.length_m < b.length_m; });
+  if (static_cast<int>(out.size()) > options_.arrivals) out.resize(options_.arrivals);
   return out;
 }
 

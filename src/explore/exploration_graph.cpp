@@ -166,4 +166,11 @@ std::optional<Route> ExplorationGraph::ShortestRoute(int from, int to) const {
   return route;
 }
 
+double ExplorationGraph::MeanEdgeLength() const {
+  if (length_.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& [edge, length] : length_) sum += length;
+  return sum / static_cast<double>(length_.size());
+}
+
 }  // namespace camnet

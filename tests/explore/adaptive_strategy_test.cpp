@@ -4,6 +4,9 @@
 // on the robot's uncertainty forces the return whatever lambda is. The bound mode revisits
 // until its bound holds, or says it cannot be reached.
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "camnet/estimation/ekf/ekf.h"
@@ -145,6 +148,84 @@ TEST(AdaptiveStrategy, TheForecastNewCameraIsBetterAfterTheReturn) {
   EXPECT_LT(via, 0.5 * direct);
 }
 
+// The area criterion is the sum of the cameras' 3-sigma x-y ellipse areas, the quantity the
+// studies report: the strategy's choice is the candidate that minimizes it plus lambda times
+// the distance, computed here from the forecasts by hand, for lambdas on both sides of the
+// switch from returning to exploring at once; in relative units the areas are divided by the
+// mean area of the cameras mapped now and the distance by the mean known edge length.
+double EllipseAreaSum(const BeliefSnapshot& b) {
+  double sum = 0.0;
+  for (int i = 0; i < b.NumCameras(); ++i) {
+    const int r = BeliefSnapshot::Row(i);
+    sum += 9.0 * M_PI * std::sqrt(b.covariance.block<2, 2>(r, r).determinant());
+  }
+  return sum;
+}
+
+TEST(AdaptiveStrategy, TheAreaCriterionTradesTheSumOfEllipseAreasAgainstDistance) {
+  const auto c = MakeCorridor(1.0);
+  AdaptiveOptions options;
+  options.criterion = InformationCriterion::kArea;
+  CandidatePlanner planner(Target(), options);
+  const BeliefSnapshot now = BeliefSnapshot::Of(c->ekf);
+  std::vector<std::pair<std::vector<int>, std::pair<double, double>>> candidates;
+  for (const CandidatePlan& p : planner.ExplorationCandidates(c->state, now)) {
+    candidates.push_back(
+        {p.route.edges, {EllipseAreaSum(planner.Forecast(c->state, now, p)), p.route.length_m}});
+  }
+  ASSERT_GE(candidates.size(), 2u);
+  const double area_now_mean = EllipseAreaSum(now) / now.NumCameras();
+  const double edge_mean = 10.0;
+  int returns = 0, explores = 0;
+  for (bool relative : {false, true}) {
+    for (double lambda : {1e-3, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0}) {
+      double best = std::numeric_limits<double>::infinity();
+      std::vector<int> expected;
+      for (const auto& [edges, cost] : candidates) {
+        const double u = relative ? cost.first / area_now_mean : cost.first;
+        const double v = u + (relative ? lambda / edge_mean : lambda) * cost.second;
+        if (v < best) {
+          best = v;
+          expected = edges;
+        }
+      }
+      options.lambda_start = options.lambda_end = lambda;
+      options.lambda_relative = relative;
+      const std::optional<Plan> plan = Decide(*c, options);
+      ASSERT_TRUE(plan.has_value());
+      EXPECT_EQ(plan->route.edges, expected) << "lambda " << lambda << " relative " << relative;
+      (expected.size() > 1 ? returns : explores) += 1;
+    }
+  }
+  // The lambdas straddle the switch, so both choices were checked.
+  EXPECT_GT(returns, 0);
+  EXPECT_GT(explores, 0);
+}
+
+// A mapped camera is reached from each of its known edges ("from a new direction"), capped to
+// the shortest `arrivals` routes so that complete graphs do not grow the candidates as n^2.
+TEST(AdaptiveStrategy, ArrivalsAreCappedToTheShortestRoutes) {
+  const auto c = MakeCorridor(1.0);
+  const BeliefSnapshot now = BeliefSnapshot::Of(c->ekf);
+  AdaptiveOptions all;
+  const CandidatePlanner every(Target(), all);
+  // Node 1 (camera 11) has two known edges: from node 2 directly, or round by node 0.
+  const std::vector<Route> both = every.Arrivals(c->state, 2, 1);
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0].edges, (std::vector<int>{1}));
+  EXPECT_EQ(both[1].edges, (std::vector<int>{1, 0, 0}));
+  AdaptiveOptions one;
+  one.arrivals = 1;
+  const CandidatePlanner capped(Target(), one);
+  const std::vector<Route> shortest = capped.Arrivals(c->state, 2, 1);
+  ASSERT_EQ(shortest.size(), 1u);
+  EXPECT_EQ(shortest[0].edges, both[0].edges);
+  EXPECT_LT(capped.ExplorationCandidates(c->state, now).size(),
+            every.ExplorationCandidates(c->state, now).size());
+  one.arrivals = 0;
+  EXPECT_THROW(one.Validate(), std::invalid_argument);
+}
+
 TEST(AdaptiveStrategy, TheCapOnTheRobotsUncertaintyForcesTheReturn) {
   const auto c = MakeCorridor(1.0);
   AdaptiveOptions dear;
@@ -213,6 +294,11 @@ TEST(AdaptiveStrategy, SpecsAndOptionsAreChecked) {
   EXPECT_EQ(MakeStrategy("bound@0.2", Target(), AdaptiveOptions{})->name(), "bound");
   EXPECT_TRUE(MakeStrategy("adaptive", Target(), AdaptiveOptions{})->NeedsBelief());
   EXPECT_EQ(ParseInformationCriterion("a"), InformationCriterion::kTrace);
+  EXPECT_EQ(ParseInformationCriterion("area"), InformationCriterion::kArea);
+  for (InformationCriterion c :
+       {InformationCriterion::kLogDet, InformationCriterion::kTrace, InformationCriterion::kArea}) {
+    EXPECT_EQ(ParseInformationCriterion(InformationCriterionName(c)), c);
+  }
   EXPECT_THROW(ParseInformationCriterion("e"), std::invalid_argument);
 }
 

@@ -25,7 +25,10 @@
 
 namespace camnet {
 
-enum class InformationCriterion { kLogDet, kTrace };
+enum class InformationCriterion { kLogDet, kTrace, kArea };
+
+// "d", "a" or "area".
+std::string InformationCriterionName(InformationCriterion c);
 
 struct AdaptiveOptions {
   InformationCriterion criterion = InformationCriterion::kLogDet;
@@ -34,11 +37,17 @@ struct AdaptiveOptions {
   // 30-node Delaunay graphs with the default odometry (docs/exploration.md).
   double lambda_start = 0.6;
   double lambda_end = 0.6;
+  // When set, lambda is relative (EXPERIMENT): the cost is U / u_ref + lambda * length / l_ref,
+  // u_ref the mean per-camera U now, l_ref the mean length of the known edges.
+  bool lambda_relative = false;
   // Goals per plan: 1 explores the best frontier directly; h > 1 also considers up to h - 1
   // mapped cameras on the way.
   int horizon = 2;
   int frontiers = 3;       // >= 1: the nearest frontiers considered
   int detour_cameras = 4;  // >= 1: the nearest mapped cameras considered as each stop
+  // >= 1: the directions a mapped camera may be reached from (its known edges), the shortest
+  // routes first.
+  int arrivals = 6;
   // When the robot's 1-sigma position (largest axis, m) exceeds this, only plans that visit a
   // mapped camera first are considered (+inf: never forced).
   double robot_sigma_cap_m = 1.0e9;
@@ -65,7 +74,7 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& spec,
 // Throws as MakeStrategy would, without building one.
 void CheckStrategySpec(const std::string& spec);
 
-// "d" / "a" (std::invalid_argument otherwise).
+// "d" / "a" / "area" (std::invalid_argument otherwise).
 InformationCriterion ParseInformationCriterion(const std::string& name);
 
 // The position block (x, y, z) of every camera of `belief`, in the world frame (origin < 0) or

@@ -51,13 +51,15 @@ class CandidatePlanner {
   std::optional<Pose2> PlacePose(const ExplorationState& state, const BeliefSnapshot& now,
                                  int node) const;
 
+  // Routes from `from` that end arriving at camera node v along each of v's explored edges,
+  // the shortest options.arrivals of them, shortest first.
+  std::vector<Route> Arrivals(const ExplorationState& state, int from, int v) const;
+
  private:
   // The noise of camera cam's images of the robot at its place (cached: fixed once mapped).
   const VisitNoise* Noise(const ExplorationState& state, int cam) const;
   std::optional<NewCameraModel> NewCamera(const ExplorationState& state,
                                           const BeliefSnapshot& now) const;
-  // Routes from `from` that end arriving at camera node v along each of v's explored edges.
-  std::vector<Route> Arrivals(const ExplorationState& state, int from, int v) const;
 
   std::shared_ptr<const TargetModel> target_;
   AdaptiveOptions options_;

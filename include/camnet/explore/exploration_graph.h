@@ -52,6 +52,8 @@ class ExplorationGraph {
   // The other end of an explored edge.
   int OtherEnd(int edge, int node) const;
   double Length(int edge) const;
+  // The mean length of every edge seen so far (0 when none).
+  double MeanEdgeLength() const;
 
   // Shortest distances over explored edges from `node` to every node it reaches (Dijkstra).
   std::map<int, double> DistancesFrom(int node) const;
