@@ -87,13 +87,14 @@ void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge) {
 
 void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* a) {
   cmd.add_option("--criterion", a->criterion,
-                 "adaptive/bound: d (log det of the cameras' position covariance) or a (its "
-                 "trace)")
-      ->check(CLI::IsMember({"d", "a", "area"}))
+                 "adaptive/bound: d (log det of the cameras' joint position covariance), a (its "
+                 "trace), area (the sum of their 3-sigma x-y ellipse areas) or m (the sum of "
+                 "each camera's own log det)")
+      ->check(CLI::IsMember({"d", "a", "area", "m"}))
       ->capture_default_str();
   cmd.add_option("--lambda-units", a->lambda_units,
-                 "adaptive: 'absolute' (lambda in criterion units per metre) or 'relative' "
-                 "(criterion per camera per mean edge length)")
+                 "adaptive/bound: 'absolute' (lambda in criterion units per metre) or "
+                 "'relative' (lambda times sqrt(network size) / mean known edge length)")
       ->check(CLI::IsMember({"absolute", "relative"}))
       ->capture_default_str();
   cmd.add_option("--lambda", a->lambda,

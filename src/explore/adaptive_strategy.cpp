@@ -120,6 +120,11 @@ class Adaptive final : public Strategy {
         return LogDet(W);
       case InformationCriterion::kTrace:
         return W.trace();
+      case InformationCriterion::kMarginalLogDet: {
+        double sum = 0.0;
+        for (int k = 0; 3 * k < W.rows(); ++k) sum += LogDet(W.block(3 * k, 3 * k, 3, 3));
+        return sum;
+      }
       case InformationCriterion::kArea:
         break;
     }
@@ -134,20 +139,18 @@ class Adaptive final : public Strategy {
   std::optional<Plan> Explore(const ExplorationState& state, const BeliefSnapshot& now) {
     const bool forced = RobotSigma(now) > options_.robot_sigma_cap_m;
     double lambda = Lambda(state);
-    double u_scale = 1.0;
     if (options_.lambda_relative) {
-      // Log det is already free of the map's scale (a camera's gain in nats is a ratio).
-      if (options_.criterion != InformationCriterion::kLogDet) {
-        u_scale = std::max(Uncertainty(now) / std::max(now.NumCameras(), 1), 1e-12);
-      }
-      lambda /= std::max(state.graph.MeanEdgeLength(), 1e-3);
+      // Nats per camera of the network per world diameter, the diameter of a planar network
+      // of n places taken as sqrt(n) mean edges: lambda_eff = lambda sqrt(n) / l_mean.
+      const int n = std::max<int>(state.network_size, static_cast<int>(state.camera_node.size()));
+      lambda *= std::sqrt(std::max(n, 1)) / std::max(state.graph.MeanEdgeLength(), 1e-3);
     }
     std::optional<Plan> best;
     double best_cost = std::numeric_limits<double>::infinity();
     for (const CandidatePlan& c : planner_.ExplorationCandidates(state, now)) {
       if (forced && c.stops == 0 && planner_.HasDetours()) continue;
       const BeliefSnapshot after = planner_.Forecast(state, now, c);
-      const double cost = Uncertainty(after) / u_scale + lambda * c.route.length_m;
+      const double cost = Uncertainty(after) + lambda * c.route.length_m;
       if (cost < best_cost) {
         best_cost = cost;
         best = MakePlan(c, now, after);
@@ -276,7 +279,8 @@ InformationCriterion ParseInformationCriterion(const std::string& name) {
   if (name == "d") return InformationCriterion::kLogDet;
   if (name == "a") return InformationCriterion::kTrace;
   if (name == "area") return InformationCriterion::kArea;
-  throw std::invalid_argument("unknown criterion '" + name + "' (known: d, a, area)");
+  if (name == "m") return InformationCriterion::kMarginalLogDet;
+  throw std::invalid_argument("unknown criterion '" + name + "' (known: d, a, area, m)");
 }
 
 std::string InformationCriterionName(InformationCriterion c) {
@@ -287,6 +291,8 @@ std::string InformationCriterionName(InformationCriterion c) {
       return "a";
     case InformationCriterion::kArea:
       return "area";
+    case InformationCriterion::kMarginalLogDet:
+      return "m";
   }
   return "d";
 }

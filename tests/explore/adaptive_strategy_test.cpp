@@ -148,58 +148,82 @@ TEST(AdaptiveStrategy, TheForecastNewCameraIsBetterAfterTheReturn) {
   EXPECT_LT(via, 0.5 * direct);
 }
 
-// The area criterion is the sum of the cameras' 3-sigma x-y ellipse areas, the quantity the
-// studies report: the strategy's choice is the candidate that minimizes it plus lambda times
-// the distance, computed here from the forecasts by hand, for lambdas on both sides of the
-// switch from returning to exploring at once; in relative units the areas are divided by the
-// mean area of the cameras mapped now and the distance by the mean known edge length.
-double EllipseAreaSum(const BeliefSnapshot& b) {
+// Each criterion, computed here by hand from the forecasts' camera position blocks: d the log
+// det of their joint covariance, a its trace, area the sum of the 3-sigma x-y ellipse areas
+// (what the studies score), m the sum of each camera's own log det. The strategy's choice is
+// the candidate minimizing it plus lambda times the distance, for lambdas on both sides of the
+// switch from returning to exploring at once; in relative units lambda is multiplied by
+// sqrt(network size) / (mean known edge length).
+double ByHand(const BeliefSnapshot& b, InformationCriterion criterion) {
+  const int n = b.NumCameras();
+  Eigen::MatrixXd W(3 * n, 3 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      W.block<3, 3>(3 * i, 3 * j) =
+          b.covariance.block<3, 3>(BeliefSnapshot::Row(i), BeliefSnapshot::Row(j));
+    }
+  }
   double sum = 0.0;
-  for (int i = 0; i < b.NumCameras(); ++i) {
-    const int r = BeliefSnapshot::Row(i);
-    sum += 9.0 * M_PI * std::sqrt(b.covariance.block<2, 2>(r, r).determinant());
+  switch (criterion) {
+    case InformationCriterion::kLogDet:
+      return std::log(W.determinant());
+    case InformationCriterion::kTrace:
+      return W.trace();
+    case InformationCriterion::kArea:
+      for (int i = 0; i < n; ++i) {
+        sum += 9.0 * M_PI * std::sqrt(W.block<2, 2>(3 * i, 3 * i).determinant());
+      }
+      return sum;
+    case InformationCriterion::kMarginalLogDet:
+      for (int i = 0; i < n; ++i) sum += std::log(W.block<3, 3>(3 * i, 3 * i).determinant());
+      return sum;
   }
   return sum;
 }
 
-TEST(AdaptiveStrategy, TheAreaCriterionTradesTheSumOfEllipseAreasAgainstDistance) {
+TEST(AdaptiveStrategy, EachCriterionTradesItsUncertaintyAgainstDistance) {
   const auto c = MakeCorridor(1.0);
-  AdaptiveOptions options;
-  options.criterion = InformationCriterion::kArea;
-  CandidatePlanner planner(Target(), options);
-  const BeliefSnapshot now = BeliefSnapshot::Of(c->ekf);
-  std::vector<std::pair<std::vector<int>, std::pair<double, double>>> candidates;
-  for (const CandidatePlan& p : planner.ExplorationCandidates(c->state, now)) {
-    candidates.push_back(
-        {p.route.edges, {EllipseAreaSum(planner.Forecast(c->state, now, p)), p.route.length_m}});
-  }
-  ASSERT_GE(candidates.size(), 2u);
-  const double area_now_mean = EllipseAreaSum(now) / now.NumCameras();
-  const double edge_mean = 10.0;
-  int returns = 0, explores = 0;
-  for (bool relative : {false, true}) {
-    for (double lambda : {1e-3, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0}) {
-      double best = std::numeric_limits<double>::infinity();
-      std::vector<int> expected;
-      for (const auto& [edges, cost] : candidates) {
-        const double u = relative ? cost.first / area_now_mean : cost.first;
-        const double v = u + (relative ? lambda / edge_mean : lambda) * cost.second;
-        if (v < best) {
-          best = v;
-          expected = edges;
-        }
-      }
-      options.lambda_start = options.lambda_end = lambda;
-      options.lambda_relative = relative;
-      const std::optional<Plan> plan = Decide(*c, options);
-      ASSERT_TRUE(plan.has_value());
-      EXPECT_EQ(plan->route.edges, expected) << "lambda " << lambda << " relative " << relative;
-      (expected.size() > 1 ? returns : explores) += 1;
+  const double relative_scale = std::sqrt(4.0) / 10.0;  // 4 places, 10 m edges
+  for (InformationCriterion criterion :
+       {InformationCriterion::kLogDet, InformationCriterion::kTrace, InformationCriterion::kArea,
+        InformationCriterion::kMarginalLogDet}) {
+    AdaptiveOptions options;
+    options.criterion = criterion;
+    CandidatePlanner planner(Target(), options);
+    const BeliefSnapshot now = BeliefSnapshot::Of(c->ekf);
+    std::vector<std::pair<std::vector<int>, std::pair<double, double>>> candidates;
+    for (const CandidatePlan& p : planner.ExplorationCandidates(c->state, now)) {
+      candidates.push_back(
+          {p.route.edges,
+           {ByHand(planner.Forecast(c->state, now, p), criterion), p.route.length_m}});
     }
+    ASSERT_GE(candidates.size(), 2u);
+    int returns = 0, explores = 0;
+    for (bool relative : {false, true}) {
+      for (double lambda = 1e-4; lambda < 1e4; lambda *= 3.0) {
+        double best = std::numeric_limits<double>::infinity();
+        std::vector<int> expected;
+        for (const auto& [edges, cost] : candidates) {
+          const double v = cost.first + (relative ? lambda * relative_scale : lambda) * cost.second;
+          if (v < best) {
+            best = v;
+            expected = edges;
+          }
+        }
+        options.lambda_start = options.lambda_end = lambda;
+        options.lambda_relative = relative;
+        const std::optional<Plan> plan = Decide(*c, options);
+        ASSERT_TRUE(plan.has_value());
+        const std::string name = InformationCriterionName(criterion);
+        EXPECT_EQ(plan->route.edges, expected)
+            << name << " lambda " << lambda << " relative " << relative;
+        (expected.size() > 1 ? returns : explores) += 1;
+      }
+    }
+    // The lambdas straddle the switch, so both choices were checked.
+    EXPECT_GT(returns, 0) << InformationCriterionName(criterion);
+    EXPECT_GT(explores, 0) << InformationCriterionName(criterion);
   }
-  // The lambdas straddle the switch, so both choices were checked.
-  EXPECT_GT(returns, 0);
-  EXPECT_GT(explores, 0);
 }
 
 // A mapped camera is reached from each of its known edges ("from a new direction"), capped to
@@ -295,8 +319,10 @@ TEST(AdaptiveStrategy, SpecsAndOptionsAreChecked) {
   EXPECT_TRUE(MakeStrategy("adaptive", Target(), AdaptiveOptions{})->NeedsBelief());
   EXPECT_EQ(ParseInformationCriterion("a"), InformationCriterion::kTrace);
   EXPECT_EQ(ParseInformationCriterion("area"), InformationCriterion::kArea);
+  EXPECT_EQ(ParseInformationCriterion("m"), InformationCriterion::kMarginalLogDet);
   for (InformationCriterion c :
-       {InformationCriterion::kLogDet, InformationCriterion::kTrace, InformationCriterion::kArea}) {
+       {InformationCriterion::kLogDet, InformationCriterion::kTrace, InformationCriterion::kArea,
+        InformationCriterion::kMarginalLogDet}) {
     EXPECT_EQ(ParseInformationCriterion(InformationCriterionName(c)), c);
   }
   EXPECT_THROW(ParseInformationCriterion("e"), std::invalid_argument);

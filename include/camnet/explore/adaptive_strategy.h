@@ -25,20 +25,21 @@
 
 namespace camnet {
 
-enum class InformationCriterion { kLogDet, kTrace, kArea };
+enum class InformationCriterion { kLogDet, kTrace, kArea, kMarginalLogDet };
 
-// "d", "a" or "area".
+// "d", "a", "area" or "m".
 std::string InformationCriterionName(InformationCriterion c);
 
 struct AdaptiveOptions {
   InformationCriterion criterion = InformationCriterion::kLogDet;
-  // Weight of distance (criterion units per metre: nats/m for log det, m^2/m for trace) at the
+  // Weight of distance (criterion units per metre: nats/m for d and m, m^2/m for a and area) at the
   // start and once the whole network is known; >= 0. The default is the sweep's knee on
   // 30-node Delaunay graphs with the default odometry (docs/exploration.md).
   double lambda_start = 0.6;
   double lambda_end = 0.6;
-  // When set, lambda is relative (EXPERIMENT): the cost is U / u_ref + lambda * length / l_ref,
-  // u_ref the mean per-camera U now, l_ref the mean length of the known edges.
+  // When set, lambda is relative: multiplied by sqrt(n) / l, n the network's size and l the
+  // mean length of the edges known (per camera of the network per world diameter, the
+  // diameter of a planar network of n places taken as sqrt(n) edges).
   bool lambda_relative = false;
   // Goals per plan: 1 explores the best frontier directly; h > 1 also considers up to h - 1
   // mapped cameras on the way.
@@ -74,7 +75,7 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& spec,
 // Throws as MakeStrategy would, without building one.
 void CheckStrategySpec(const std::string& spec);
 
-// "d" / "a" / "area" (std::invalid_argument otherwise).
+// "d" / "a" / "area" / "m" (std::invalid_argument otherwise).
 InformationCriterion ParseInformationCriterion(const std::string& name);
 
 // The position block (x, y, z) of every camera of `belief`, in the world frame (origin < 0) or
