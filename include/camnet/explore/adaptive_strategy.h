@@ -5,9 +5,11 @@
 // frontier edge of one of the nearest frontiers, optionally by way of mapped cameras first
 // (arriving at each along one of its known edges: "from a new direction"). Its cost is
 //   U(map after the plan) + lambda * (the plan's length),
-// U the D-optimal log det or the A-optimal trace of the cameras' position covariance (the
-// camera the plan expects to find included), and lambda annealed with the known part f of the
-// network (found cameras / network size): lambda = lambda_start (1 - f) + lambda_end f.
+// U a criterion on the cameras' position covariance (the camera the plan expects to find
+// included: the joint log det, its trace, the sum of the 3-sigma ellipse areas, or the sum of
+// each camera's own log det), and lambda annealed with the known part f of the network (found
+// cameras / network size): lambda = lambda_start (1 - f) + lambda_end f, optionally in units
+// relative to the world (lambda_relative).
 //
 // The bound mode maps every camera to a 3-sigma bound in the map's own frame (relative to the
 // first camera): it explores like the adaptive strategy, and once every camera is found keeps
