@@ -23,6 +23,7 @@ Exits non-zero with a message naming the file when an input is missing or malfor
 
 import argparse
 import os
+import re
 import statistics
 import sys
 
@@ -61,7 +62,34 @@ def lam(strategy):
     return float(strategy.split("@")[1]) if "@" in strategy else None
 
 
+def label(study, strategy):
+    """The strategy's name, with the adaptive options that are not the defaults."""
+    if strategy in HEURISTICS:
+        return strategy
+    a = study["options"].get("adaptive", {})
+    extra = []
+    if a.get("criterion", "d") != "d":
+        extra.append(f"criterion {a['criterion']}")
+    if a.get("lambda_relative"):
+        extra.append("relative")
+    if a.get("lambda_end", a.get("lambda_start")) != a.get("lambda_start"):
+        extra.append(f"λ {a['lambda_start']:g} → {a['lambda_end']:g}")
+    return strategy + (f" ({', '.join(extra)})" if extra else "")
+
+
+def same_worlds(study):
+    o = study["options"]
+    return (o["world_class"], o["first_seed"], o["seeds"], o.get("knowledge"), o.get("config_file"))
+
+
 def table(studies):
+    # Return-to-Nearest does not depend on the adaptive options: its cell from any study of the
+    # same worlds (class, seeds, knowledge, config) is the reference for every study's rows.
+    nearest = {}
+    for _, study in studies:
+        for c in study["summary"]["cells"]:
+            if c["strategy"] == "nearest":
+                nearest[(same_worlds(study), c["size"], c["backend"])] = c
     lines = ["| world | size | back-end | strategy | runs | 3σ area m², world | 3σ area m², own frame | "
              "distance m | area / nearest (world, own) | distance / nearest | area ≤ nearest, distance ≤ 0.6 |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -71,7 +99,7 @@ def table(studies):
         for wc, size, backend in keys:
             at = {c["strategy"]: c for c in cells
                   if (c["world_class"], c["size"], c["backend"]) == (wc, size, backend)}
-            ref = at.get("nearest")
+            ref = nearest.get((same_worlds(study), size, backend))
             order = [s for s in HEURISTICS if s in at] + sorted(s for s in at if s not in HEURISTICS)
             for s in order:
                 c = at[s]
@@ -84,7 +112,8 @@ def table(studies):
                     if not s in HEURISTICS:
                         ok = ("yes" if a <= na and d <= 0.6 * nd else "no") + \
                              (", own frame yes" if ao <= nao and d <= 0.6 * nd else ", own frame no")
-                lines.append(f"| {wc} | {size} | {backend} | {s} | {c['runs']} | {fmt(c['sigma3_area_m2'], 2)} | "
+                lines.append(f"| {wc} | {size} | {backend} | {label(study, s)} | {c['runs']} | "
+                             f"{fmt(c['sigma3_area_m2'], 2)} | "
                              f"{fmt(c['sigma3_area_origin_frame_m2'], 2)} | {fmt(c['distance_m'], 0)} | "
                              f"{ra} | {rd} | {ok} |")
     return lines
@@ -112,31 +141,42 @@ def honesty(studies):
 
 
 def pareto(cells, out_dir):
+    """One plot per world, size and back-end: each series of adaptive runs (the same options
+    but lambda) as a line over its lambdas, the heuristics as points."""
     made = []
     for wc, size, backend in sorted({(c["world_class"], c["size"], c["backend"]) for c in cells}):
-        at = {c["strategy"]: c for c in cells if (c["world_class"], c["size"], c["backend"]) == (wc, size, backend)}
-        sweep = sorted((lam(s), c) for s, c in at.items() if lam(s) is not None)
-        if len(sweep) < 2:
+        here = [c for c in cells if (c["world_class"], c["size"], c["backend"]) == (wc, size, backend)]
+        series = {}
+        for c in here:
+            if lam(c["strategy"]) is not None:
+                series.setdefault(c["series"], []).append((lam(c["strategy"]), c))
+        series = {k: sorted(v, key=lambda p: p[0]) for k, v in series.items() if len(v) >= 2}
+        if not series:
             continue
         fig, ax = plt.subplots(figsize=(6, 4.2))
-        xs = [c["distance_m"]["mean"] for _, c in sweep]
-        ys = [c["sigma3_area_m2"]["mean"] for _, c in sweep]
-        ax.plot(xs, ys, "o-", color="black", label="adaptive, λ sweep")
-        for (l, c), x, y in zip(sweep, xs, ys):
-            ax.annotate(f"λ={l:g}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
-        for s in HEURISTICS:
-            if s in at:
-                c = at[s]
-                x, y = c["distance_m"]["mean"], c["sigma3_area_m2"]["mean"]
-                dominated = [f"{l:g}" for (l, a), ax_, ay in zip(sweep, xs, ys) if ax_ <= x and ay <= y]
-                ax.plot([x], [y], "s", color=COLOURS[s], markersize=9, label=s)
-                print(f"{wc} {size} {backend}: {s} ({x:.0f} m, {y:.3g} m²) dominated by λ = "
-                      f"{', '.join(dominated) if dominated else 'none'}")
+        points = []
+        for name, sweep in sorted(series.items()):
+            xs = [c["distance_m"]["mean"] for _, c in sweep]
+            ys = [c["sigma3_area_m2"]["mean"] for _, c in sweep]
+            ax.plot(xs, ys, "o-", label=f"{name}, λ sweep")
+            for (l, c), x, y in zip(sweep, xs, ys):
+                ax.annotate(f"λ={l:g}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
+                points.append((f"{name} λ={l:g}", x, y))
+        for c in here:
+            s = c["strategy"]
+            if s not in HEURISTICS:
+                continue
+            x, y = c["distance_m"]["mean"], c["sigma3_area_m2"]["mean"]
+            dominated = [n for n, px, py in points if px <= x and py <= y]
+            ax.plot([x], [y], "s", color=COLOURS[s], markersize=9, label=s)
+            print(f"{wc} {size} {backend}: {s} ({x:.0f} m, {y:.3g} m²) dominated by "
+                  f"{', '.join(dominated) if dominated else 'none'}")
         ax.set_xlabel("distance driven (m), mean over runs")
         ax.set_ylabel("mean camera 3σ area (m², world frame)")
         ax.set_yscale("log")
-        ax.set_title(f"{wc} {size}, {backend}: {sweep[0][1]['runs']} runs per point", fontsize=10)
-        ax.legend(fontsize=8)
+        runs = next(iter(series.values()))[0][1]["runs"]
+        ax.set_title(f"{wc} {size}, {backend}: {runs} runs per point", fontsize=10)
+        ax.legend(fontsize=7)
         fig.tight_layout()
         target = os.path.join(out_dir, f"pareto_{wc}_{size}_{backend}.png")
         fig.savefig(target, dpi=110)
@@ -161,7 +201,9 @@ def main():
     pooled = {}
     for _, study in studies:
         for c in study["summary"]["cells"]:
-            pooled[(c["world_class"], c["size"], c["backend"], c["strategy"])] = c
+            name = label(study, c["strategy"])
+            c = dict(c, series=re.sub(r"@[0-9.eE+-]+", "", name))
+            pooled[(c["world_class"], c["size"], c["backend"], name)] = c
     for made in pareto(list(pooled.values()), args.out):
         print(f"wrote {made}")
 
