@@ -94,7 +94,7 @@ void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* a) {
       ->capture_default_str();
   cmd.add_option("--lambda-units", a->lambda_units,
                  "adaptive/bound: 'absolute' (lambda in criterion units per metre) or "
-                 "'relative' (lambda times sqrt(network size) / mean known edge length)")
+                 "'relative' (lambda times sqrt(network size) / the places' spacing)")
       ->check(CLI::IsMember({"absolute", "relative"}))
       ->capture_default_str();
   cmd.add_option("--lambda", a->lambda,

@@ -140,10 +140,10 @@ class Adaptive final : public Strategy {
     const bool forced = RobotSigma(now) > options_.robot_sigma_cap_m;
     double lambda = Lambda(state);
     if (options_.lambda_relative) {
-      // Nats per camera of the network per world diameter, the diameter of a planar network
-      // of n places taken as sqrt(n) mean edges: lambda_eff = lambda sqrt(n) / l_mean.
+      // Per world diameter, the diameter of n places of uniform density taken as sqrt(n)
+      // times their spacing: lambda_eff = lambda sqrt(n) / spacing.
       const int n = std::max<int>(state.network_size, static_cast<int>(state.camera_node.size()));
-      lambda *= std::sqrt(std::max(n, 1)) / std::max(state.graph.MeanEdgeLength(), 1e-3);
+      lambda *= std::sqrt(std::max(n, 1)) / std::max(state.graph.Spacing(), 1e-3);
     }
     std::optional<Plan> best;
     double best_cost = std::numeric_limits<double>::infinity();

@@ -1,6 +1,7 @@
 #include "camnet/explore/exploration_graph.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -166,11 +167,18 @@ std::optional<Route> ExplorationGraph::ShortestRoute(int from, int to) const {
   return route;
 }
 
-double ExplorationGraph::MeanEdgeLength() const {
-  if (length_.empty()) return 0.0;
+double ExplorationGraph::Spacing() const {
   double sum = 0.0;
-  for (const auto& [edge, length] : length_) sum += length;
-  return sum / static_cast<double>(length_.size());
+  int count = 0;
+  for (const auto& [node, edges] : edges_at_) {
+    double shortest = std::numeric_limits<double>::infinity();
+    for (const EdgeAtNode& e : edges) shortest = std::min(shortest, e.length_m);
+    if (std::isfinite(shortest)) {
+      sum += shortest;
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : 0.0;
 }
 
 }  // namespace camnet

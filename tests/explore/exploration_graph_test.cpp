@@ -143,5 +143,24 @@ TEST(ExplorationGraph, RefusesWhatContradictsItself) {
   EXPECT_THROW(g.Visit(7, {{9, 0.0}}), std::invalid_argument);  // no length
 }
 
+// The spacing is the mean over visited places of their shortest edge: a long diagonal does not
+// change it (a complete graph has the spacing of its planar subgraph), the mean edge would.
+TEST(ExplorationGraph, SpacingIsTheMeanShortestEdgeOfTheVisitedPlaces) {
+  EXPECT_EQ(ExplorationGraph().Spacing(), 0.0);
+  ExplorationGraph g = Drive({});
+  EXPECT_DOUBLE_EQ(g.Spacing(), 3.0);  // node 0: edges 3, 4, 5
+  g = Drive({0, 1});                   // nodes 0, 1 (3, 4), 2 (4, 3, 5)
+  EXPECT_DOUBLE_EQ(g.Spacing(), 3.0);
+  g = Drive({0, 1, 2});  // node 3 (3, 4)
+  EXPECT_DOUBLE_EQ(g.Spacing(), 3.0);
+  ExplorationGraph wide;
+  wide.Visit(0, {{0, 3.0}, {4, 5.0}});
+  wide.Visit(1, {{0, 3.0}, {1, 4.0}});
+  wide.Drove(0, 0, 1);
+  wide.Visit(2, {{1, 4.0}, {4, 5.0}});
+  wide.Drove(1, 1, 2);
+  EXPECT_DOUBLE_EQ(wide.Spacing(), (3.0 + 3.0 + 4.0) / 3.0);
+}
+
 }  // namespace
 }  // namespace camnet

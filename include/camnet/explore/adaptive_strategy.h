@@ -39,9 +39,9 @@ struct AdaptiveOptions {
   // 30-node Delaunay graphs with the default odometry (docs/exploration.md).
   double lambda_start = 0.6;
   double lambda_end = 0.6;
-  // When set, lambda is relative: multiplied by sqrt(n) / l, n the network's size and l the
-  // mean length of the edges known (per camera of the network per world diameter, the
-  // diameter of a planar network of n places taken as sqrt(n) edges).
+  // When set, lambda is relative: multiplied by sqrt(n) / s, n the network's size and s the
+  // places' spacing (ExplorationGraph::Spacing): lambda is then per world diameter, the
+  // diameter of n places of uniform density being about sqrt(n) s.
   bool lambda_relative = false;
   // Goals per plan: 1 explores the best frontier directly; h > 1 also considers up to h - 1
   // mapped cameras on the way.

@@ -52,8 +52,10 @@ class ExplorationGraph {
   // The other end of an explored edge.
   int OtherEnd(int edge, int node) const;
   double Length(int edge) const;
-  // The mean length of every edge seen so far (0 when none).
-  double MeanEdgeLength() const;
+  // The places' spacing: the mean over visited places of their shortest edge (0 when none).
+  // For places of uniform density it is proportional to 1 / sqrt(density), whatever the edges
+  // (a complete graph's mean edge is instead the mean distance between any two places).
+  double Spacing() const;
 
   // Shortest distances over explored edges from `node` to every node it reaches (Dijkstra).
   std::map<int, double> DistancesFrom(int node) const;
