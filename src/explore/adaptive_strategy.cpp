@@ -115,12 +115,36 @@ class Adaptive final : public Strategy {
 
   double Uncertainty(const BeliefSnapshot& b) const {
     const Eigen::MatrixXd W = CameraPositionCovariance(b);
-    return options_.criterion == InformationCriterion::kLogDet ? LogDet(W) : W.trace();
+    switch (options_.criterion) {
+      case InformationCriterion::kLogDet:
+        return LogDet(W);
+      case InformationCriterion::kTrace:
+        return W.trace();
+      case InformationCriterion::kMarginalLogDet: {
+        double sum = 0.0;
+        for (int k = 0; 3 * k < W.rows(); ++k) sum += LogDet(W.block(3 * k, 3 * k, 3, 3));
+        return sum;
+      }
+      case InformationCriterion::kArea:
+        break;
+    }
+    double sum = 0.0;
+    for (int k = 0; 3 * k < W.rows(); ++k) {
+      const Mat2 xy = W.block<2, 2>(3 * k, 3 * k);
+      sum += 9.0 * M_PI * std::sqrt(std::max(xy.determinant(), 0.0));
+    }
+    return sum;
   }
 
   std::optional<Plan> Explore(const ExplorationState& state, const BeliefSnapshot& now) {
     const bool forced = RobotSigma(now) > options_.robot_sigma_cap_m;
-    const double lambda = Lambda(state);
+    double lambda = Lambda(state);
+    if (options_.lambda_relative) {
+      // Per world diameter, the diameter of n places of uniform density taken as sqrt(n)
+      // times their spacing: lambda_eff = lambda sqrt(n) / spacing.
+      const int n = std::max<int>(state.network_size, static_cast<int>(state.camera_node.size()));
+      lambda *= std::sqrt(std::max(n, 1)) / std::max(state.graph.Spacing(), 1e-3);
+    }
     std::optional<Plan> best;
     double best_cost = std::numeric_limits<double>::infinity();
     for (const CandidatePlan& c : planner_.ExplorationCandidates(state, now)) {
@@ -244,6 +268,7 @@ void AdaptiveOptions::Validate() const {
   }
   if (frontiers < 1) throw std::invalid_argument("AdaptiveOptions: frontiers < 1");
   if (detour_cameras < 1) throw std::invalid_argument("AdaptiveOptions: detour_cameras < 1");
+  if (arrivals < 1) throw std::invalid_argument("AdaptiveOptions: arrivals < 1");
   if (!(pixel_sigma_px > 0.0)) {
     throw std::invalid_argument("AdaptiveOptions: pixel_sigma_px must be > 0");
   }
@@ -253,7 +278,23 @@ void AdaptiveOptions::Validate() const {
 InformationCriterion ParseInformationCriterion(const std::string& name) {
   if (name == "d") return InformationCriterion::kLogDet;
   if (name == "a") return InformationCriterion::kTrace;
-  throw std::invalid_argument("unknown criterion '" + name + "' (known: d, a)");
+  if (name == "area") return InformationCriterion::kArea;
+  if (name == "m") return InformationCriterion::kMarginalLogDet;
+  throw std::invalid_argument("unknown criterion '" + name + "' (known: d, a, area, m)");
+}
+
+std::string InformationCriterionName(InformationCriterion c) {
+  switch (c) {
+    case InformationCriterion::kLogDet:
+      return "d";
+    case InformationCriterion::kTrace:
+      return "a";
+    case InformationCriterion::kArea:
+      return "area";
+    case InformationCriterion::kMarginalLogDet:
+      return "m";
+  }
+  return "d";
 }
 
 std::unique_ptr<Strategy> MakeAdaptiveStrategy(std::shared_ptr<const TargetModel> target,

@@ -4,6 +4,9 @@
 // on the robot's uncertainty forces the return whatever lambda is. The bound mode revisits
 // until its bound holds, or says it cannot be reached.
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "camnet/estimation/ekf/ekf.h"
@@ -145,6 +148,108 @@ TEST(AdaptiveStrategy, TheForecastNewCameraIsBetterAfterTheReturn) {
   EXPECT_LT(via, 0.5 * direct);
 }
 
+// Each criterion, computed here by hand from the forecasts' camera position blocks: d the log
+// det of their joint covariance, a its trace, area the sum of the 3-sigma x-y ellipse areas
+// (what the studies score), m the sum of each camera's own log det. The strategy's choice is
+// the candidate minimizing it plus lambda times the distance, for lambdas on both sides of the
+// switch from returning to exploring at once; in relative units lambda is multiplied by
+// sqrt(network size) / (mean known edge length).
+double ByHand(const BeliefSnapshot& b, InformationCriterion criterion) {
+  const int n = b.NumCameras();
+  Eigen::MatrixXd W(3 * n, 3 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      W.block<3, 3>(3 * i, 3 * j) =
+          b.covariance.block<3, 3>(BeliefSnapshot::Row(i), BeliefSnapshot::Row(j));
+    }
+  }
+  double sum = 0.0;
+  switch (criterion) {
+    case InformationCriterion::kLogDet:
+      return std::log(W.determinant());
+    case InformationCriterion::kTrace:
+      return W.trace();
+    case InformationCriterion::kArea:
+      for (int i = 0; i < n; ++i) {
+        sum += 9.0 * M_PI * std::sqrt(W.block<2, 2>(3 * i, 3 * i).determinant());
+      }
+      return sum;
+    case InformationCriterion::kMarginalLogDet:
+      for (int i = 0; i < n; ++i) sum += std::log(W.block<3, 3>(3 * i, 3 * i).determinant());
+      return sum;
+  }
+  return sum;
+}
+
+TEST(AdaptiveStrategy, EachCriterionTradesItsUncertaintyAgainstDistance) {
+  const auto c = MakeCorridor(1.0);
+  const double relative_scale = std::sqrt(4.0) / 10.0;  // 4 places, 10 m edges
+  for (InformationCriterion criterion :
+       {InformationCriterion::kLogDet, InformationCriterion::kTrace, InformationCriterion::kArea,
+        InformationCriterion::kMarginalLogDet}) {
+    AdaptiveOptions options;
+    options.criterion = criterion;
+    CandidatePlanner planner(Target(), options);
+    const BeliefSnapshot now = BeliefSnapshot::Of(c->ekf);
+    std::vector<std::pair<std::vector<int>, std::pair<double, double>>> candidates;
+    for (const CandidatePlan& p : planner.ExplorationCandidates(c->state, now)) {
+      candidates.push_back(
+          {p.route.edges,
+           {ByHand(planner.Forecast(c->state, now, p), criterion), p.route.length_m}});
+    }
+    ASSERT_GE(candidates.size(), 2u);
+    int returns = 0, explores = 0;
+    for (bool relative : {false, true}) {
+      for (double lambda = 1e-4; lambda < 1e4; lambda *= 3.0) {
+        double best = std::numeric_limits<double>::infinity();
+        std::vector<int> expected;
+        for (const auto& [edges, cost] : candidates) {
+          const double v = cost.first + (relative ? lambda * relative_scale : lambda) * cost.second;
+          if (v < best) {
+            best = v;
+            expected = edges;
+          }
+        }
+        options.lambda_start = options.lambda_end = lambda;
+        options.lambda_relative = relative;
+        const std::optional<Plan> plan = Decide(*c, options);
+        ASSERT_TRUE(plan.has_value());
+        const std::string name = InformationCriterionName(criterion);
+        EXPECT_EQ(plan->route.edges, expected)
+            << name << " lambda " << lambda << " relative " << relative;
+        (expected.size() > 1 ? returns : explores) += 1;
+      }
+    }
+    // The lambdas straddle the switch, so both choices were checked.
+    EXPECT_GT(returns, 0) << InformationCriterionName(criterion);
+    EXPECT_GT(explores, 0) << InformationCriterionName(criterion);
+  }
+}
+
+// A mapped camera is reached from each of its known edges ("from a new direction"), capped to
+// the shortest `arrivals` routes so that complete graphs do not grow the candidates as n^2.
+TEST(AdaptiveStrategy, ArrivalsAreCappedToTheShortestRoutes) {
+  const auto c = MakeCorridor(1.0);
+  const BeliefSnapshot now = BeliefSnapshot::Of(c->ekf);
+  AdaptiveOptions all;
+  const CandidatePlanner every(Target(), all);
+  // Node 1 (camera 11) has two known edges: from node 2 directly, or round by node 0.
+  const std::vector<Route> both = every.Arrivals(c->state, 2, 1);
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0].edges, (std::vector<int>{1}));
+  EXPECT_EQ(both[1].edges, (std::vector<int>{1, 0, 0}));
+  AdaptiveOptions one;
+  one.arrivals = 1;
+  const CandidatePlanner capped(Target(), one);
+  const std::vector<Route> shortest = capped.Arrivals(c->state, 2, 1);
+  ASSERT_EQ(shortest.size(), 1u);
+  EXPECT_EQ(shortest[0].edges, both[0].edges);
+  EXPECT_LT(capped.ExplorationCandidates(c->state, now).size(),
+            every.ExplorationCandidates(c->state, now).size());
+  one.arrivals = 0;
+  EXPECT_THROW(one.Validate(), std::invalid_argument);
+}
+
 TEST(AdaptiveStrategy, TheCapOnTheRobotsUncertaintyForcesTheReturn) {
   const auto c = MakeCorridor(1.0);
   AdaptiveOptions dear;
@@ -213,6 +318,13 @@ TEST(AdaptiveStrategy, SpecsAndOptionsAreChecked) {
   EXPECT_EQ(MakeStrategy("bound@0.2", Target(), AdaptiveOptions{})->name(), "bound");
   EXPECT_TRUE(MakeStrategy("adaptive", Target(), AdaptiveOptions{})->NeedsBelief());
   EXPECT_EQ(ParseInformationCriterion("a"), InformationCriterion::kTrace);
+  EXPECT_EQ(ParseInformationCriterion("area"), InformationCriterion::kArea);
+  EXPECT_EQ(ParseInformationCriterion("m"), InformationCriterion::kMarginalLogDet);
+  for (InformationCriterion c :
+       {InformationCriterion::kLogDet, InformationCriterion::kTrace, InformationCriterion::kArea,
+        InformationCriterion::kMarginalLogDet}) {
+    EXPECT_EQ(ParseInformationCriterion(InformationCriterionName(c)), c);
+  }
   EXPECT_THROW(ParseInformationCriterion("e"), std::invalid_argument);
 }
 

@@ -5,9 +5,11 @@
 // frontier edge of one of the nearest frontiers, optionally by way of mapped cameras first
 // (arriving at each along one of its known edges: "from a new direction"). Its cost is
 //   U(map after the plan) + lambda * (the plan's length),
-// U the D-optimal log det or the A-optimal trace of the cameras' position covariance (the
-// camera the plan expects to find included), and lambda annealed with the known part f of the
-// network (found cameras / network size): lambda = lambda_start (1 - f) + lambda_end f.
+// U a criterion on the cameras' position covariance (the camera the plan expects to find
+// included: the joint log det, its trace, the sum of the 3-sigma ellipse areas, or the sum of
+// each camera's own log det), and lambda annealed with the known part f of the network (found
+// cameras / network size): lambda = lambda_start (1 - f) + lambda_end f, optionally in units
+// relative to the world (lambda_relative).
 //
 // The bound mode maps every camera to a 3-sigma bound in the map's own frame (relative to the
 // first camera): it explores like the adaptive strategy, and once every camera is found keeps
@@ -25,20 +27,30 @@
 
 namespace camnet {
 
-enum class InformationCriterion { kLogDet, kTrace };
+enum class InformationCriterion { kLogDet, kTrace, kArea, kMarginalLogDet };
+
+// "d", "a", "area" or "m".
+std::string InformationCriterionName(InformationCriterion c);
 
 struct AdaptiveOptions {
   InformationCriterion criterion = InformationCriterion::kLogDet;
-  // Weight of distance (criterion units per metre: nats/m for log det, m^2/m for trace) at the
+  // Weight of distance (criterion units per metre: nats/m for d and m, m^2/m for a and area) at the
   // start and once the whole network is known; >= 0. The default is the sweep's knee on
   // 30-node Delaunay graphs with the default odometry (docs/exploration.md).
   double lambda_start = 0.6;
   double lambda_end = 0.6;
+  // When set, lambda is relative: multiplied by sqrt(n) / s, n the network's size and s the
+  // places' spacing (ExplorationGraph::Spacing): lambda is then per world diameter, the
+  // diameter of n places of uniform density being about sqrt(n) s.
+  bool lambda_relative = false;
   // Goals per plan: 1 explores the best frontier directly; h > 1 also considers up to h - 1
   // mapped cameras on the way.
   int horizon = 2;
   int frontiers = 3;       // >= 1: the nearest frontiers considered
   int detour_cameras = 4;  // >= 1: the nearest mapped cameras considered as each stop
+  // >= 1: the directions a mapped camera may be reached from (its known edges), the shortest
+  // routes first.
+  int arrivals = 6;
   // When the robot's 1-sigma position (largest axis, m) exceeds this, only plans that visit a
   // mapped camera first are considered (+inf: never forced).
   double robot_sigma_cap_m = 1.0e9;
@@ -65,7 +77,7 @@ std::unique_ptr<Strategy> MakeStrategy(const std::string& spec,
 // Throws as MakeStrategy would, without building one.
 void CheckStrategySpec(const std::string& spec);
 
-// "d" / "a" (std::invalid_argument otherwise).
+// "d" / "a" / "area" / "m" (std::invalid_argument otherwise).
 InformationCriterion ParseInformationCriterion(const std::string& name);
 
 // The position block (x, y, z) of every camera of `belief`, in the world frame (origin < 0) or
