@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
@@ -131,7 +132,7 @@ class Adaptive final : public Strategy {
     double sum = 0.0;
     for (int k = 0; 3 * k < W.rows(); ++k) {
       const Mat2 xy = W.block<2, 2>(3 * k, 3 * k);
-      sum += 9.0 * M_PI * std::sqrt(std::max(xy.determinant(), 0.0));
+      sum += 9.0 * std::numbers::pi * std::sqrt(std::max(xy.determinant(), 0.0));
     }
     return sum;
   }

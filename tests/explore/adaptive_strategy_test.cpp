@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -171,7 +172,7 @@ double ByHand(const BeliefSnapshot& b, InformationCriterion criterion) {
       return W.trace();
     case InformationCriterion::kArea:
       for (int i = 0; i < n; ++i) {
-        sum += 9.0 * M_PI * std::sqrt(W.block<2, 2>(3 * i, 3 * i).determinant());
+        sum += 9.0 * std::numbers::pi * std::sqrt(W.block<2, 2>(3 * i, 3 * i).determinant());
       }
       return sum;
     case InformationCriterion::kMarginalLogDet:
