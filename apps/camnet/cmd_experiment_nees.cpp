@@ -10,6 +10,7 @@
 
 #include "camnet/commands.h"
 #include "camnet/core/limits.h"
+#include "camnet/experiment/nees_linearity.h"
 #include "camnet/experiment/nees_study.h"
 #include "camnet/io/atomic_file.h"
 #include "camnet/io/output_guard.h"
@@ -34,11 +35,51 @@ struct NeesArgs {
   bool plain_propagation = false;
   std::string ekf_jacobians;  // overrides the two above when given
   std::string out;
+  bool linearity = false;
+  std::string linearity_csv;
 };
 
 void PrintRow(const std::string& name, const PooledNees& p) {
   std::printf("%-12s %5d %10.3f %10.3f %10.3f  %s\n", name.c_str(), p.samples, p.average,
               p.band.lower, p.band.upper, p.inside ? "yes" : "NO");
+}
+
+void PrintSplit(const std::string& name, const NeesSplitSummary& s) {
+  std::printf("%-12s %5d %10.3f %10.3f %10.3f   [%.3f, %.3f]\n", name.c_str(), s.nees.samples,
+              s.nees.average, s.shadow.average, s.nonlinear.average, s.nees.band.lower,
+              s.nees.band.upper);
+}
+
+void PrintUpdates(const std::string& name, const UpdateLinearitySummary& u) {
+  std::printf("%-16s %6d %6d %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %8.4f\n", name.c_str(),
+              u.updates, u.accepted, u.innovation_chi2, u.linear_chi2, u.nonlinear_chi2,
+              u.nonlinear_chi2_median, u.shadow_chi2, u.measurement_chi2, u.posterior_nonlinear,
+              u.heading_error_rms_rad);
+}
+
+void PrintLinearity(const LinearityStudySummary& l) {
+  std::printf(
+      "\nlinearity probe (docs/accuracy.md): final NEES of the error e, of its linear shadow e_s "
+      "(the run's noises through the Jacobians at the truth and the filter's gains) and of e - "
+      "e_s\n");
+  std::printf("%-12s %5s %10s %10s %10s   %s\n", "pose", "runs", "e", "shadow", "e - e_s",
+              "band of e");
+  for (const auto& [cam, s] : l.cameras) PrintSplit("camera " + std::to_string(cam), s);
+  PrintSplit("all cameras", l.cameras_pooled);
+  PrintSplit("final robot", l.robot_final);
+  std::printf(
+      "\nper update, means (chi2 whitened by the filter's S): innovation r, linear model at the "
+      "truth r_lin = nu - H e, nonlinear part d = r - r_lin (mean, median), the shadow's "
+      "innovation, nu with C, and K d with P+ (9 dof, accepted only); rms heading error (rad)\n");
+  std::printf("%-16s %6s %6s %9s %9s %9s %9s %9s %9s %9s %8s\n", "group", "n", "acc", "r", "r_lin",
+              "d", "d med", "shadow", "nu", "K d", "heading");
+  for (const auto& [key, u] : l.by_camera_pass) {
+    PrintUpdates("cam " + std::to_string(key.first) + " pass " + std::to_string(key.second) +
+                     (key.second == 3 ? "+" : ""),
+                 u);
+  }
+  PrintUpdates("revisit, first", l.revisit_first);
+  PrintUpdates("all", l.all);
 }
 
 int RunNees(const NeesArgs& args) {
@@ -48,6 +89,9 @@ int RunNees(const NeesArgs& args) {
   for (const auto& file : options.scenario.inputs) inputs.push_back({file, "--scenario"});
   CheckOutputPath(args.out, "--out", inputs);
   CheckOutputFolderExists(args.out, "--out");
+  CheckOutputPath(args.linearity_csv, "--linearity-csv", inputs);
+  CheckOutputFolderExists(args.linearity_csv, "--linearity-csv");
+  options.linearity_probe = args.linearity || !args.linearity_csv.empty();
   options.scenario.options.odometry_noise =
       options.scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
   options.true_intrinsics = args.true_intrinsics;
@@ -88,9 +132,26 @@ int RunNees(const NeesArgs& args) {
       s.odometry_only_ate_m, s.measurement_nees, 100.0 * s.gated_out_fraction, s.seconds_per_seed);
   std::printf("gated out %d of %d detections in all; %d cameras placed from a cloned pose\n",
               s.gated_out, s.observations, s.delayed_placements);
+  std::string linearity_json;
+  if (options.linearity_probe) {
+    std::vector<EkfLinearityReport> reports;
+    std::vector<int> seeds;
+    for (const NeesSeedResult& r : results) {
+      if (!r.linearity) continue;
+      reports.push_back(*r.linearity);
+      seeds.push_back(r.seed);
+    }
+    const LinearityStudySummary l = SummarizeLinearity(reports);
+    PrintLinearity(l);
+    linearity_json = LinearitySummaryJson(l);
+    if (!args.linearity_csv.empty()) {
+      WriteFileAtomically(args.linearity_csv, LinearityUpdatesCsv(seeds, reports));
+    }
+  }
   if (!args.out.empty()) {
-    WriteFileAtomically(args.out, NeesStudyJson(args.scenario, args.seeds, args.first_seed,
-                                                args.odometry_noise_scale, options, s));
+    WriteFileAtomically(args.out,
+                        NeesStudyJson(args.scenario, args.seeds, args.first_seed,
+                                      args.odometry_noise_scale, options, s, linearity_json));
   }
   return 0;
 }
@@ -133,6 +194,11 @@ void AddExperimentCommand(CLI::App& app) {
                   "truth); overrides --plain-jacobians and --plain-propagation")
       ->check(CLI::IsMember({"latest", "first_estimate", "truth"}));
   cmd->add_option("--out", args->out, "Write the summary as JSON");
+  cmd->add_flag("--linearity", args->linearity,
+                "Also run the EKF's linearity probe (the linear shadow of the error, each "
+                "update's nonlinearity; docs/accuracy.md) and print its summary");
+  cmd->add_option("--linearity-csv", args->linearity_csv,
+                  "Write every update's linearity record as CSV (implies --linearity)");
   cmd->callback([args] { SetExitCode(RunNees(*args)); });
 }
 

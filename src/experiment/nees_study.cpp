@@ -36,7 +36,10 @@ NeesSeedResult RunNeesSeed(const NeesStudyOptions& study, int seed) {
   const GroundTruth& truth = *dataset.groundtruth;
   SessionOptions options;
   options.config = study.config;
-  if (study.config.ekf.truth_jacobians) options.ekf_truth = EkfTruthFromGroundTruth(truth);
+  if (study.config.ekf.truth_jacobians || study.linearity_probe) {
+    options.ekf_truth = EkfTruthFromGroundTruth(truth);
+  }
+  options.ekf_linearity_probe = study.linearity_probe;
   if (study.true_intrinsics) {
     for (const CameraTruth& camera : truth.cameras) {
       options.known_intrinsics[camera.cam] = camera.camera;
@@ -57,6 +60,7 @@ NeesSeedResult RunNeesSeed(const NeesStudyOptions& study, int seed) {
   r.accepted = run.statistics.num_accepted;
   r.rejected = run.statistics.num_rejected;
   r.delayed_placements = run.statistics.num_delayed_placements;
+  r.linearity = outcome.session.ekf_linearity;
   double sum = 0.0;
   const std::vector<RelativePoseMeasurement>& measurements = outcome.session.prepared.measurements;
   for (const RelativePoseMeasurement& z : measurements) {
@@ -107,7 +111,7 @@ NeesStudySummary SummarizeNeesStudy(const std::vector<NeesSeedResult>& results) 
 
 std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first_seed,
                           double odometry_noise_scale, const NeesStudyOptions& options,
-                          const NeesStudySummary& s) {
+                          const NeesStudySummary& s, const std::string& linearity_json) {
   const MappingPipelineOptions& pipeline = options.config.pipeline;
   const EkfOptions& ekf = options.config.ekf;
   Json j;
@@ -137,6 +141,7 @@ std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first
   j["measurement_nees"] = s.measurement_nees;
   j["gated_out_fraction"] = s.gated_out_fraction;
   j["seconds_per_seed"] = s.seconds_per_seed;
+  if (!linearity_json.empty()) j["linearity"] = Json::parse(linearity_json);
   return j.dump(2) + "\n";
 }
 

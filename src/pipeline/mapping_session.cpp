@@ -53,6 +53,10 @@ void SessionOptions::Validate() const {
         "SessionOptions: config.ekf.truth_jacobians (the ideal EKF) needs the true state, and "
         "ekf_truth is not set");
   }
+  if (ekf_linearity_probe && !ekf_truth) {
+    throw std::invalid_argument(
+        "SessionOptions: ekf_linearity_probe needs the true state, and ekf_truth is not set");
+  }
 }
 
 namespace {
@@ -160,7 +164,10 @@ struct MappingSession::Impl {
 
   void Start(std::int64_t t0_ns) {
     ekf = std::make_unique<Ekf>(setup.initial_pose, Mat3::Zero(), t0_ns, options.config.ekf);
-    if (options.config.ekf.truth_jacobians) ekf->SetTruth(options.ekf_truth);
+    if (options.config.ekf.truth_jacobians || options.ekf_linearity_probe) {
+      ekf->SetTruth(options.ekf_truth);
+    }
+    if (options.ekf_linearity_probe) ekf->EnableLinearityProbe();
     feed = std::make_unique<EstimatorFeed>(*ekf, "ekf", setup.initial_pose, t0_ns, odometry_model,
                                            options.config.pipeline, /*dead_reckoning=*/true);
     if (options.live_smoother) {
@@ -383,6 +390,7 @@ SessionResults MappingSession::Finish(bool smooth, const PipelineProgress& progr
     }
     out.ekf_camera_joint_covariance = s.ekf->CamerasCovariance(cams);
   }
+  if (s.ekf->HasLinearityProbe()) out.ekf_linearity = s.ekf->LinearityReport();
   if (smooth) {
     const std::vector<CameraMoveReport>& moves = out.ekf.results.camera_moves;
     // The EKF's map as a start holds the moved cameras' new identities: the smoother has none.

@@ -29,10 +29,12 @@ MappingOutcome RunMapping(const Dataset& dataset, const std::filesystem::path& d
 
   start = std::chrono::steady_clock::now();
   SessionOptions session_options = options;
-  if (session_options.config.ekf.truth_jacobians && !session_options.ekf_truth) {
+  if ((session_options.config.ekf.truth_jacobians || session_options.ekf_linearity_probe) &&
+      !session_options.ekf_truth) {
     if (!dataset.groundtruth) {
       throw std::invalid_argument(
-          "the ideal EKF (ekf truth_jacobians) needs the dataset's ground truth, and " +
+          "the ideal EKF (ekf truth_jacobians) and the EKF's linearity probe need the dataset's "
+          "ground truth, and " +
           dataset.name + " has none");
     }
     session_options.ekf_truth = EkfTruthFromGroundTruth(*dataset.groundtruth);

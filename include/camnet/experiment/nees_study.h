@@ -8,9 +8,11 @@
 // another shared-error model, immediate placement, plain Jacobians, Jacobians at the truth.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "camnet/estimation/ekf/ekf_linearity_probe.h"
 #include "camnet/experiment/seed_runner.h"
 #include "camnet/experiment/study_statistics.h"
 #include "camnet/pipeline/pipeline_config.h"
@@ -24,6 +26,8 @@ struct NeesStudyOptions {
   // each seed's EKF linearizes at that seed's ground truth.
   MappingConfig config;
   bool true_intrinsics = false;  // measure with the simulator's lenses (uncertainty zero)
+  // Run the EKF with its linearity probe (EkfLinearityProbe; NeesSeedResult::linearity).
+  bool linearity_probe = false;
 };
 
 struct NeesSeedResult {
@@ -39,6 +43,7 @@ struct NeesSeedResult {
   int rejected = 0;
   int delayed_placements = 0;
   double seconds = 0.0;
+  std::optional<EkfLinearityReport> linearity;  // with NeesStudyOptions::linearity_probe
 };
 
 NeesSeedResult RunNeesSeed(const NeesStudyOptions& options, int seed);
@@ -61,9 +66,10 @@ struct NeesStudySummary {
 
 NeesStudySummary SummarizeNeesStudy(const std::vector<NeesSeedResult>& results);
 
-// The study's JSON document (`--out`): the settings that ran, then the summary.
+// The study's JSON document (`--out`): the settings that ran, then the summary, then (when not
+// empty) `linearity_json`, a JSON object (LinearitySummaryJson), as "linearity".
 std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first_seed,
                           double odometry_noise_scale, const NeesStudyOptions& options,
-                          const NeesStudySummary& summary);
+                          const NeesStudySummary& summary, const std::string& linearity_json = "");
 
 }  // namespace camnet

@@ -37,6 +37,7 @@
 #include "camnet/core/gray_image.h"
 #include "camnet/core/image_observation.h"
 #include "camnet/core/odometry_record.h"
+#include "camnet/estimation/ekf/ekf_linearity_probe.h"
 #include "camnet/estimation/ekf/ekf_truth.h"
 #include "camnet/estimation/estimator.h"
 #include "camnet/io/dataset.h"
@@ -82,6 +83,9 @@ struct SessionOptions {
   // ignored without; EkfTruthFromGroundTruth (camnet/pipeline/ekf_ground_truth.h) makes one
   // from a simulated dataset's ground truth, and RunMapping does when it is not given.
   std::shared_ptr<const EkfTruth> ekf_truth;
+  // Diagnosis only: run the EKF with its linearity probe (Ekf::EnableLinearityProbe; needs
+  // ekf_truth), whose report Finish returns (SessionResults::ekf_linearity).
+  bool ekf_linearity_probe = false;
   void Validate() const;  // std::invalid_argument naming the field
 };
 
@@ -94,6 +98,8 @@ struct SessionResults {
   // With SessionOptions::ekf_joint_camera_covariance: 6n x 6n in the order of
   // ekf.results.estimate.cameras (Estimator::CamerasCovariance); else empty.
   Eigen::MatrixXd ekf_camera_joint_covariance;
+  // With SessionOptions::ekf_linearity_probe: the probe's report at the end of the run.
+  std::optional<EkfLinearityReport> ekf_linearity;
 };
 
 class MappingSession {

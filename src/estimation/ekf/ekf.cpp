@@ -4,6 +4,8 @@
 #include "camnet/estimation/ekf/ekf.h"
 
 #include <cmath>
+#include <map>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -62,6 +64,7 @@ void Ekf::Propagate(std::int64_t t_ns, const Pose2& increment, const Mat3& incre
     F(0, 2) = -(predicted.y - previous.y);
     F(1, 2) = predicted.x - previous.x;
   }
+  if (probe_) probe_->Propagate(state_.t_ns_, t_ns, increment);
   auto P = state_.MutableCovariance();
   const int n = state_.Dim();
   const int m = n - kR;
@@ -124,10 +127,14 @@ bool Ekf::HoldRobotPose(int cam) {
   P.block(o, 0, kR, n_old) = P.topLeftCorner(kR, n_old);
   P.block(0, o, n_old, kR) = P.block(0, 0, n_old, kR);
   P.block<kR, kR>(o, o) = P.topLeftCorner<kR, kR>();
+  if (probe_) probe_->Hold(cam, state_.t_ns_);
   return true;
 }
 
-void Ekf::ReleaseRobotPose(int cam) { state_.RemoveClone(cam); }
+void Ekf::ReleaseRobotPose(int cam) {
+  state_.RemoveClone(cam);
+  if (probe_) probe_->Release(cam);
+}
 
 void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_covariance) {
   if (state_.FindCamera(z.cam) != nullptr) {
@@ -187,6 +194,7 @@ void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_cov
   const Mat6 P_new_new = J.robot * P_rr * J.robot.transpose() +
                          J.measurement * C_placement * J.measurement.transpose();
 
+  if (probe_) probe_->Augment(z.cam, z.t_ns, z.T_cam_robot, clone != nullptr);
   const int o = state_.AppendCamera(z.cam, xyz_rpy);
   state_.cameras_.back().bias_covariance = bias;
   auto P = state_.MutableCovariance();
@@ -206,19 +214,39 @@ const EkfTruth& Ekf::Truth(const char* where) const {
   return *truth_;
 }
 
-Vec6 Ekf::TrueXyzRpy(const EkfCamera& camera) const {
-  const Vec6 a = ToXyzRpy(truth_->CameraPose(camera.cam));
+Vec6 TrueXyzRpyNear(const Pose3& T_world_cam, const Vec6& estimate) {
+  const Vec6 a = ToXyzRpy(T_world_cam);
   // The same rotation as (roll + pi, +-pi - pitch, yaw + pi): ApplyCorrection's other chart.
   Vec6 b = a;
   b[3] = WrapAngle(a[3] + std::numbers::pi);
   b[4] = std::copysign(std::numbers::pi, a[4]) - a[4];
   b[5] = WrapAngle(a[5] + std::numbers::pi);
-  const auto distance = [&camera](const Vec6& x) {
-    const Vec6& e = camera.xyz_rpy;
-    return std::abs(WrapAngle(x[3] - e[3])) + std::abs(x[4] - e[4]) +
-           std::abs(WrapAngle(x[5] - e[5]));
+  const auto distance = [&estimate](const Vec6& x) {
+    return std::abs(WrapAngle(x[3] - estimate[3])) + std::abs(x[4] - estimate[4]) +
+           std::abs(WrapAngle(x[5] - estimate[5]));
   };
   return distance(a) <= distance(b) ? a : b;
+}
+
+Vec6 Ekf::TrueXyzRpy(const EkfCamera& camera) const {
+  return TrueXyzRpyNear(truth_->CameraPose(camera.cam), camera.xyz_rpy);
+}
+
+void Ekf::EnableLinearityProbe() {
+  if (state_.Dim() != EkfState::kRobotSize) {
+    throw std::logic_error("Ekf::EnableLinearityProbe: must be enabled before the first camera");
+  }
+  probe_ = std::make_unique<EkfLinearityProbe>(truth_);
+}
+
+EkfLinearityReport Ekf::LinearityReport() const {
+  if (!probe_) throw std::logic_error("Ekf::LinearityReport: no probe (EnableLinearityProbe)");
+  std::map<int, Mat6> bias;
+  for (const EkfCamera& camera : state_.cameras_) {
+    const Mat6 T_inverse = TangentToXyzRpy(camera.xyz_rpy);
+    bias[camera.cam] = T_inverse * BiasTangentCovariance(camera) * T_inverse.transpose();
+  }
+  return probe_->Report(state_, bias);
 }
 
 std::vector<int> Ekf::Cameras() const {

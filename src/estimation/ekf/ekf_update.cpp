@@ -91,6 +91,10 @@ ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shar
   result.accepted = result.chi2 <= options_.gate_chi2;
   if (!result.accepted) {
     ++num_rejected_;
+    if (probe_) {
+      probe_->Update(state_, z.cam, z.t_ns, z.T_cam_robot, r, llt.matrixL(), C, Eigen::MatrixXd(),
+                     false);
+    }
     return result;
   }
   ++num_accepted_;
@@ -98,7 +102,9 @@ ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shar
   // K = P H^T S^-1, solved as S K^T = (P H^T)^T (S is symmetric).
   const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
   const Eigen::VectorXd dx = K * r;
+  if (probe_) probe_->Update(state_, z.cam, z.t_ns, z.T_cam_robot, r, llt.matrixL(), C, K, true);
   JosephUpdate(PHt, K, S, llt.matrixL());
+  if (probe_) probe_->AfterUpdate(state_);
   ApplyCorrection(dx);
   return result;
 }
@@ -165,6 +171,7 @@ void Ekf::ApplyCorrection(const Eigen::VectorXd& dx) {
       const int pitch = camera.offset + 4;
       P.row(pitch) *= -1.0;
       P.col(pitch) *= -1.0;
+      if (probe_) probe_->FlipPitch(camera.cam);
     }
     c[3] = WrapAngle(c[3]);
     c[5] = WrapAngle(c[5]);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "camnet/core/relative_pose_measurement.h"
+#include "camnet/estimation/ekf/ekf_linearity_probe.h"
 #include "camnet/estimation/ekf/ekf_options.h"
 #include "camnet/estimation/ekf/ekf_state.h"
 #include "camnet/estimation/ekf/ekf_truth.h"
@@ -73,6 +74,16 @@ class Ekf final : public Estimator {
   // then: Propagate, AugmentCamera and Update throw std::logic_error without it).
   void SetTruth(std::shared_ptr<const EkfTruth> truth) { truth_ = std::move(truth); }
 
+  // Diagnosis only: keep an EkfLinearityProbe (the linear shadow of the error and each
+  // update's nonlinearity, docs/accuracy.md) beside the filter, with the truth SetTruth gave.
+  // Must come before the first camera; throws std::invalid_argument without a truth. The
+  // filter's estimates and covariance are unchanged.
+  void EnableLinearityProbe();
+  bool HasLinearityProbe() const { return probe_ != nullptr; }
+  const EkfLinearityProbe* LinearityProbe() const { return probe_.get(); }
+  // The probe's records and NEES split now; throws std::logic_error without a probe.
+  EkfLinearityReport LinearityReport() const;
+
   // Makes room for this many cameras in total, so later augmentations do not reallocate P.
   void ReserveCameras(int num_cameras) { state_.ReserveCameras(num_cameras); }
 
@@ -108,6 +119,7 @@ class Ekf final : public Estimator {
   EkfOptions options_;
   EkfState state_;
   std::shared_ptr<const EkfTruth> truth_;
+  std::unique_ptr<EkfLinearityProbe> probe_;
   int num_accepted_ = 0;
   int num_rejected_ = 0;
 };

@@ -11,6 +11,10 @@
 
 namespace camnet {
 
+// T_world_cam as (x, y, z, roll, pitch, yaw) in the chart `estimate` is in: of the two
+// roll-pitch-yaw triples of one rotation, the one nearer the estimate.
+Vec6 TrueXyzRpyNear(const Pose3& T_world_cam, const Vec6& estimate);
+
 class EkfTruth {
  public:
   virtual ~EkfTruth() = default;
