@@ -26,6 +26,7 @@ struct NeesArgs {
   int first_seed = 1;
   int threads = 2;
   double odometry_noise_scale = 1.0;
+  double heading_noise_scale = 1.0;
   bool true_intrinsics = false;
   bool no_intrinsics_covariance = false;
   double gate_chi2 = EkfOptions{}.gate_chi2;
@@ -45,34 +46,37 @@ void PrintRow(const std::string& name, const PooledNees& p) {
 }
 
 void PrintSplit(const std::string& name, const NeesSplitSummary& s) {
-  std::printf("%-12s %5d %10.3f %10.3f %10.3f   [%.3f, %.3f]\n", name.c_str(), s.nees.samples,
-              s.nees.average, s.shadow.average, s.nonlinear.average, s.nees.band.lower,
+  std::printf("%-12s %5d %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f   [%.3f, %.3f]\n", name.c_str(),
+              s.nees.samples, s.nees.average, s.shadow.average, s.nonlinear.average,
+              s.propagation.average, s.placement.average, s.update.average, s.nees.band.lower,
               s.nees.band.upper);
 }
 
 void PrintUpdates(const std::string& name, const UpdateLinearitySummary& u) {
-  std::printf("%-16s %6d %6d %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %8.4f\n", name.c_str(),
-              u.updates, u.accepted, u.innovation_chi2, u.linear_chi2, u.nonlinear_chi2,
-              u.nonlinear_chi2_median, u.shadow_chi2, u.measurement_chi2, u.posterior_nonlinear,
-              u.heading_error_rms_rad);
+  std::printf("%-16s %6d %6d %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %9.3g %8.4f\n",
+              name.c_str(), u.updates, u.accepted, u.innovation_chi2, u.linear_chi2,
+              u.nonlinear_chi2, u.nonlinear_chi2_median, u.nonlinear_measurement_chi2,
+              u.nonlinear_measurement_chi2_median, u.shadow_chi2, u.measurement_chi2,
+              u.posterior_nonlinear, u.heading_error_rms_rad);
 }
 
 void PrintLinearity(const LinearityStudySummary& l) {
   std::printf(
       "\nlinearity probe (docs/accuracy.md): final NEES of the error e, of its linear shadow e_s "
       "(the run's noises through the Jacobians at the truth and the filter's gains) and of e - "
-      "e_s\n");
-  std::printf("%-12s %5s %10s %10s %10s   %s\n", "pose", "runs", "e", "shadow", "e - e_s",
-              "band of e");
+      "e_s, and of the parts of e - e_s propagations, placements and updates put in\n");
+  std::printf("%-12s %5s %10s %10s %10s %10s %10s %10s %10s   %s\n", "pose", "runs", "e", "shadow",
+              "e - e_s", "propagate", "place", "update", "place+upd", "band of e");
   for (const auto& [cam, s] : l.cameras) PrintSplit("camera " + std::to_string(cam), s);
   PrintSplit("all cameras", l.cameras_pooled);
   PrintSplit("final robot", l.robot_final);
   std::printf(
       "\nper update, means (chi2 whitened by the filter's S): innovation r, linear model at the "
-      "truth r_lin = nu - H e, nonlinear part d = r - r_lin (mean, median), the shadow's "
-      "innovation, nu with C, and K d with P+ (9 dof, accepted only); rms heading error (rad)\n");
-  std::printf("%-16s %6s %6s %9s %9s %9s %9s %9s %9s %9s %8s\n", "group", "n", "acc", "r", "r_lin",
-              "d", "d med", "shadow", "nu", "K d", "heading");
+      "truth r_lin = nu - H e, nonlinear part d = r - r_lin (mean, median; then whitened by the "
+      "detection's C instead), the shadow's innovation, nu with C, and K d with P+ (9 dof, "
+      "accepted only); rms heading error (rad)\n");
+  std::printf("%-16s %6s %6s %9s %9s %9s %9s %9s %9s %9s %9s %9s %8s\n", "group", "n", "acc", "r",
+              "r_lin", "d", "d med", "d|C", "d|C med", "shadow", "nu", "K d", "heading");
   for (const auto& [key, u] : l.by_camera_pass) {
     PrintUpdates("cam " + std::to_string(key.first) + " pass " + std::to_string(key.second) +
                      (key.second == 3 ? "+" : ""),
@@ -92,8 +96,10 @@ int RunNees(const NeesArgs& args) {
   CheckOutputPath(args.linearity_csv, "--linearity-csv", inputs);
   CheckOutputFolderExists(args.linearity_csv, "--linearity-csv");
   options.linearity_probe = args.linearity || !args.linearity_csv.empty();
-  options.scenario.options.odometry_noise =
-      options.scenario.options.odometry_noise.Scaled(args.odometry_noise_scale);
+  OdometryNoise& noise = options.scenario.options.odometry_noise;
+  noise = noise.Scaled(args.odometry_noise_scale);
+  noise.k_r *= args.heading_noise_scale;
+  noise.k_drift *= args.heading_noise_scale;
   options.true_intrinsics = args.true_intrinsics;
   MappingPipelineOptions& pipeline = options.config.pipeline;
   pipeline.intrinsics_in_measurement_covariance = !args.no_intrinsics_covariance;
@@ -113,16 +119,23 @@ int RunNees(const NeesArgs& args) {
       });
   const NeesStudySummary s = SummarizeNeesStudy(results);
 
-  std::printf("%d seeds of %s, odometry noise x%g%s%s, gate %g, shared error %s, %s placement\n",
-              args.seeds, args.scenario.c_str(), args.odometry_noise_scale,
-              args.true_intrinsics ? ", true intrinsics" : "",
-              args.no_intrinsics_covariance ? ", no intrinsics term in C_w" : "", args.gate_chi2,
-              args.shared_error.c_str(), args.no_delayed_placement ? "immediate" : "delayed");
+  std::printf(
+      "%d seeds of %s, odometry noise x%g (heading x%g more)%s%s, gate %g, shared error %s, %s "
+      "placement\n",
+      args.seeds, args.scenario.c_str(), args.odometry_noise_scale, args.heading_noise_scale,
+      args.true_intrinsics ? ", true intrinsics" : "",
+      args.no_intrinsics_covariance ? ", no intrinsics term in C_w" : "", args.gate_chi2,
+      args.shared_error.c_str(), args.no_delayed_placement ? "immediate" : "delayed");
   std::printf("%-12s %5s %10s %10s %10s  %s\n", "pose", "runs", "avg NEES", "band lo", "band hi",
               "inside");
   for (const auto& [cam, p] : s.cameras) PrintRow("camera " + std::to_string(cam), p);
   PrintRow("all cameras", s.cameras_pooled);
   PrintRow("final robot", s.robot_final);
+  std::printf("dead reckoning (the same EKF without updates):\n");
+  for (const auto& [cam, p] : s.dead_reckoning_cameras)
+    PrintRow("camera " + std::to_string(cam), p);
+  PrintRow("all cameras", s.dead_reckoning_cameras_pooled);
+  PrintRow("final robot", s.dead_reckoning_robot_final);
   std::printf(
       "mean over seeds: camera position RMSE %.3f m (dead reckoning %.3f m), robot ATE %.3f m "
       "(odometry only %.3f m)\n"
@@ -173,6 +186,9 @@ void AddExperimentCommand(CLI::App& app) {
       ->check(CLI::Range(1, limits::kMaxThreads));
   cmd->add_option("--odometry-noise-scale", args->odometry_noise_scale,
                   "Multiply k_d, k_r, k_drift of the scenario (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--heading-noise-scale", args->heading_noise_scale,
+                  "Multiply k_r and k_drift once more (the heading's noise alone; default 1)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--true-intrinsics", args->true_intrinsics,
                 "Measure with the simulator's lenses instead of the calibrations");

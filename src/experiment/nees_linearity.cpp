@@ -13,19 +13,30 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 struct SplitValues {
-  std::vector<double> nees, shadow, nonlinear;
+  std::vector<double> nees, shadow, nonlinear, propagation, placement, update, placement_update;
   void Add(const EkfNeesSplit& s) {
     nees.push_back(s.nees);
     shadow.push_back(s.shadow_nees);
     nonlinear.push_back(s.nonlinear_nees);
+    propagation.push_back(s.propagation_nees);
+    placement.push_back(s.placement_nees);
+    update.push_back(s.update_nees);
+    placement_update.push_back(s.placement_and_update_nees);
   }
   NeesSplitSummary Pool(int dof) const {
-    return {PoolNees(nees, dof), PoolNees(shadow, dof), PoolNees(nonlinear, dof)};
+    return {PoolNees(nees, dof),
+            PoolNees(shadow, dof),
+            PoolNees(nonlinear, dof),
+            PoolNees(propagation, dof),
+            PoolNees(placement, dof),
+            PoolNees(update, dof),
+            PoolNees(placement_update, dof)};
   }
 };
 
 struct UpdateValues {
-  std::vector<double> innovation, linear, nonlinear, shadow, measurement, posterior, heading2;
+  std::vector<double> innovation, linear, nonlinear, shadow, measurement, nonlinear_measurement,
+      posterior, heading2;
   int accepted = 0;
   void Add(const EkfUpdateLinearity& u) {
     innovation.push_back(u.innovation_chi2);
@@ -33,6 +44,7 @@ struct UpdateValues {
     nonlinear.push_back(u.nonlinear_chi2);
     shadow.push_back(u.shadow_chi2);
     measurement.push_back(u.measurement_chi2);
+    nonlinear_measurement.push_back(u.nonlinear_measurement_chi2);
     heading2.push_back(u.heading_error_rad * u.heading_error_rad);
     if (u.accepted) {
       ++accepted;
@@ -49,6 +61,8 @@ struct UpdateValues {
     s.nonlinear_chi2_median = FiniteMedian(nonlinear);
     s.shadow_chi2 = FiniteMean(shadow);
     s.measurement_chi2 = FiniteMean(measurement);
+    s.nonlinear_measurement_chi2 = FiniteMean(nonlinear_measurement);
+    s.nonlinear_measurement_chi2_median = FiniteMedian(nonlinear_measurement);
     s.posterior_nonlinear = FiniteMean(posterior);
     s.heading_error_rms_rad = std::sqrt(FiniteMean(heading2));
     return s;
@@ -68,6 +82,10 @@ Json SplitJson(const NeesSplitSummary& s) {
   o["nees"] = PooledJson(s.nees);
   o["shadow"] = PooledJson(s.shadow);
   o["nonlinear"] = PooledJson(s.nonlinear);
+  o["nonlinear_from_propagation"] = PooledJson(s.propagation);
+  o["nonlinear_from_placement"] = PooledJson(s.placement);
+  o["nonlinear_from_update"] = PooledJson(s.update);
+  o["nonlinear_from_placement_and_update"] = PooledJson(s.placement_and_update);
   return o;
 }
 
@@ -81,6 +99,8 @@ Json UpdatesJson(const UpdateLinearitySummary& s) {
   o["nonlinear_chi2_median"] = s.nonlinear_chi2_median;
   o["shadow_chi2"] = s.shadow_chi2;
   o["measurement_chi2"] = s.measurement_chi2;
+  o["nonlinear_measurement_chi2"] = s.nonlinear_measurement_chi2;
+  o["nonlinear_measurement_chi2_median"] = s.nonlinear_measurement_chi2_median;
   o["posterior_nonlinear"] = s.posterior_nonlinear;
   o["heading_error_rms_rad"] = s.heading_error_rms_rad;
   return o;
@@ -139,16 +159,17 @@ std::string LinearityUpdatesCsv(const std::vector<int>& seeds,
   }
   std::string out =
       "seed,cam,t_ns,accepted,first_of_pass,pass,innovation_chi2,linear_chi2,nonlinear_chi2,"
-      "measurement_chi2,shadow_chi2,posterior_nonlinear,heading_error_rad,distance_m\n";
+      "measurement_chi2,nonlinear_measurement_chi2,shadow_chi2,posterior_nonlinear,heading_error_"
+      "rad,distance_m\n";
   char line[512];
   for (std::size_t i = 0; i < reports.size(); ++i) {
     for (const EkfUpdateLinearity& u : reports[i].updates) {
       std::snprintf(line, sizeof line,
-                    "%d,%d,%lld,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", seeds[i],
+                    "%d,%d,%lld,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", seeds[i],
                     u.cam, static_cast<long long>(u.t_ns), u.accepted ? 1 : 0,
                     u.first_of_pass ? 1 : 0, u.pass, u.innovation_chi2, u.linear_chi2,
-                    u.nonlinear_chi2, u.measurement_chi2, u.shadow_chi2, u.posterior_nonlinear,
-                    u.heading_error_rad, u.distance_m);
+                    u.nonlinear_chi2, u.measurement_chi2, u.nonlinear_measurement_chi2,
+                    u.shadow_chi2, u.posterior_nonlinear, u.heading_error_rad, u.distance_m);
       out += line;
     }
   }

@@ -57,6 +57,8 @@ NeesSeedResult RunNeesSeed(const NeesStudyOptions& study, int seed) {
   r.ate_m = e.estimate.robot.ate_rmse_m;
   r.dr_ate_m = e.dead_reckoning->robot.ate_rmse_m;
   r.dr_camera_rmse_m = e.dead_reckoning->camera_position_rmse_m;
+  for (const CameraMetrics& c : e.dead_reckoning->cameras) r.dr_camera_nees[c.cam] = c.nees;
+  r.dr_robot_nees = e.dead_reckoning->robot.final_nees;
   r.accepted = run.statistics.num_accepted;
   r.rejected = run.statistics.num_rejected;
   r.delayed_placements = run.statistics.num_delayed_placements;
@@ -75,8 +77,8 @@ NeesSeedResult RunNeesSeed(const NeesStudyOptions& study, int seed) {
 
 NeesStudySummary SummarizeNeesStudy(const std::vector<NeesSeedResult>& results) {
   NeesStudySummary s;
-  std::map<int, std::vector<double>> per_camera;
-  std::vector<double> pooled, robot;
+  std::map<int, std::vector<double>> per_camera, dr_per_camera;
+  std::vector<double> pooled, robot, dr_pooled, dr_robot;
   std::vector<double> cam_rmse, ate, dr_ate, dr_cam, z_nees, rejected_fraction, seconds;
   for (const NeesSeedResult& r : results) {
     for (const auto& [cam, nees] : r.camera_nees) {
@@ -84,6 +86,11 @@ NeesStudySummary SummarizeNeesStudy(const std::vector<NeesSeedResult>& results) 
       pooled.push_back(nees);
     }
     robot.push_back(r.robot_nees);
+    for (const auto& [cam, nees] : r.dr_camera_nees) {
+      dr_per_camera[cam].push_back(nees);
+      dr_pooled.push_back(nees);
+    }
+    dr_robot.push_back(r.dr_robot_nees);
     s.gated_out += r.rejected;
     s.observations += r.accepted + r.rejected;
     s.delayed_placements += r.delayed_placements;
@@ -99,6 +106,9 @@ NeesStudySummary SummarizeNeesStudy(const std::vector<NeesSeedResult>& results) 
   for (const auto& [cam, v] : per_camera) s.cameras[cam] = PoolNees(v, 6);
   s.cameras_pooled = PoolNees(pooled, 6);
   s.robot_final = PoolNees(robot, 3);
+  for (const auto& [cam, v] : dr_per_camera) s.dead_reckoning_cameras[cam] = PoolNees(v, 6);
+  s.dead_reckoning_cameras_pooled = PoolNees(dr_pooled, 6);
+  s.dead_reckoning_robot_final = PoolNees(dr_robot, 3);
   s.camera_position_rmse_m = FiniteMean(cam_rmse);
   s.dead_reckoning_camera_position_rmse_m = FiniteMean(dr_cam);
   s.robot_ate_m = FiniteMean(ate);
@@ -119,6 +129,8 @@ std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first
   j["seeds"] = seeds;
   j["first_seed"] = first_seed;
   j["odometry_noise_scale"] = odometry_noise_scale;
+  const OdometryNoise& noise = options.scenario.options.odometry_noise;
+  j["odometry_noise"] = {{"k_d", noise.k_d}, {"k_r", noise.k_r}, {"k_drift", noise.k_drift}};
   j["true_intrinsics"] = options.true_intrinsics;
   j["intrinsics_in_measurement_covariance"] = pipeline.intrinsics_in_measurement_covariance;
   j["gate_chi2"] = ekf.gate_chi2;
@@ -131,6 +143,10 @@ std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first
     j["cameras"][std::to_string(cam)] = PooledJson(pooled);
   j["cameras_pooled"] = PooledJson(s.cameras_pooled);
   j["robot_final"] = PooledJson(s.robot_final);
+  for (const auto& [cam, pooled] : s.dead_reckoning_cameras)
+    j["dead_reckoning_cameras"][std::to_string(cam)] = PooledJson(pooled);
+  j["dead_reckoning_cameras_pooled"] = PooledJson(s.dead_reckoning_cameras_pooled);
+  j["dead_reckoning_robot_final"] = PooledJson(s.dead_reckoning_robot_final);
   j["gated_out"] = s.gated_out;
   j["observations"] = s.observations;
   j["delayed_placements"] = s.delayed_placements;

@@ -173,6 +173,27 @@ TEST(EkfLinearityProbeTest, WhatTheLinearModelLeavesOutIsSecondOrder) {
   EXPECT_LT(difference[1], 0.05 * error[1]);
 }
 
+TEST(EkfLinearityProbeTest, TheThreeNonlinearPartsSumToTheErrorLessItsShadow) {
+  const Run run = MakeRun(3.0);
+  Ekf ekf(run.truth->robot.at(0), Mat3::Zero(), 0, IdealUngated());
+  ekf.SetTruth(run.truth);
+  ekf.EnableLinearityProbe();
+  Feed(run, 11, &ekf);
+  const EkfLinearityProbe& probe = *ekf.LinearityProbe();
+  using Source = EkfLinearityProbe::Source;
+  const Eigen::VectorXd difference =
+      probe.ActualError(ekf.State()) - probe.ShadowError(ekf.State());
+  const Eigen::VectorXd sum = probe.NonlinearPart(ekf.State(), Source::kPropagation) +
+                              probe.NonlinearPart(ekf.State(), Source::kPlacement) +
+                              probe.NonlinearPart(ekf.State(), Source::kUpdate);
+  ASSERT_GT(difference.norm(), 1e-3);
+  EXPECT_LT((sum - difference).norm(), 1e-9 * difference.norm());
+  // Every source contributes at this noise.
+  for (Source s : {Source::kPropagation, Source::kPlacement, Source::kUpdate}) {
+    EXPECT_GT(probe.NonlinearPart(ekf.State(), s).norm(), 1e-6);
+  }
+}
+
 TEST(EkfLinearityProbeTest, NeedsATruthAndAnEmptyMap) {
   Ekf ekf(Pose2{}, Mat3::Zero(), 0);
   EXPECT_THROW(ekf.EnableLinearityProbe(), std::invalid_argument);

@@ -20,6 +20,10 @@ struct NeesSplitSummary {
   PooledNees nees;
   PooledNees shadow;
   PooledNees nonlinear;
+  PooledNees propagation;  // the parts of e - e_s by source (EkfNeesSplit)
+  PooledNees placement;
+  PooledNees update;
+  PooledNees placement_and_update;
 };
 
 // Updates of one group: means of the whitened sizes (EkfUpdateLinearity).
@@ -32,6 +36,8 @@ struct UpdateLinearitySummary {
   double nonlinear_chi2_median = 0.0;
   double shadow_chi2 = 0.0;
   double measurement_chi2 = 0.0;
+  double nonlinear_measurement_chi2 = 0.0;  // d^T C^-1 d, mean and median
+  double nonlinear_measurement_chi2_median = 0.0;
   double posterior_nonlinear = 0.0;  // mean over the accepted ones
   double heading_error_rms_rad = 0.0;
 };

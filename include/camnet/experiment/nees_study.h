@@ -38,6 +38,9 @@ struct NeesSeedResult {
   double ate_m = 0.0;
   double dr_ate_m = 0.0;
   double dr_camera_rmse_m = 0.0;
+  // The dead reckoning (the same EKF without updates: cameras placed, never measured again).
+  std::map<int, double> dr_camera_nees;
+  double dr_robot_nees = 0.0;
   double measurement_nees = 0.0;  // mean over the run's measurements of z vs truth with C_w
   int accepted = 0;
   int rejected = 0;
@@ -52,6 +55,9 @@ struct NeesStudySummary {
   std::map<int, PooledNees> cameras;  // per camera id, over seeds
   PooledNees cameras_pooled;
   PooledNees robot_final;
+  PooledNees dead_reckoning_cameras_pooled;  // the dead reckoning's, as above
+  PooledNees dead_reckoning_robot_final;
+  std::map<int, PooledNees> dead_reckoning_cameras;
   double camera_position_rmse_m = 0.0;  // means over seeds
   double dead_reckoning_camera_position_rmse_m = 0.0;
   double robot_ate_m = 0.0;

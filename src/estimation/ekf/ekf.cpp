@@ -64,7 +64,7 @@ void Ekf::Propagate(std::int64_t t_ns, const Pose2& increment, const Mat3& incre
     F(0, 2) = -(predicted.y - previous.y);
     F(1, 2) = predicted.x - previous.x;
   }
-  if (probe_) probe_->Propagate(state_.t_ns_, t_ns, increment);
+  if (probe_) probe_->Propagate(state_.t_ns_, t_ns, robot, increment);
   auto P = state_.MutableCovariance();
   const int n = state_.Dim();
   const int m = n - kR;
@@ -194,7 +194,10 @@ void Ekf::AugmentCamera(const RelativePoseMeasurement& z, const Mat6& shared_cov
   const Mat6 P_new_new = J.robot * P_rr * J.robot.transpose() +
                          J.measurement * C_placement * J.measurement.transpose();
 
-  if (probe_) probe_->Augment(z.cam, z.t_ns, z.T_cam_robot, clone != nullptr);
+  if (probe_) {
+    probe_->Augment(z.cam, clone != nullptr ? clone->t_ns : state_.t_ns_, robot, z.T_cam_robot,
+                    xyz_rpy, clone != nullptr);
+  }
   const int o = state_.AppendCamera(z.cam, xyz_rpy);
   state_.cameras_.back().bias_covariance = bias;
   auto P = state_.MutableCovariance();

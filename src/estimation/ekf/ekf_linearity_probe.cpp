@@ -37,32 +37,63 @@ EkfLinearityProbe::EkfLinearityProbe(std::shared_ptr<const EkfTruth> truth)
   if (!truth_) throw std::invalid_argument("EkfLinearityProbe: no truth given");
 }
 
-void EkfLinearityProbe::Propagate(std::int64_t t_before, std::int64_t t_after,
-                                  const Pose2& increment) {
-  const Pose2 before = truth_->RobotAt(t_before);
-  const Pose2 step = Between(before, truth_->RobotAt(t_after));
-  // The odometry's actual error, in the increment's coordinates the filter's G acts on.
-  const Vec3 w(increment.x - step.x, increment.y - step.y, WrapAngle(increment.theta - step.theta));
-  robot_ = ComposeJacobianLeft(before, step) * robot_ + ComposeJacobianRight(before, step) * w;
+Eigen::VectorXd EkfLinearityProbe::ErrorSet::Gather(const EkfState& state) const {
+  Eigen::VectorXd e(state.Dim());
+  e.head<kR>() = robot;
+  for (const EkfCamera& camera : state.Cameras()) {
+    e.segment<kC>(camera.offset) = cameras.at(camera.cam);
+  }
+  for (const EkfRobotClone& clone : state.Clones())
+    e.segment<kR>(clone.offset) = clones.at(clone.cam);
+  return e;
 }
 
-void EkfLinearityProbe::Hold(int cam, std::int64_t t_ns) {
-  clones_[cam] = robot_;
-  clone_times_[cam] = t_ns;
+void EkfLinearityProbe::ErrorSet::Scatter(const EkfState& state, const Eigen::VectorXd& e) {
+  robot = e.head<kR>();
+  for (const EkfCamera& camera : state.Cameras())
+    cameras[camera.cam] = e.segment<kC>(camera.offset);
+  for (const EkfRobotClone& clone : state.Clones()) clones[clone.cam] = e.segment<kR>(clone.offset);
+}
+
+void EkfLinearityProbe::Propagate(std::int64_t t_before, std::int64_t t_after, const Pose2& robot,
+                                  const Pose2& increment) {
+  const Pose2 before = truth_->RobotAt(t_before);
+  const Pose2 after = truth_->RobotAt(t_after);
+  const Pose2 step = Between(before, after);
+  // The odometry's actual error, in the increment's coordinates the filter's G acts on.
+  const Vec3 w(increment.x - step.x, increment.y - step.y, WrapAngle(increment.theta - step.theta));
+  const Mat3 F = ComposeJacobianLeft(before, step);
+  const Vec3 e = RobotError(robot, before);
+  const Vec3 n_p =
+      RobotError(Compose(robot, increment), after) - F * e - ComposeJacobianRight(before, step) * w;
+  for (int i = 0; i < kSets; ++i) sets_[i].robot = F * sets_[i].robot;
+  sets_[0].robot += ComposeJacobianRight(before, step) * w;
+  sets_[1 + static_cast<int>(Source::kPropagation)].robot += n_p;
+}
+
+void EkfLinearityProbe::Hold(int cam, std::int64_t /*t_ns*/) {
+  for (ErrorSet& set : sets_) set.clones[cam] = set.robot;
 }
 
 void EkfLinearityProbe::Release(int cam) {
-  clones_.erase(cam);
-  clone_times_.erase(cam);
+  for (ErrorSet& set : sets_) set.clones.erase(cam);
 }
 
-void EkfLinearityProbe::Augment(int cam, std::int64_t t_ns, const Pose3& T_cam_robot,
-                                bool from_clone) {
-  const Pose2 robot = truth_->RobotAt(t_ns);
-  const Pose3 z_true = Inverse(truth_->CameraPose(cam)) * Lift(robot);
-  const CameraFromRelativePoseJacobians J = CameraFromRelativePoseJacobian(robot, z_true);
-  const Vec3& source = from_clone ? clones_.at(cam) : robot_;
-  cameras_[cam] = J.robot * source + J.measurement * BoxMinus(T_cam_robot, z_true);
+void EkfLinearityProbe::Augment(int cam, std::int64_t t_ns, const Pose2& robot,
+                                const Pose3& T_cam_robot, const Vec6& xyz_rpy, bool from_clone) {
+  const Pose2 robot_true = truth_->RobotAt(t_ns);
+  const Pose3 z_true = Inverse(truth_->CameraPose(cam)) * Lift(robot_true);
+  const CameraFromRelativePoseJacobians J = CameraFromRelativePoseJacobian(robot_true, z_true);
+  const Vec6 nu = BoxMinus(T_cam_robot, z_true);
+  Vec6 e_c = xyz_rpy - TrueXyzRpyNear(truth_->CameraPose(cam), xyz_rpy);
+  e_c[3] = WrapAngle(e_c[3]);
+  e_c[5] = WrapAngle(e_c[5]);
+  const Vec6 n_a = e_c - J.robot * RobotError(robot, robot_true) - J.measurement * nu;
+  for (ErrorSet& set : sets_) {
+    set.cameras[cam] = J.robot * (from_clone ? set.clones.at(cam) : set.robot);
+  }
+  sets_[0].cameras[cam] += J.measurement * nu;
+  sets_[1 + static_cast<int>(Source::kPlacement)].cameras[cam] += n_a;
   if (from_clone) Release(cam);
   passes_[cam] = 0;
   last_cam_ = cam;
@@ -85,22 +116,19 @@ Eigen::VectorXd EkfLinearityProbe::ActualError(const EkfState& state) const {
 }
 
 Eigen::VectorXd EkfLinearityProbe::ShadowError(const EkfState& state) const {
-  Eigen::VectorXd e(state.Dim());
-  e.head<kR>() = robot_;
-  for (const EkfCamera& camera : state.Cameras()) {
-    e.segment<kC>(camera.offset) = cameras_.at(camera.cam);
-  }
-  for (const EkfRobotClone& clone : state.Clones()) {
-    e.segment<kR>(clone.offset) = clones_.at(clone.cam);
-  }
-  return e;
+  return sets_[0].Gather(state);
+}
+
+Eigen::VectorXd EkfLinearityProbe::NonlinearPart(const EkfState& state, Source source) const {
+  return sets_[1 + static_cast<int>(source)].Gather(state);
 }
 
 void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns,
                                const Pose3& T_cam_robot, const Vec6& r, const Mat6& L,
                                const Mat6& C, const Eigen::MatrixXd& K, bool accepted) {
   const EkfCamera& camera = state.Camera(cam);
-  const Pose2 robot_true = truth_->RobotAt(t_ns);
+  // At the filter's time, as its Jacobians at the truth and ActualError are.
+  const Pose2 robot_true = truth_->RobotAt(state.TimeNs());
   const Vec6 cam_true = TrueXyzRpyNear(truth_->CameraPose(cam), camera.xyz_rpy);
   const Vec6 nu = BoxMinus(T_cam_robot, PredictRelativePose(robot_true, cam_true));
   const RelativePoseJacobians H = PredictRelativePoseJacobians(robot_true, cam_true);
@@ -108,7 +136,7 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   const Vec6 r_linear =
       nu - H.robot * e.head<kR>() - H.camera * e.segment<kC>(camera.offset).eval();
   const Vec6 d = r - r_linear;
-  Eigen::VectorXd e_s = ShadowError(state);
+  Eigen::VectorXd e_s = sets_[0].Gather(state);
   const Vec6 r_shadow =
       nu - H.robot * e_s.head<kR>() - H.camera * e_s.segment<kC>(camera.offset).eval();
 
@@ -129,6 +157,7 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   u.linear_chi2 = whiten(r_linear);
   u.nonlinear_chi2 = whiten(d);
   u.measurement_chi2 = Mahalanobis<6>(nu, C);
+  u.nonlinear_measurement_chi2 = Mahalanobis<6>(d, C);
   u.shadow_chi2 = whiten(r_shadow);
   u.heading_error_rad = e[2];
   const Vec3 p_cam = truth_->CameraPose(cam).translation();
@@ -136,11 +165,17 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   updates_.push_back(u);
   if (!accepted) return;
 
-  // The shadow takes the filter's gain; K d is what the nonlinearity adds to the correction.
+  // The shadow takes the filter's gain, the nonlinear parts the filter's (I - K H); K d is what
+  // the update's nonlinearity adds to the correction.
   e_s += K * r_shadow;
-  robot_ = e_s.head<kR>();
-  for (const EkfCamera& c : state.Cameras()) cameras_[c.cam] = e_s.segment<kC>(c.offset);
-  for (const EkfRobotClone& c : state.Clones()) clones_[c.cam] = e_s.segment<kR>(c.offset);
+  sets_[0].Scatter(state, e_s);
+  for (int i = 1; i < kSets; ++i) {
+    Eigen::VectorXd delta = sets_[i].Gather(state);
+    const Vec6 H_delta = H.robot * delta.head<kR>() + H.camera * delta.segment<kC>(camera.offset);
+    delta -= K * H_delta;
+    if (i == 1 + static_cast<int>(Source::kUpdate)) delta += K * d;
+    sets_[i].Scatter(state, delta);
+  }
   pending_Kd_.head<kR>() = K.topRows<kR>() * d;
   pending_Kd_.tail<kC>() = K.middleRows<kC>(camera.offset) * d;
   pending_cam_ = cam;
@@ -161,7 +196,7 @@ void EkfLinearityProbe::AfterUpdate(const EkfState& state) {
 
 void EkfLinearityProbe::FlipPitch(int cam) {
   // e = c - c_true in both charts, and the pitch maps as +-pi - pitch in both.
-  cameras_.at(cam)[4] *= -1.0;
+  for (ErrorSet& set : sets_) set.cameras.at(cam)[4] *= -1.0;
 }
 
 EkfLinearityReport EkfLinearityProbe::Report(
@@ -170,6 +205,8 @@ EkfLinearityReport EkfLinearityProbe::Report(
   report.updates = updates_;
   const Eigen::VectorXd e = ActualError(state);
   const Eigen::VectorXd e_s = ShadowError(state);
+  Eigen::VectorXd parts[3];
+  for (int i = 0; i < 3; ++i) parts[i] = sets_[1 + i].Gather(state);
   const auto P = state.Covariance();
   for (const EkfCamera& camera : state.Cameras()) {
     Mat6 C = P.block<kC, kC>(camera.offset, camera.offset);
@@ -177,16 +214,24 @@ EkfLinearityReport EkfLinearityProbe::Report(
         it != bias_covariance_xyz_rpy.end()) {
       C += it->second;
     }
-    const Vec6 a = e.segment<kC>(camera.offset);
-    const Vec6 s = e_s.segment<kC>(camera.offset);
-    report.cameras.push_back(
-        {camera.cam, Mahalanobis<6>(a, C), Mahalanobis<6>(s, C), Mahalanobis<6>(Vec6(a - s), C)});
+    const auto nees = [&](const Eigen::VectorXd& v) {
+      return Mahalanobis<6>(Vec6(v.segment<kC>(camera.offset)), C);
+    };
+    report.cameras.push_back({camera.cam, nees(e), nees(e_s), nees(e - e_s), nees(parts[0]),
+                              nees(parts[1]), nees(parts[2]), nees(parts[1] + parts[2])});
   }
   const Mat3 P_rr = P.topLeftCorner<kR, kR>();
-  const Vec3 a = e.head<kR>();
-  const Vec3 s = e_s.head<kR>();
-  report.robot = {-1, Mahalanobis<3>(a, P_rr), Mahalanobis<3>(s, P_rr),
-                  Mahalanobis<3>(Vec3(a - s), P_rr)};
+  const auto nees = [&](const Eigen::VectorXd& v) {
+    return Mahalanobis<3>(Vec3(v.head<kR>()), P_rr);
+  };
+  report.robot = {-1,
+                  nees(e),
+                  nees(e_s),
+                  nees(e - e_s),
+                  nees(parts[0]),
+                  nees(parts[1]),
+                  nees(parts[2]),
+                  nees(parts[1] + parts[2])};
   return report;
 }
 

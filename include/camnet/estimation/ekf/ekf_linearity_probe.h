@@ -14,7 +14,13 @@
 //   leaves out, accumulated over the run;
 // - per update, the part of the innovation the linear model at the truth does not explain,
 //   d = r - (nu - H e) with e the filter's actual prior error, whitened by the filter's S, and
-//   what it does to the posterior, K d, whitened by the robot and camera blocks of P+.
+//   what it does to the posterior, K d, whitened by the robot and camera blocks of P+;
+// - e - e_s split by where the linearization left something out: it obeys the filter's linear
+//   recursion (delta <- F delta, delta_c = G_r delta_r, delta <- (I - K H) delta) plus, at each
+//   step, what that step's exact map adds beyond its linear model: n_p in a propagation
+//   (robot o u minus truth o u_true, less F e + G w), n_a in a placement (g(r, z) - g(r_t, z_t)
+//   less G_r e_r + G_z nu) and K d in an update. Three recursions, one per source, sum to
+//   e - e_s exactly.
 //
 // The Ekf calls the hooks below (Ekf::EnableLinearityProbe); nothing here changes the filter.
 
@@ -40,11 +46,12 @@ struct EkfUpdateLinearity {
   // The first update of this camera after an update of another camera or a placement: where
   // the robot comes back to the camera and the correction is large.
   bool first_of_pass = false;
-  int pass = 0;                      // 0: the placement's pass, 1: the first revisit, ...
-  double innovation_chi2 = 0.0;      // r^T S^-1 r, what the gate sees
-  double linear_chi2 = 0.0;          // r_lin^T S^-1 r_lin, r_lin = nu - H e (same prior error)
-  double nonlinear_chi2 = 0.0;       // d^T S^-1 d, d = r - r_lin
-  double measurement_chi2 = 0.0;     // nu^T C^-1 nu with the C the update uses
+  int pass = 0;                   // 0: the placement's pass, 1: the first revisit, ...
+  double innovation_chi2 = 0.0;   // r^T S^-1 r, what the gate sees
+  double linear_chi2 = 0.0;       // r_lin^T S^-1 r_lin, r_lin = nu - H e (same prior error)
+  double nonlinear_chi2 = 0.0;    // d^T S^-1 d, d = r - r_lin
+  double measurement_chi2 = 0.0;  // nu^T C^-1 nu with the C the update uses
+  double nonlinear_measurement_chi2 = 0.0;  // d^T C^-1 d: d against the detection's own noise
   double shadow_chi2 = 0.0;          // (nu - H e_s)^T S^-1 (nu - H e_s): the shadow's innovation
   double posterior_nonlinear = 0.0;  // (K d)^T P+^-1 (K d) on the robot + camera (9 dof)
   double heading_error_rad = 0.0;    // the robot's heading error before the update
@@ -58,7 +65,12 @@ struct EkfNeesSplit {
   int cam = -1;  // -1: the robot
   double nees = 0.0;
   double shadow_nees = 0.0;
-  double nonlinear_nees = 0.0;
+  double nonlinear_nees = 0.0;  // of e - e_s
+  // Of the parts of e - e_s that propagations, placements and updates put in (they sum to it).
+  double propagation_nees = 0.0;
+  double placement_nees = 0.0;
+  double update_nees = 0.0;
+  double placement_and_update_nees = 0.0;  // of the sum of those two parts
 };
 
 struct EkfLinearityReport {
@@ -72,12 +84,16 @@ class EkfLinearityProbe {
   // Throws std::invalid_argument without a truth.
   explicit EkfLinearityProbe(std::shared_ptr<const EkfTruth> truth);
 
-  // Before the filter moves the robot from t_before to t_after by the measured increment.
-  void Propagate(std::int64_t t_before, std::int64_t t_after, const Pose2& increment);
+  // Before the filter moves the robot (estimate `robot`) from t_before to t_after by the
+  // measured increment.
+  void Propagate(std::int64_t t_before, std::int64_t t_after, const Pose2& robot,
+                 const Pose2& increment);
   void Hold(int cam, std::int64_t t_ns);  // a clone of the robot is taken for cam
   void Release(int cam);                  // that clone is marginalized
-  // Camera z.cam placed from the robot pose of z's time (the robot's or its clone's shadow).
-  void Augment(int cam, std::int64_t t_ns, const Pose3& T_cam_robot, bool from_clone);
+  // Camera cam placed at xyz_rpy from the robot pose estimate `robot` of t_ns (the robot's or,
+  // with from_clone, its clone's) and the measurement T_cam_robot.
+  void Augment(int cam, std::int64_t t_ns, const Pose2& robot, const Pose3& T_cam_robot,
+               const Vec6& xyz_rpy, bool from_clone);
   // An Update before the filter changes anything: the filter's state, innovation r, its S's
   // lower Cholesky factor L, the measurement covariance C, the gain K (empty when gated out).
   void Update(const EkfState& state, int cam, std::int64_t t_ns, const Pose3& T_cam_robot,
@@ -96,13 +112,25 @@ class EkfLinearityProbe {
   Eigen::VectorXd ActualError(const EkfState& state) const;
   // The shadow e_s in P's layout.
   Eigen::VectorXd ShadowError(const EkfState& state) const;
+  // What propagations, placements and updates put into e - e_s, in P's layout (they sum to it).
+  enum class Source { kPropagation = 0, kPlacement = 1, kUpdate = 2 };
+  Eigen::VectorXd NonlinearPart(const EkfState& state, Source source) const;
 
  private:
+  // One error vector held by variable, so the state's growth and clone removal need no
+  // bookkeeping of offsets.
+  struct ErrorSet {
+    Vec3 robot = Vec3::Zero();
+    std::map<int, Vec6> cameras;
+    std::map<int, Vec3> clones;
+    Eigen::VectorXd Gather(const EkfState& state) const;
+    void Scatter(const EkfState& state, const Eigen::VectorXd& e);
+  };
+  // The shadow, then the three nonlinear parts (index 1 + Source).
+  static constexpr int kSets = 4;
+
   std::shared_ptr<const EkfTruth> truth_;
-  Vec3 robot_ = Vec3::Zero();
-  std::map<int, Vec6> cameras_;
-  std::map<int, Vec3> clones_;
-  std::map<int, std::int64_t> clone_times_;
+  ErrorSet sets_[kSets];
   std::vector<EkfUpdateLinearity> updates_;
   std::map<int, int> passes_;  // camera -> passes seen
   int last_cam_ = -1;
