@@ -46,10 +46,10 @@ void PrintRow(const std::string& name, const PooledNees& p) {
 }
 
 void PrintSplit(const std::string& name, const NeesSplitSummary& s) {
-  std::printf("%-12s %5d %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f   [%.3f, %.3f]\n", name.c_str(),
-              s.nees.samples, s.nees.average, s.shadow.average, s.nonlinear.average,
-              s.propagation.average, s.placement.average, s.update.average, s.nees.band.lower,
-              s.nees.band.upper);
+  std::printf("%-12s %5d %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f   [%.3f, %.3f]\n",
+              name.c_str(), s.nees.samples, s.nees.average, s.shadow.average, s.nonlinear.average,
+              s.propagation.average, s.placement.average, s.update.average,
+              s.placement_and_update.average, s.nees.band.lower, s.nees.band.upper);
 }
 
 void PrintUpdates(const std::string& name, const UpdateLinearitySummary& u) {

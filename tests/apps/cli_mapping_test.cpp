@@ -325,6 +325,26 @@ TEST(CamnetExperiment, CompareAndNeesWriteTheirSummaries) {
   EXPECT_EQ(j["cameras_pooled"]["runs"].get<int>(), 6);
   EXPECT_TRUE(j["robot_final"]["average_nees"].is_number());
 
+  // The ideal EKF with its linearity probe: one CSV row per update, and the probe's NEES of the
+  // actual error (state coordinates) matching the study's (box-plus tangent) to first order.
+  r = RunCamnet(
+      "experiment nees --scenario tests/pipeline/small_loop.yaml --seeds 2 "
+      "--ekf-jacobians truth --linearity-csv '" +
+      (dir / "lin.csv").string() + "' --out '" + (dir / "lin.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = ReadJson(dir / "lin.json");
+  const nlohmann::json& lin = j["linearity"];
+  EXPECT_EQ(lin["cameras_pooled"]["nees"]["runs"].get<int>(), 6);
+  EXPECT_NEAR(lin["cameras_pooled"]["nees"]["average_nees"].get<double>(),
+              j["cameras_pooled"]["average_nees"].get<double>(),
+              0.02 * j["cameras_pooled"]["average_nees"].get<double>());
+  EXPECT_EQ(lin["all_updates"]["updates"].get<int>(), j["observations"].get<int>());
+  std::ifstream csv(dir / "lin.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, j["observations"].get<int>());
+
   r = RunCamnet("experiment compare --scenario tests/pipeline/small_loop.yaml --seeds 0");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--seeds"), std::string::npos) << r.output;

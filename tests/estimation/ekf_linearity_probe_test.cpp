@@ -39,15 +39,15 @@ class MapTruth final : public EkfTruth {
 
 // A run past two cameras, the second met after a turn and a stretch without measurements, then
 // a return to the first (a revisit), with noise covariances scaled by scale^2.
-struct Run {
+struct ProbeRun {
   std::shared_ptr<MapTruth> truth = std::make_shared<MapTruth>();
   std::vector<Pose2> increments;
   Mat3 Q;
   Mat6 C;
 };
 
-Run MakeRun(double scale) {
-  Run run;
+ProbeRun MakeRun(double scale) {
+  ProbeRun run;
   std::mt19937_64 rng(2024);
   run.truth->cameras[0] = FromXyzRpy(CameraLookingAt(Vec3(1.0, 2.0, 2.1), Vec3(1.0, 0.0, 0.5)));
   run.truth->cameras[1] = FromXyzRpy(CameraLookingAt(Vec3(4.0, 5.0, 2.2), Vec3(3.0, 3.0, 0.5)));
@@ -68,7 +68,7 @@ Run MakeRun(double scale) {
 
 // Camera 0 placed at step 3 and measured until step 8, camera 1 placed at 28 and measured to
 // 33, camera 0 again from 50 on.
-void Feed(const Run& run, std::uint64_t seed, Ekf* ekf) {
+void Feed(const ProbeRun& run, std::uint64_t seed, Ekf* ekf) {
   std::mt19937_64 rng(seed);
   for (int k = 1; k <= 60; ++k) {
     const Vec3 n = ekf_testing::SampleGaussian<3>(run.Q, rng);
@@ -95,7 +95,7 @@ EkfOptions IdealUngated() {
 }
 
 TEST(EkfLinearityProbeTest, ChangesNothingInTheFilter) {
-  const Run run = MakeRun(1.0);
+  const ProbeRun run = MakeRun(1.0);
   Ekf a(run.truth->robot.at(0), Mat3::Zero(), 0, IdealUngated());
   Ekf b(run.truth->robot.at(0), Mat3::Zero(), 0, IdealUngated());
   a.SetTruth(run.truth);
@@ -118,7 +118,7 @@ TEST(EkfLinearityProbeTest, TheShadowIsConsistentWithTheIdealFiltersCovariance) 
   // Truth Jacobians and no gate: the gains do not depend on the noise, P evolves
   // deterministically, and the shadow is a linear function of the Gaussian noises whose
   // covariance is P if the probe follows the filter's recursion exactly.
-  const Run run = MakeRun(3.0);
+  const ProbeRun run = MakeRun(3.0);
   constexpr int kSeeds = 400;
   double robot = 0.0, camera0 = 0.0, camera1 = 0.0, actual = 0.0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -152,7 +152,7 @@ TEST(EkfLinearityProbeTest, WhatTheLinearModelLeavesOutIsSecondOrder) {
   double difference[2], nonlinear[2], error[2];
   for (int i = 0; i < 2; ++i) {
     const double s = i == 0 ? 0.2 : 0.1;
-    const Run run = MakeRun(s);
+    const ProbeRun run = MakeRun(s);
     Ekf ekf(run.truth->robot.at(0), Mat3::Zero(), 0, IdealUngated());
     ekf.SetTruth(run.truth);
     ekf.EnableLinearityProbe();
@@ -174,7 +174,7 @@ TEST(EkfLinearityProbeTest, WhatTheLinearModelLeavesOutIsSecondOrder) {
 }
 
 TEST(EkfLinearityProbeTest, TheThreeNonlinearPartsSumToTheErrorLessItsShadow) {
-  const Run run = MakeRun(3.0);
+  const ProbeRun run = MakeRun(3.0);
   Ekf ekf(run.truth->robot.at(0), Mat3::Zero(), 0, IdealUngated());
   ekf.SetTruth(run.truth);
   ekf.EnableLinearityProbe();
