@@ -22,7 +22,6 @@ namespace {
 
 using ekf_testing::CameraLookingAt;
 using ekf_testing::Chi2Quantile;
-using ekf_testing::NoisyMeasurement;
 using ekf_testing::RandomCovariance;
 
 class MapTruth final : public EkfTruth {
@@ -38,12 +37,14 @@ class MapTruth final : public EkfTruth {
 };
 
 // A run past two cameras, the second met after a turn and a stretch without measurements, then
-// a return to the first (a revisit), with noise covariances scaled by scale^2.
+// a return to the first (a revisit). The noises are scale times draws from Q0, C0, so runs at
+// two scales with one seed see the same noise up to that factor.
 struct ProbeRun {
   std::shared_ptr<MapTruth> truth = std::make_shared<MapTruth>();
   std::vector<Pose2> increments;
-  Mat3 Q;
-  Mat6 C;
+  Mat3 Q0;
+  Mat6 C0;
+  double scale = 1.0;
 };
 
 ProbeRun MakeRun(double scale) {
@@ -51,8 +52,9 @@ ProbeRun MakeRun(double scale) {
   std::mt19937_64 rng(2024);
   run.truth->cameras[0] = FromXyzRpy(CameraLookingAt(Vec3(1.0, 2.0, 2.1), Vec3(1.0, 0.0, 0.5)));
   run.truth->cameras[1] = FromXyzRpy(CameraLookingAt(Vec3(4.0, 5.0, 2.2), Vec3(3.0, 3.0, 0.5)));
-  run.C = scale * scale * RandomCovariance<6>(rng, 0.005, 0.02);
-  run.Q = scale * scale * RandomCovariance<3>(rng, 0.005, 0.02);
+  run.C0 = RandomCovariance<6>(rng, 0.005, 0.02);
+  run.Q0 = RandomCovariance<3>(rng, 0.005, 0.02);
+  run.scale = scale;
   Pose2 pose{0.0, 0.0, 0.0};
   run.truth->robot[0] = pose;
   for (int k = 1; k <= 60; ++k) {
@@ -70,14 +72,18 @@ ProbeRun MakeRun(double scale) {
 // 33, camera 0 again from 50 on.
 void Feed(const ProbeRun& run, std::uint64_t seed, Ekf* ekf) {
   std::mt19937_64 rng(seed);
+  const double s2 = run.scale * run.scale;
   for (int k = 1; k <= 60; ++k) {
-    const Vec3 n = ekf_testing::SampleGaussian<3>(run.Q, rng);
+    const Vec3 n = run.scale * ekf_testing::SampleGaussian<3>(run.Q0, rng);
     const Pose2& u = run.increments[k - 1];
-    ekf->Propagate(k, Pose2{u.x + n[0], u.y + n[1], u.theta + n[2]}, run.Q);
+    ekf->Propagate(k, Pose2{u.x + n[0], u.y + n[1], u.theta + n[2]}, s2 * run.Q0);
     const int cam = (k >= 3 && k <= 8) || k >= 50 ? 0 : (k >= 28 && k <= 33) ? 1 : -1;
     if (cam < 0) continue;
-    RelativePoseMeasurement z =
-        NoisyMeasurement(cam, run.truth->cameras.at(cam), run.truth->robot.at(k), run.C, rng);
+    RelativePoseMeasurement z;
+    z.cam = cam;
+    z.T_cam_robot = BoxPlus(Inverse(run.truth->cameras.at(cam)) * Lift(run.truth->robot.at(k)),
+                            Vec6(run.scale * ekf_testing::SampleGaussian<6>(run.C0, rng)));
+    z.covariance = s2 * run.C0;
     z.t_ns = k;
     if (ekf->HasCamera(cam)) {
       ekf->Update(z);
