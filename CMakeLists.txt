@@ -78,7 +78,7 @@ camnet_module(smoother DIR estimation/smoother
               PUBLIC_DEPS camnet_ekf camnet_camera camnet_target
               PRIVATE_DEPS Ceres::ceres SuiteSparse::CHOLMOD SuiteSparse::CAMD)
 camnet_module(pipeline PUBLIC_DEPS camnet_ekf camnet_smoother camnet_calib camnet_detection
-              PRIVATE_DEPS camnet_config Threads::Threads)
+              PRIVATE_DEPS camnet_config camnet_eval Threads::Threads)
 camnet_module(eval PUBLIC_DEPS camnet_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # Where the robot goes next: the exploration strategies and the closed loop. Above world and
 # pipeline, never the simulator (tests/link checks it).

@@ -4,6 +4,7 @@
 // runs and what the moved-camera test reported, then the means and the detection counts, and
 // writes them as JSON with --out.
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -64,6 +65,22 @@ int RunStudy(const FaultStudyArgs& args) {
                 r.clean.smoother_camera_rmse_m, r.faulty.smoother_camera_rmse_m,
                 r.faulty.outlier_tags, r.faulty.ekf_rejected, r.moves_applied, r.moves_detected,
                 r.max_delay_s, r.false_alarms_clean, r.false_alarms_faulty);
+  }
+  const bool pass_test = !results.empty() && results.front().faulty.smoother_move_test;
+  if (pass_test) {
+    std::printf(
+        "\nsmoother per-pass test, the split after each applied move: statistic, threshold, "
+        "sigma of the before-after difference along world x y z, non-centrality of the move\n");
+    std::printf("%5s | %9s %9s | %7s %7s %7s | %9s %8s | %9s\n", "seed", "statistic", "thresh",
+                "sx m", "sy m", "sz m", "noncentr", "reported", "clean max");
+    for (const FaultSeedResult& r : results) {
+      double clean_max = 0.0;
+      for (double t : r.clean.split_statistics) clean_max = std::max(clean_max, t);
+      std::printf("%5d | %9.2f %9.2f | %7.4f %7.4f %7.4f | %9.1f %8s | %9.2f\n", r.seed,
+                  r.faulty.move_statistic, r.faulty.move_threshold, r.faulty.move_sigma_x_m,
+                  r.faulty.move_sigma_y_m, r.faulty.move_sigma_z_m, r.faulty.move_noncentrality,
+                  r.faulty.move_split_reported ? "yes" : "no", clean_max);
+    }
   }
   std::printf(
       "\ncamera position RMSE, mean over seeds: ekf %.4f m clean, %.4f m faulty (x%.3f); "

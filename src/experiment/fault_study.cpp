@@ -7,7 +7,9 @@
 
 #include "camnet/eval/metrics.h"
 #include "camnet/experiment/study_statistics.h"
+#include "camnet/geometry/pose3.h"
 #include "camnet/pipeline/run_mapping.h"
+#include "camnet/pipeline/smoothing.h"
 #include "camnet/sim/scenario_runner.h"
 
 namespace camnet {
@@ -45,6 +47,36 @@ Mapped MapRun(const FaultStudyOptions& study, const Scenario& scenario, int seed
   r.ekf_rejected = session.ekf.statistics.num_rejected;
   r.pose_failures = session.prepared.num_pose_failures;
   r.moves = session.ekf.results.camera_moves;
+  if (session.smoother && session.smoother->move_test) {
+    const PassMoveTest& test = *session.smoother->move_test;
+    r.moves = test.moves;
+    r.smoother_move_test = true;
+    r.move_threshold = test.num_tests > 0 ? test.threshold : r.move_threshold;
+    for (const PassMoveTest::Camera& camera : test.cameras) {
+      for (const ChangePointSplit& split : camera.splits) {
+        r.split_statistics.push_back(split.statistic);
+      }
+    }
+    for (const Simulator::AppliedMove& move : run.camera_moves) {
+      const CameraTruth* before = dataset.groundtruth->FindCamera(move.cam);
+      for (const PassMoveTest::Camera& camera : test.cameras) {
+        if (camera.cam != move.cam || before == nullptr) continue;
+        for (std::size_t k = 0; k < camera.splits.size(); ++k) {
+          const ChangePointSplit& split = camera.splits[k];
+          const CameraPass& after = camera.passes[split.first_after];
+          const CameraPass& last_before = camera.passes[split.first_after - 1];
+          if (!(last_before.t_end_ns < move.t_ns && after.t_begin_ns >= move.t_ns)) continue;
+          const Vec6 applied = BoxMinus(move.T_world_cam_after, before->T_world_cam);
+          r.move_statistic = split.statistic;
+          r.move_sigma_x_m = std::sqrt(split.covariance(0, 0));
+          r.move_sigma_y_m = std::sqrt(split.covariance(1, 1));
+          r.move_sigma_z_m = std::sqrt(split.covariance(2, 2));
+          r.move_noncentrality = applied.dot(split.covariance.ldlt().solve(applied));
+          r.move_split_reported = camera.split == static_cast<int>(k);
+        }
+      }
+    }
+  }
   return m;
 }
 
@@ -66,6 +98,8 @@ Json RunJson(const FaultRunResult& r) {
                      {"median_chi2", m.median_chi2}});
   }
   const auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  Json statistics = Json::array();
+  for (double t : r.split_statistics) statistics.push_back(number(t));
   return {{"ekf_camera_position_rmse_m", number(r.ekf_camera_rmse_m)},
           {"smoother_camera_position_rmse_m", number(r.smoother_camera_rmse_m)},
           {"ekf_camera_position_rmse_aligned_m", number(r.ekf_camera_rmse_aligned_m)},
@@ -74,7 +108,15 @@ Json RunJson(const FaultRunResult& r) {
           {"ekf_rejected", r.ekf_rejected},
           {"pose_failures", r.pose_failures},
           {"outlier_tags", r.outlier_tags},
-          {"camera_moves", moves}};
+          {"camera_moves", moves},
+          {"move_test", r.smoother_move_test ? "smoother_passes" : "ekf_gate"},
+          {"move_threshold", number(r.move_threshold)},
+          {"split_statistics", statistics},
+          {"move_statistic", number(r.move_statistic)},
+          {"move_sigma_m",
+           {number(r.move_sigma_x_m), number(r.move_sigma_y_m), number(r.move_sigma_z_m)}},
+          {"move_noncentrality", number(r.move_noncentrality)},
+          {"move_split_reported", r.move_split_reported}};
 }
 
 }  // namespace
@@ -153,6 +195,11 @@ std::string FaultStudyJson(const std::string& scenario_file, const std::string& 
                  {"clock_jumps", static_cast<int>(f.clock_jumps.size())}};
   j["move_window"] = options.config.pipeline.move_window;
   j["move_min_gated"] = options.config.pipeline.move_min_gated;
+  const SmootherMoveTestOptions& mt = options.config.smoothing.move_test;
+  j["smoother_move_test"] = {{"enabled", mt.enabled && options.smoother},
+                             {"pass_gap_s", mt.pass_gap_s},
+                             {"false_alarm_rate", mt.false_alarm_rate},
+                             {"min_pass_measurements", mt.min_pass_measurements}};
   j["summary"] = {
       {"ekf_camera_position_rmse_clean_m", summary.ekf_clean_m},
       {"ekf_camera_position_rmse_faulty_m", summary.ekf_faulty_m},

@@ -391,10 +391,16 @@ SessionResults MappingSession::Finish(bool smooth, const PipelineProgress& progr
       return std::any_of(moves.begin(), moves.end(),
                          [&](const CameraMoveReport& m) { return m.new_cam == c.cam; });
     });
-    out.smoother =
-        RunSmoothing(s.pipeline, out.run, WithoutMovedDetections(out.prepared, moves),
-                     *s.setup.target, s.options.config.smoothing, &filter_start, progress);
-    out.smoother->run.results.camera_moves = moves;
+    if (s.options.config.smoothing.move_test.enabled) {
+      // The smoother's own test decides (and reports) its moves, on every detection.
+      out.smoother = RunSmoothing(s.pipeline, out.run, out.prepared, *s.setup.target,
+                                  s.options.config.smoothing, &filter_start, progress);
+    } else {
+      out.smoother =
+          RunSmoothing(s.pipeline, out.run, WithoutMovedDetections(out.prepared, moves),
+                       *s.setup.target, s.options.config.smoothing, &filter_start, progress);
+      out.smoother->run.results.camera_moves = moves;
+    }
     out.smoother->run.results.dataset_id = s.setup.dataset_id;
   }
   return out;

@@ -2,6 +2,7 @@
 
 #include "camnet/pipeline/smoothing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <iomanip>
@@ -18,6 +19,7 @@
 #include "camnet/geometry/pose2.h"
 #include "camnet/odometry/odometry_model.h"
 #include "camnet/pipeline/network_graph.h"
+#include "camnet/pipeline/pipeline_options.h"
 
 namespace camnet {
 namespace {
@@ -107,6 +109,7 @@ Candidate Record(const MappingPipeline& pipeline, const Dataset& dataset, const 
   c.start.name = initial == nullptr ? "default" : initial->source;
   c.smoother = std::make_unique<NetworkSmoother>(dataset.initial_pose, Mat3::Zero(),
                                                  InitialTimeNs(dataset), &target, options);
+  for (const auto& [cam, lens] : input.same_lens) c.smoother->SetSameLens(cam, lens);
   for (const auto& [cam, outcome] : prepared.calibrations) {
     if (outcome.calibrated) {
       c.smoother->SetIntrinsicsPrior(cam, outcome.result.intrinsics_covariance);
@@ -164,10 +167,13 @@ SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dat
   return c.start;
 }
 
-SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
-                          const PreparedRun& prepared, const TargetModel& target,
-                          const SmoothingOptions& options, const MapEstimate* filter_estimate,
-                          const PipelineProgress& progress) {
+namespace {
+
+// RunSmoothing without the move test.
+SmoothingRun RunSmoothingOnce(const MappingPipeline& pipeline, const Dataset& dataset,
+                              const PreparedRun& prepared, const TargetModel& target,
+                              const SmoothingOptions& options, const MapEstimate* filter_estimate,
+                              const PipelineProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   const SmootherOptions smoother_options = ForDataset(options, dataset);
   const PreparedRun input = SmootherInput(pipeline, target, prepared, options);
@@ -241,6 +247,130 @@ SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& datase
   out.run.results.innovations.clear();  // the smoother gates nothing: no innovations to log
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+// The preparation with each measurement (and detection) of a camera relabelled to
+// id_of(cam, t_ns); every new identity shares its camera's calibration and lens.
+template <typename IdOf>
+PreparedRun Relabelled(PreparedRun prepared, const IdOf& id_of) {
+  const auto relabel = [&](int* cam, std::int64_t t_ns) {
+    const int id = id_of(*cam, t_ns);
+    if (id == *cam) return;
+    if (prepared.calibrations.count(id) == 0) {
+      // The outcome keeps the camera's id: the results name the new identity's lens by it.
+      prepared.calibrations[id] = prepared.calibrations.at(*cam);
+    }
+    prepared.same_lens[id] = *cam;
+    *cam = id;
+  };
+  for (RelativePoseMeasurement& z : prepared.measurements) relabel(&z.cam, z.t_ns);
+  for (ImageObservation& detection : prepared.detections) relabel(&detection.cam, detection.t_ns);
+  return prepared;
+}
+
+// `estimate` with a copy of camera `from`'s entry as camera `to` (when it has `from`).
+void CopyCamera(MapEstimate* estimate, int from, int to, const Pose3* pose = nullptr) {
+  for (const CameraPoseEstimate& c : estimate->cameras) {
+    if (c.cam != from) continue;
+    CameraPoseEstimate copy = c;
+    copy.cam = to;
+    if (pose != nullptr) copy.T_world_cam = *pose;
+    estimate->cameras.push_back(copy);
+    return;
+  }
+}
+
+SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dataset& dataset,
+                                      const PreparedRun& prepared, const TargetModel& target,
+                                      const SmoothingOptions& options,
+                                      const MapEstimate* filter_estimate,
+                                      const PipelineProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  SmoothingOptions once = options;
+  once.move_test.enabled = false;
+  // 1. Every pass of every camera its own pose (same lens), the calibration images measured.
+  const PreparedRun measured = SmootherInput(pipeline, target, prepared, options);
+  const std::vector<CameraPass> passes = FindCameraPasses(measured.measurements, options.move_test);
+  const PreparedRun per_pass = Relabelled(
+      measured, [&](int cam, std::int64_t t_ns) { return PassIdentity(passes, cam, t_ns); });
+  SmoothingOptions per_pass_options = once;
+  per_pass_options.use_calibration_images = false;  // measured above
+  per_pass_options.joint_camera_covariance = true;
+  per_pass_options.smoother.compute_covariance = true;
+  MapEstimate per_pass_start;
+  if (filter_estimate != nullptr) {
+    per_pass_start = *filter_estimate;
+    for (const CameraPass& p : passes) {
+      if (p.index > 0) CopyCamera(&per_pass_start, p.cam, p.id);
+    }
+  }
+  const SmoothingRun pass_run =
+      RunSmoothingOnce(pipeline, dataset, per_pass, target, per_pass_options,
+                       filter_estimate != nullptr ? &per_pass_start : nullptr, progress);
+  if (pass_run.camera_joint_covariance.size() == 0) {
+    throw std::runtime_error("smoother move test: the per-pass solve gave no covariance (" +
+                             pass_run.summary.message + "), so no camera can be tested");
+  }
+  // 2. The test, on the cameras the solve mapped with every pass.
+  std::vector<int> ids;
+  std::vector<Pose3> poses;
+  for (const CameraPoseEstimate& c : pass_run.run.results.estimate.cameras) {
+    ids.push_back(c.cam);
+    poses.push_back(c.T_world_cam);
+  }
+  std::vector<CameraPass> mapped = passes;
+  std::erase_if(mapped, [&](const CameraPass& p) {
+    return std::any_of(passes.begin(), passes.end(), [&](const CameraPass& q) {
+      return q.cam == p.cam && std::find(ids.begin(), ids.end(), q.id) == ids.end();
+    });
+  });
+  PassMoveTest test =
+      DecideMoves(mapped, ids, poses, pass_run.camera_joint_covariance, options.move_test);
+  const double test_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // 3. The run again, split where the test found a move and nowhere else.
+  SmoothingRun out;
+  if (test.moves.empty()) {
+    out = RunSmoothingOnce(pipeline, dataset, prepared, target, once, filter_estimate, progress);
+  } else {
+    const PreparedRun split = Relabelled(measured, [&](int cam, std::int64_t t_ns) {
+      for (const CameraMoveReport& m : test.moves) {
+        if (m.cam == cam && t_ns >= m.t_onset_ns) return m.new_cam;
+      }
+      return cam;
+    });
+    // Start from the per-pass answer: a moved camera's new identity at its later pass's pose.
+    MapEstimate split_start = pass_run.run.results.estimate;
+    split_start.source = "per_pass";
+    std::erase_if(split_start.cameras,
+                  [](const CameraPoseEstimate& c) { return c.cam >= kMovedCameraIdStride; });
+    for (const CameraMoveReport& m : test.moves) {
+      const auto it = std::find(ids.begin(), ids.end(), m.cam + m.gated * kMovedCameraIdStride);
+      CopyCamera(&split_start, m.cam, m.new_cam, &poses[it - ids.begin()]);
+    }
+    SmoothingOptions split_options = once;
+    split_options.use_calibration_images = false;  // measured above
+    out = RunSmoothingOnce(pipeline, dataset, split, target, split_options, &split_start, progress);
+  }
+  out.run.results.camera_moves = test.moves;
+  out.move_test = std::move(test);
+  out.move_test_seconds = test_seconds;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace
+
+SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
+                          const PreparedRun& prepared, const TargetModel& target,
+                          const SmoothingOptions& options, const MapEstimate* filter_estimate,
+                          const PipelineProgress& progress) {
+  if (options.move_test.enabled) {
+    return RunSmoothingWithMoveTest(pipeline, dataset, prepared, target, options, filter_estimate,
+                                    progress);
+  }
+  return RunSmoothingOnce(pipeline, dataset, prepared, target, options, filter_estimate, progress);
 }
 
 std::string DescribeStarts(const SmoothingRun& run) {

@@ -59,15 +59,36 @@ SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions o
                                                               {"huber", SmootherLoss::kHuber},
                                                               {"cauchy", SmootherLoss::kCauchy}};
   node.ExpectMap();
-  node.ExpectKeys({"use_calibration_images", "alternative_starts", "joint_camera_covariance",
-                   "measurements", "robot_poses", "keyframe_distance_m", "keyframe_angle_rad",
-                   "intrinsics", "initialization", "linear_solver", "corner_loss",
-                   "corner_loss_scale_px", "pose_graph_warm_start", "chordal_start",
-                   "max_iterations", "num_threads", "compute_covariance"});
+  node.ExpectKeys({"use_calibration_images",
+                   "alternative_starts",
+                   "joint_camera_covariance",
+                   "measurements",
+                   "robot_poses",
+                   "keyframe_distance_m",
+                   "keyframe_angle_rad",
+                   "intrinsics",
+                   "initialization",
+                   "linear_solver",
+                   "corner_loss",
+                   "corner_loss_scale_px",
+                   "pose_graph_warm_start",
+                   "chordal_start",
+                   "max_iterations",
+                   "num_threads",
+                   "compute_covariance",
+                   "move_test",
+                   "move_pass_gap_s",
+                   "move_false_alarm_rate",
+                   "move_min_pass_measurements"});
   SmootherOptions& s = o.smoother;
   o.use_calibration_images = node.Get<bool>("use_calibration_images", o.use_calibration_images);
   o.alternative_starts = node.Get<bool>("alternative_starts", o.alternative_starts);
   o.joint_camera_covariance = node.Get<bool>("joint_camera_covariance", o.joint_camera_covariance);
+  SmootherMoveTestOptions& m = o.move_test;
+  m.enabled = node.Get<bool>("move_test", m.enabled);
+  m.pass_gap_s = node.Get<double>("move_pass_gap_s", m.pass_gap_s);
+  m.false_alarm_rate = node.Get<double>("move_false_alarm_rate", m.false_alarm_rate);
+  m.min_pass_measurements = node.Get<int>("move_min_pass_measurements", m.min_pass_measurements);
   if (const auto n = node.Optional("measurements"))
     s.measurements = ParseName(*n, SmootherMeasurementNames());
   if (const auto n = node.Optional("robot_poses"))

@@ -32,9 +32,26 @@ struct FaultRunResult {
   double smoother_camera_rmse_aligned_m = std::numeric_limits<double>::quiet_NaN();
   int ekf_accepted = 0;
   int ekf_rejected = 0;
-  int pose_failures = 0;                // detections that gave no pose (the pose fit refused them)
-  int outlier_tags = 0;                 // tags the simulator corrupted
-  std::vector<CameraMoveReport> moves;  // what the EKF's feed reported
+  int pose_failures = 0;  // detections that gave no pose (the pose fit refused them)
+  int outlier_tags = 0;   // tags the simulator corrupted
+  // What the moved-camera test reported: the smoother's per-pass test when it ran
+  // (smoothing.move_test), else the EKF feed's.
+  std::vector<CameraMoveReport> moves;
+  bool smoother_move_test = false;
+  // The smoother's test only: its threshold, and the statistic of every candidate split of
+  // every camera (for the false-alarm law on clean runs: chi-square with 6 dof).
+  double move_threshold = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> split_statistics;
+  // The smoother's test on a faulty run, at the split right after an applied move (the first
+  // pass of the moved camera after it): its statistic, the standard deviations of the
+  // before-minus-after translation difference along world x, y, z (the detectability bound)
+  // and the non-centrality m^T C^-1 m of the applied move m. NaN when there is no such split.
+  double move_statistic = std::numeric_limits<double>::quiet_NaN();
+  double move_sigma_x_m = std::numeric_limits<double>::quiet_NaN();
+  double move_sigma_y_m = std::numeric_limits<double>::quiet_NaN();
+  double move_sigma_z_m = std::numeric_limits<double>::quiet_NaN();
+  double move_noncentrality = std::numeric_limits<double>::quiet_NaN();
+  bool move_split_reported = false;  // the test reported that very split
 };
 
 struct FaultSeedResult {

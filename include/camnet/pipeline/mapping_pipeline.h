@@ -78,6 +78,9 @@ struct PreparedRun {
   // Per camera, with delayed placement, when its earliest measurable detection precedes its
   // calibration-finish time.
   std::map<int, DelayedPlacement> delayed_placements;
+  // Identities that are one physical camera (a pass of it, or the camera after a move): id ->
+  // the id whose lens (intrinsics) it shares. Empty unless the smoother's move test set it.
+  std::map<int, int> same_lens;
   int num_images_detected = 0;     // images run through the detector (0 with detections.csv)
   int num_pose_failures = 0;       // detections of calibrated cameras that gave no pose
   int num_before_calibration = 0;  // detections of a camera before its calibration finished

@@ -10,12 +10,14 @@
 // because the camera is not calibrated yet when those images arrive.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "camnet/estimation/smoother/network_smoother.h"
 #include "camnet/io/dataset.h"
 #include "camnet/pipeline/mapping_pipeline.h"
+#include "camnet/pipeline/smoother_move_test.h"
 #include "camnet/target/target_model.h"
 
 namespace camnet {
@@ -42,7 +44,14 @@ struct SmoothingOptions {
   // ceres::Covariance after the solve (up to about 0.5 s on an office run;
   // docs/smoother_network.md, Covariances).
   bool joint_camera_covariance = false;
-  void Validate() const { smoother.Validate(); }
+  // The moved-camera test on per-pass poses (smoother_move_test.h; off by default): the run
+  // is solved once with a pose per camera pass, tested, and solved again with the moves found
+  // split into before/after identities (with none found, that second solve is the plain one).
+  SmootherMoveTestOptions move_test;
+  void Validate() const {
+    smoother.Validate();
+    move_test.Validate();
+  }
 };
 
 // One start of the solve: where the variables began and where Ceres ended.
@@ -69,6 +78,10 @@ struct SmoothingRun {
   // map. Empty unless options.joint_camera_covariance, or when the covariances could not be
   // computed (summary.covariance_ok false).
   Eigen::MatrixXd camera_joint_covariance;
+  // With options.move_test.enabled: what the test computed (its moves are also
+  // run.results.camera_moves, and the moved cameras' later identities are in the estimate).
+  std::optional<PassMoveTest> move_test;
+  double move_test_seconds = 0.0;  // the per-pass solve and the test (included in seconds)
 };
 
 // `prepared` must come from pipeline.Prepare on this dataset. Sets each calibrated camera's

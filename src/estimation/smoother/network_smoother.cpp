@@ -253,6 +253,17 @@ void NetworkSmoother::AddCamera(const Observation& observation, const CameraMode
     }
     intrinsics->Validate();
   }
+  int lens = -1;
+  if (const auto it = s.graph.same_lens.find(z.cam); it != s.graph.same_lens.end()) {
+    const auto owner = s.graph.camera_index.find(it->second);
+    if (owner == s.graph.camera_index.end()) {
+      throw std::invalid_argument(std::string(kWhere) + ": camera " + std::to_string(z.cam) +
+                                  " shares the lens of camera " + std::to_string(it->second) +
+                                  ", which is not mapped");
+    }
+    lens = s.graph.cameras[owner->second].lens >= 0 ? s.graph.cameras[owner->second].lens
+                                                    : owner->second;
+  }
   const int node = s.NodeAtCurrentTime();
   const Pose2 robot = Pose2FromBlock(s.graph.nodes[node].pose.data());
   const Pose3 T_robot_cam = Inverse(z.T_cam_robot);
@@ -270,6 +281,8 @@ void NetworkSmoother::AddCamera(const Observation& observation, const CameraMode
     camera.has_model = true;
     camera.prior_mean = intrinsics->params;
   }
+  camera.lens = lens;
+  if (lens >= 0) camera.model = s.graph.cameras[lens].model;
   const int index = static_cast<int>(s.graph.cameras.size());
   s.graph.cameras.push_back(camera);
   s.graph.camera_index[z.cam] = index;
@@ -327,6 +340,19 @@ void NetworkSmoother::SetIntrinsicsPrior(int cam, const IntrinsicsCovariance& co
     ++s.generation;
     if (!s.graph.cameras[it->second].solved) s.intrinsics_covariance[it->second] = symmetric;
   }
+}
+
+void NetworkSmoother::SetSameLens(int cam, int lens_cam) {
+  Impl& s = *impl_;
+  if (cam == lens_cam) {
+    throw std::invalid_argument("NetworkSmoother::SetSameLens: camera " + std::to_string(cam) +
+                                " cannot share its own lens");
+  }
+  if (s.graph.camera_index.count(cam) != 0) {
+    throw std::invalid_argument("NetworkSmoother::SetSameLens: camera " + std::to_string(cam) +
+                                " is already mapped (call it before the camera's AddCamera)");
+  }
+  s.graph.same_lens[cam] = lens_cam;
 }
 
 void NetworkSmoother::SetInitialEstimate(const std::vector<StampedPose2>& trajectory,

@@ -42,13 +42,15 @@ Eigen::Matrix<double, 9, 9> NetworkSmoother::RobotCameraCovariance(int cam) cons
 }
 
 CameraModel NetworkSmoother::Intrinsics(int cam) const {
-  const int c = impl_->CameraIndex(cam, "NetworkSmoother::Intrinsics");
+  int c = impl_->CameraIndex(cam, "NetworkSmoother::Intrinsics");
+  if (impl_->graph.cameras[c].lens >= 0) c = impl_->graph.cameras[c].lens;
   return impl_->graph.cameras[c].model;
 }
 
 IntrinsicsCovariance NetworkSmoother::IntrinsicsCovarianceOf(int cam) const {
-  const int c = impl_->CameraIndex(cam, "NetworkSmoother::IntrinsicsCovarianceOf");
+  int c = impl_->CameraIndex(cam, "NetworkSmoother::IntrinsicsCovarianceOf");
   if (!impl_->graph.cameras[c].solved) return IntrinsicsCovariance::Zero();
+  if (impl_->graph.cameras[c].lens >= 0) c = impl_->graph.cameras[c].lens;
   return impl_->intrinsics_covariance[c];
 }
 

@@ -45,6 +45,10 @@ struct CameraRecord {
   bool has_model = false;
   IntrinsicsVector prior_mean = IntrinsicsVector::Zero();  // the model given to AddCamera
   bool solved = false;
+  // Index (into SmootherGraph::cameras) of the camera whose intrinsics block this one's corners
+  // use (NetworkSmoother::SetSameLens: one physical camera under several identities), or -1
+  // for its own.
+  int lens = -1;
 };
 
 struct ObservationRecord {
@@ -72,6 +76,8 @@ struct SmootherGraph {
   std::vector<StepRecord> steps;
   // Intrinsics priors, by camera id (may arrive before the camera).
   std::unordered_map<int, IntrinsicsCovariance> intrinsics_priors;
+  // Camera id -> the id whose lens it shares (SetSameLens; may arrive before the camera).
+  std::unordered_map<int, int> same_lens;
 
   // Gauge: the first node's prior (constant when the covariance is zero).
   Pose2 prior_mean;
@@ -85,6 +91,11 @@ struct SmootherGraph {
   double pending_turn_rad = 0.0;
   bool pending_motion = false;
 
+  // The intrinsics block a camera's corners use (its own, or its lens owner's).
+  double* IntrinsicsBlock(int c) {
+    const int owner = cameras[c].lens >= 0 ? cameras[c].lens : c;
+    return cameras[owner].model.params.data();
+  }
   // The camera record of a camera id, or nullptr.
   const CameraRecord* FindCamera(int cam) const {
     const auto it = camera_index.find(cam);

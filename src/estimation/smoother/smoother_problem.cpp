@@ -148,6 +148,7 @@ void SmootherProblem::AddCamera(int c) {
   AddPose3Block(camera);
   if (intrinsics_free_.size() <= static_cast<std::size_t>(c)) intrinsics_free_.resize(c + 1);
   if (kind_ != ProblemKind::kCorners) return;
+  if (camera.lens >= 0) return;  // its corners use the lens owner's intrinsics block
   if (!camera.has_model) {
     throw std::invalid_argument("NetworkSmoother: camera " + std::to_string(camera.cam) +
                                 " has no intrinsics, which corner mode needs");
@@ -187,7 +188,8 @@ void SmootherProblem::AddObservation(const ObservationRecord& observation) {
     for (const CornerMeasurement& corner : observation.corners) {
       corner_blocks_.push_back(problem_->AddResidualBlock(
           CornerReprojectionFactor::Create(corner.p_robot, corner.uv, corner_sqrt_information),
-          corner_loss_.get(), camera.pose.data(), robot, camera.model.params.data()));
+          corner_loss_.get(), camera.pose.data(), robot,
+          graph_.IntrinsicsBlock(observation.camera)));
       ++num_corner_residuals_;
     }
   } else {

@@ -108,6 +108,14 @@ class NetworkSmoother final : public Estimator {
   // Throws std::invalid_argument unless it is symmetric positive semi-definite.
   void SetIntrinsicsPrior(int cam, const IntrinsicsCovariance& covariance);
 
+  // Camera `cam` is the same physical camera as `lens_cam` under another identity (a pass of
+  // it, or the camera after a move): its own pose, but its corners are projected with
+  // lens_cam's intrinsics, one block for both (in the solve, the readout and the covariances).
+  // Call before cam's AddCamera; lens_cam must be mapped by then (AddCamera throws
+  // std::invalid_argument otherwise). Throws std::invalid_argument when cam is already mapped
+  // or cam == lens_cam. Only corner mode has intrinsics to share.
+  void SetSameLens(int cam, int lens_cam);
+
   // Replaces the starting values of the variables that have not been through a solve yet:
   // each robot pose takes the pose of `trajectory` (time-ordered) at the latest entry at or
   // before its time, each camera in `cameras` that pose, and each camera in `intrinsics` (corner
