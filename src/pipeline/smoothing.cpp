@@ -169,20 +169,21 @@ SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dat
 
 namespace {
 
-// RunSmoothing without the move test.
+// RunSmoothing without the move test; with `only_start`, solved from that start alone.
 SmoothingRun RunSmoothingOnce(const MappingPipeline& pipeline, const Dataset& dataset,
                               const PreparedRun& prepared, const TargetModel& target,
                               const SmoothingOptions& options, const MapEstimate* filter_estimate,
-                              const PipelineProgress& progress) {
+                              const PipelineProgress& progress,
+                              const MapEstimate* only_start = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   const SmootherOptions smoother_options = ForDataset(options, dataset);
   const PreparedRun input = SmootherInput(pipeline, target, prepared, options);
 
   std::vector<Candidate> candidates;
   candidates.push_back(
-      Record(pipeline, dataset, input, target, prepared, smoother_options, nullptr, progress));
+      Record(pipeline, dataset, input, target, prepared, smoother_options, only_start, progress));
   MapEstimate filter_start, chordal_start;
-  if (options.alternative_starts && filter_estimate != nullptr) {
+  if (options.alternative_starts && filter_estimate != nullptr && only_start == nullptr) {
     filter_start = *filter_estimate;
     filter_start.source = "filter";
     candidates.push_back(
@@ -288,7 +289,12 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
   const auto start = std::chrono::steady_clock::now();
   SmoothingOptions once = options;
   once.move_test.enabled = false;
-  // 1. Every pass of every camera its own pose (same lens), the calibration images measured.
+  // 1. The plain solve (every start): the answer when nothing moved, and the start of the
+  // per-pass solve, so that one begins in the plain solve's basin.
+  SmoothingRun plain =
+      RunSmoothingOnce(pipeline, dataset, prepared, target, once, filter_estimate, progress);
+  const auto test_start = std::chrono::steady_clock::now();
+  // 2. Every pass of every camera its own pose (same lens), the calibration images measured.
   const PreparedRun measured = SmootherInput(pipeline, target, prepared, options);
   const std::vector<CameraPass> passes = FindCameraPasses(measured.measurements, options.move_test);
   const PreparedRun per_pass = Relabelled(
@@ -297,21 +303,18 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
   per_pass_options.use_calibration_images = false;  // measured above
   per_pass_options.joint_camera_covariance = true;
   per_pass_options.smoother.compute_covariance = true;
-  MapEstimate per_pass_start;
-  if (filter_estimate != nullptr) {
-    per_pass_start = *filter_estimate;
-    for (const CameraPass& p : passes) {
-      if (p.index > 0) CopyCamera(&per_pass_start, p.cam, p.id);
-    }
+  MapEstimate per_pass_start = plain.run.results.estimate;
+  per_pass_start.source = "plain";
+  for (const CameraPass& p : passes) {
+    if (p.index > 0) CopyCamera(&per_pass_start, p.cam, p.id);
   }
-  const SmoothingRun pass_run =
-      RunSmoothingOnce(pipeline, dataset, per_pass, target, per_pass_options,
-                       filter_estimate != nullptr ? &per_pass_start : nullptr, progress);
+  const SmoothingRun pass_run = RunSmoothingOnce(pipeline, dataset, per_pass, target,
+                                                 per_pass_options, nullptr, {}, &per_pass_start);
   if (pass_run.camera_joint_covariance.size() == 0) {
     throw std::runtime_error("smoother move test: the per-pass solve gave no covariance (" +
                              pass_run.summary.message + "), so no camera can be tested");
   }
-  // 2. The test, on the cameras the solve mapped with every pass.
+  // 3. The test, on the cameras the solve mapped with every pass.
   std::vector<int> ids;
   std::vector<Pose3> poses;
   for (const CameraPoseEstimate& c : pass_run.run.results.estimate.cameras) {
@@ -327,12 +330,13 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
   PassMoveTest test =
       DecideMoves(mapped, ids, poses, pass_run.camera_joint_covariance, options.move_test);
   const double test_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - test_start).count();
 
-  // 3. The run again, split where the test found a move and nowhere else.
+  // 4. With moves, the run again, split where the test found one and nowhere else, from the
+  // per-pass answer.
   SmoothingRun out;
   if (test.moves.empty()) {
-    out = RunSmoothingOnce(pipeline, dataset, prepared, target, once, filter_estimate, progress);
+    out = std::move(plain);
   } else {
     const PreparedRun split = Relabelled(measured, [&](int cam, std::int64_t t_ns) {
       for (const CameraMoveReport& m : test.moves) {
@@ -351,7 +355,9 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
     }
     SmoothingOptions split_options = once;
     split_options.use_calibration_images = false;  // measured above
-    out = RunSmoothingOnce(pipeline, dataset, split, target, split_options, &split_start, progress);
+    out = RunSmoothingOnce(pipeline, dataset, split, target, split_options, nullptr, {},
+                           &split_start);
+    out.starts.insert(out.starts.begin(), plain.starts.begin(), plain.starts.end());
   }
   out.run.results.camera_moves = test.moves;
   out.move_test = std::move(test);
