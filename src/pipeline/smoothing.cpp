@@ -308,8 +308,22 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
   for (const CameraPass& p : passes) {
     if (p.index > 0) CopyCamera(&per_pass_start, p.cam, p.id);
   }
-  const SmoothingRun pass_run = RunSmoothingOnce(pipeline, dataset, per_pass, target,
-                                                 per_pass_options, nullptr, {}, &per_pass_start);
+  // A start Ceres rejects (a corner behind its camera there) falls back to every start, the
+  // filter's map given each new identity its camera's pose.
+  const auto solve_from = [&](const PreparedRun& run, const SmoothingOptions& run_options,
+                              const MapEstimate& warm) {
+    try {
+      return RunSmoothingOnce(pipeline, dataset, run, target, run_options, nullptr, {}, &warm);
+    } catch (const std::runtime_error&) {
+      if (filter_estimate == nullptr) {
+        return RunSmoothingOnce(pipeline, dataset, run, target, run_options, nullptr, {});
+      }
+      MapEstimate filter_start = *filter_estimate;
+      for (const auto& [id, cam] : run.same_lens) CopyCamera(&filter_start, cam, id);
+      return RunSmoothingOnce(pipeline, dataset, run, target, run_options, &filter_start, {});
+    }
+  };
+  const SmoothingRun pass_run = solve_from(per_pass, per_pass_options, per_pass_start);
   if (pass_run.camera_joint_covariance.size() == 0) {
     throw std::runtime_error("smoother move test: the per-pass solve gave no covariance (" +
                              pass_run.summary.message + "), so no camera can be tested");
@@ -355,8 +369,7 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
     }
     SmoothingOptions split_options = once;
     split_options.use_calibration_images = false;  // measured above
-    out = RunSmoothingOnce(pipeline, dataset, split, target, split_options, nullptr, {},
-                           &split_start);
+    out = solve_from(split, split_options, split_start);
     out.starts.insert(out.starts.begin(), plain.starts.begin(), plain.starts.end());
   }
   out.run.results.camera_moves = test.moves;

@@ -83,7 +83,10 @@ struct InnovationRecord {
 // A camera the pipeline found moved (camnet/pipeline/pipeline_options.h, move_window): from
 // t_detected_ns on its detections are camera new_cam's. The evidence: `gated` of its latest
 // `window` innovations were gated out, their median r^T S^-1 r `median_chi2`; t_onset_ns
-// is the first gated one of them (when the move showed first).
+// is the first gated one of them (when the move showed first). From the smoother's per-pass
+// test (camnet/pipeline/smoother_move_test.h) the same columns read: t_onset_ns =
+// t_detected_ns = the first measurement of the first pass after the move, window = the
+// camera's passes, gated = the index of that pass, median_chi2 = the change-point statistic.
 struct CameraMoveReport {
   int cam = 0;
   int new_cam = 0;
