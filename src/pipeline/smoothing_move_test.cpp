@@ -1,0 +1,145 @@
+// The smoother with the moved-camera test (camnet/pipeline/smoother_move_test.h): the plain
+// solve, the per-pass solve and the test, and the solve split at the moves found.
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "camnet/pipeline/pipeline_options.h"
+#include "pipeline/smoothing_internal.h"
+
+namespace camnet::pipeline_internal {
+namespace {
+
+// The preparation with each measurement (and detection) of a camera relabelled to
+// id_of(cam, t_ns); every new identity shares its camera's calibration and lens.
+template <typename IdOf>
+PreparedRun Relabelled(PreparedRun prepared, const IdOf& id_of) {
+  const auto relabel = [&](int* cam, std::int64_t t_ns) {
+    const int id = id_of(*cam, t_ns);
+    if (id == *cam) return;
+    if (prepared.calibrations.count(id) == 0) {
+      // The outcome keeps the camera's id: the results name the new identity's lens by it.
+      prepared.calibrations[id] = prepared.calibrations.at(*cam);
+    }
+    prepared.same_lens[id] = *cam;
+    *cam = id;
+  };
+  for (RelativePoseMeasurement& z : prepared.measurements) relabel(&z.cam, z.t_ns);
+  for (ImageObservation& detection : prepared.detections) relabel(&detection.cam, detection.t_ns);
+  return prepared;
+}
+
+// `estimate` with a copy of camera `from`'s entry as camera `to` (when it has `from`).
+void CopyCamera(MapEstimate* estimate, int from, int to, const Pose3* pose = nullptr) {
+  for (const CameraPoseEstimate& c : estimate->cameras) {
+    if (c.cam != from) continue;
+    CameraPoseEstimate copy = c;
+    copy.cam = to;
+    if (pose != nullptr) copy.T_world_cam = *pose;
+    estimate->cameras.push_back(copy);
+    return;
+  }
+}
+
+}  // namespace
+
+SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dataset& dataset,
+                                      const PreparedRun& prepared, const TargetModel& target,
+                                      const SmoothingOptions& options,
+                                      const MapEstimate* filter_estimate,
+                                      const PipelineProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  SmoothingOptions once = options;
+  once.move_test.enabled = false;
+  // 1. The plain solve (every start): the answer when nothing moved, and the start of the
+  // per-pass solve, so that one begins in the plain solve's basin.
+  SmoothingRun plain =
+      RunSmoothingOnce(pipeline, dataset, prepared, target, once, filter_estimate, progress);
+  const auto test_start = std::chrono::steady_clock::now();
+  // 2. Every pass of every camera its own pose (same lens), the calibration images measured.
+  const PreparedRun measured = SmootherInput(pipeline, target, prepared, options);
+  const std::vector<CameraPass> passes = FindCameraPasses(measured.measurements, options.move_test);
+  const PreparedRun per_pass = Relabelled(
+      measured, [&](int cam, std::int64_t t_ns) { return PassIdentity(passes, cam, t_ns); });
+  SmoothingOptions per_pass_options = once;
+  per_pass_options.use_calibration_images = false;  // measured above
+  per_pass_options.joint_camera_covariance = true;
+  per_pass_options.smoother.compute_covariance = true;
+  MapEstimate per_pass_start = plain.run.results.estimate;
+  per_pass_start.source = "plain";
+  for (const CameraPass& p : passes) {
+    if (p.index > 0) CopyCamera(&per_pass_start, p.cam, p.id);
+  }
+  // A start Ceres rejects (a corner behind its camera there) falls back to every start, the
+  // filter's map given each new identity its camera's pose.
+  const auto solve_from = [&](const PreparedRun& run, const SmoothingOptions& run_options,
+                              const MapEstimate& warm) {
+    try {
+      return RunSmoothingOnce(pipeline, dataset, run, target, run_options, nullptr, {}, &warm);
+    } catch (const std::runtime_error&) {
+      if (filter_estimate == nullptr) {
+        return RunSmoothingOnce(pipeline, dataset, run, target, run_options, nullptr, {});
+      }
+      MapEstimate filter_start = *filter_estimate;
+      for (const auto& [id, cam] : run.same_lens) CopyCamera(&filter_start, cam, id);
+      return RunSmoothingOnce(pipeline, dataset, run, target, run_options, &filter_start, {});
+    }
+  };
+  const SmoothingRun pass_run = solve_from(per_pass, per_pass_options, per_pass_start);
+  if (pass_run.camera_joint_covariance.size() == 0) {
+    throw std::runtime_error("smoother move test: the per-pass solve gave no covariance (" +
+                             pass_run.summary.message + "), so no camera can be tested");
+  }
+  // 3. The test, on the cameras the solve mapped with every pass.
+  std::vector<int> ids;
+  std::vector<Pose3> poses;
+  for (const CameraPoseEstimate& c : pass_run.run.results.estimate.cameras) {
+    ids.push_back(c.cam);
+    poses.push_back(c.T_world_cam);
+  }
+  std::vector<CameraPass> mapped = passes;
+  std::erase_if(mapped, [&](const CameraPass& p) {
+    return std::any_of(passes.begin(), passes.end(), [&](const CameraPass& q) {
+      return q.cam == p.cam && std::find(ids.begin(), ids.end(), q.id) == ids.end();
+    });
+  });
+  PassMoveTest test =
+      DecideMoves(mapped, ids, poses, pass_run.camera_joint_covariance, options.move_test);
+  const double test_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - test_start).count();
+
+  // 4. With moves, the run again, split where the test found one and nowhere else, from the
+  // per-pass answer.
+  SmoothingRun out;
+  if (test.moves.empty()) {
+    out = std::move(plain);
+  } else {
+    const PreparedRun split = Relabelled(measured, [&](int cam, std::int64_t t_ns) {
+      for (const CameraMoveReport& m : test.moves) {
+        if (m.cam == cam && t_ns >= m.t_onset_ns) return m.new_cam;
+      }
+      return cam;
+    });
+    // Start from the per-pass answer: a moved camera's new identity at its later pass's pose.
+    MapEstimate split_start = pass_run.run.results.estimate;
+    split_start.source = "per_pass";
+    std::erase_if(split_start.cameras,
+                  [](const CameraPoseEstimate& c) { return c.cam >= kMovedCameraIdStride; });
+    for (const CameraMoveReport& m : test.moves) {
+      const auto it = std::find(ids.begin(), ids.end(), m.cam + m.gated * kMovedCameraIdStride);
+      CopyCamera(&split_start, m.cam, m.new_cam, &poses[it - ids.begin()]);
+    }
+    SmoothingOptions split_options = once;
+    split_options.use_calibration_images = false;  // measured above
+    out = solve_from(split, split_options, split_start);
+    out.starts.insert(out.starts.begin(), plain.starts.begin(), plain.starts.end());
+  }
+  out.run.results.camera_moves = test.moves;
+  out.move_test = std::move(test);
+  out.move_test_seconds = test_seconds;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace camnet::pipeline_internal
