@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "camnet/estimation/smoother/network_smoother.h"
 #include "camnet/geometry/pose3.h"
@@ -31,8 +32,14 @@ void FeedSplit(const Scene& scene, NetworkSmoother& smoother, bool same_lens) {
     for (const ImageObservation& image : step.images) {
       const auto z = MeasurementOf(scene, image);
       if (!z) continue;
+      // The image and its measurement both carry the identity.
+      ImageObservation relabelled = image;
       Observation observation{*z, &image};
-      if (image.cam == 0 && step.t_ns >= half) observation.measurement.cam = kSecondIdentity;
+      if (image.cam == 0 && step.t_ns >= half) {
+        relabelled.cam = kSecondIdentity;
+        observation.measurement.cam = kSecondIdentity;
+        observation.image = &relabelled;
+      }
       const int cam = observation.measurement.cam;
       if (smoother.HasCamera(cam)) {
         smoother.Observe(observation);
@@ -90,11 +97,18 @@ TEST(NetworkSmootherSameLens, RefusesWhatCannotShareALens) {
     for (const ImageObservation& image : step.images) {
       const auto z = MeasurementOf(scene, image);
       if (!z || refused) continue;
-      Observation observation{*z, &image};
+      ImageObservation relabelled = image;
+      relabelled.cam = kSecondIdentity;
+      Observation observation{*z, &relabelled};
       observation.measurement.cam = kSecondIdentity;
-      EXPECT_THROW(smoother.AddCamera(observation, &scene.cameras.at(image.cam).calibrated),
-                   std::invalid_argument);
+      try {
+        smoother.AddCamera(observation, &scene.cameras.at(image.cam).calibrated);
+        ADD_FAILURE() << "a camera whose lens owner is not mapped was added";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("which is not mapped"), std::string::npos) << e.what();
+      }
       EXPECT_FALSE(smoother.HasCamera(kSecondIdentity));
+      observation.image = &image;
       observation.measurement.cam = image.cam;
       smoother.AddCamera(observation, &scene.cameras.at(image.cam).calibrated);
       EXPECT_THROW(smoother.SetSameLens(image.cam, kSecondIdentity), std::invalid_argument);
