@@ -71,6 +71,17 @@ void PrintSmootherSummary(const SmoothingRun& smoothed) {
   for (std::string line; std::getline(starts, line);) std::cout << "  " << line << "\n";
   if (!s.initialization_warning.empty()) std::cout << "  " << s.initialization_warning << "\n";
   spdlog::debug("smoother, Ceres' report of the main solve:\n{}", s.ceres_report);
+  if (smoothed.move_test) {
+    const PassMoveTest& test = *smoothed.move_test;
+    std::cout << "  moved-camera test: " << test.num_tests << " candidate split(s), threshold "
+              << test.threshold << ", " << test.moves.size() << " move(s) found, "
+              << smoothed.move_test_seconds << " s\n";
+    for (const CameraMoveReport& m : test.moves) {
+      std::cout << "  camera " << m.cam << " moved before its pass " << m.gated << " of "
+                << m.window << " (statistic " << m.median_chi2 << "): mapped from t_ns "
+                << m.t_onset_ns << " on as camera " << m.new_cam << "\n";
+    }
+  }
   const Pose2& p = smoothed.run.results.estimate.final_robot.pose;
   std::cout << "  final robot pose (" << p.x << ", " << p.y << ", " << p.theta << ")\n";
 }
