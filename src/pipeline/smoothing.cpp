@@ -2,6 +2,7 @@
 
 #include "camnet/pipeline/smoothing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <iomanip>
@@ -18,6 +19,7 @@
 #include "camnet/geometry/pose2.h"
 #include "camnet/odometry/odometry_model.h"
 #include "camnet/pipeline/network_graph.h"
+#include "pipeline/smoothing_internal.h"
 
 namespace camnet {
 namespace {
@@ -107,6 +109,7 @@ Candidate Record(const MappingPipeline& pipeline, const Dataset& dataset, const 
   c.start.name = initial == nullptr ? "default" : initial->source;
   c.smoother = std::make_unique<NetworkSmoother>(dataset.initial_pose, Mat3::Zero(),
                                                  InitialTimeNs(dataset), &target, options);
+  for (const auto& [cam, lens] : input.same_lens) c.smoother->SetSameLens(cam, lens);
   for (const auto& [cam, outcome] : prepared.calibrations) {
     if (outcome.calibrated) {
       c.smoother->SetIntrinsicsPrior(cam, outcome.result.intrinsics_covariance);
@@ -145,13 +148,16 @@ SmootherOptions ForDataset(const SmoothingOptions& options, const Dataset& datas
   return smoother_options;
 }
 
-PreparedRun SmootherInput(const MappingPipeline& pipeline, const TargetModel& target,
-                          const PreparedRun& prepared, const SmoothingOptions& options) {
+}  // namespace
+
+PreparedRun pipeline_internal::SmootherInput(const MappingPipeline& pipeline,
+                                             const TargetModel& target, const PreparedRun& prepared,
+                                             const SmoothingOptions& options) {
   return options.use_calibration_images ? WithCalibrationImagesMeasured(pipeline, target, prepared)
                                         : prepared;
 }
 
-}  // namespace
+using pipeline_internal::SmootherInput;
 
 SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dataset,
                              const PreparedRun& prepared, const TargetModel& target,
@@ -164,19 +170,19 @@ SmootherStart SolveFromStart(const MappingPipeline& pipeline, const Dataset& dat
   return c.start;
 }
 
-SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
-                          const PreparedRun& prepared, const TargetModel& target,
-                          const SmoothingOptions& options, const MapEstimate* filter_estimate,
-                          const PipelineProgress& progress) {
+SmoothingRun pipeline_internal::RunSmoothingOnce(
+    const MappingPipeline& pipeline, const Dataset& dataset, const PreparedRun& prepared,
+    const TargetModel& target, const SmoothingOptions& options, const MapEstimate* filter_estimate,
+    const PipelineProgress& progress, const MapEstimate* only_start) {
   const auto start = std::chrono::steady_clock::now();
   const SmootherOptions smoother_options = ForDataset(options, dataset);
   const PreparedRun input = SmootherInput(pipeline, target, prepared, options);
 
   std::vector<Candidate> candidates;
   candidates.push_back(
-      Record(pipeline, dataset, input, target, prepared, smoother_options, nullptr, progress));
+      Record(pipeline, dataset, input, target, prepared, smoother_options, only_start, progress));
   MapEstimate filter_start, chordal_start;
-  if (options.alternative_starts && filter_estimate != nullptr) {
+  if (options.alternative_starts && filter_estimate != nullptr && only_start == nullptr) {
     filter_start = *filter_estimate;
     filter_start.source = "filter";
     candidates.push_back(
@@ -241,6 +247,18 @@ SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& datase
   out.run.results.innovations.clear();  // the smoother gates nothing: no innovations to log
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+SmoothingRun RunSmoothing(const MappingPipeline& pipeline, const Dataset& dataset,
+                          const PreparedRun& prepared, const TargetModel& target,
+                          const SmoothingOptions& options, const MapEstimate* filter_estimate,
+                          const PipelineProgress& progress) {
+  if (options.move_test.enabled) {
+    return pipeline_internal::RunSmoothingWithMoveTest(pipeline, dataset, prepared, target, options,
+                                                       filter_estimate, progress);
+  }
+  return pipeline_internal::RunSmoothingOnce(pipeline, dataset, prepared, target, options,
+                                             filter_estimate, progress);
 }
 
 std::string DescribeStarts(const SmoothingRun& run) {
