@@ -45,9 +45,9 @@ struct SimulateOptions {
 };
 
 // A one-line bar redrawn in place on stderr, only when the percentage changes.
-class ProgressBar {
+class SimulateProgress {
  public:
-  ProgressBar(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {}
+  SimulateProgress(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {}
   void operator()(double fraction) {
     if (!enabled_) return;
     const int percent = static_cast<int>(fraction * 100.0 + 1e-9);
@@ -95,7 +95,7 @@ int Run(const SimulateOptions& options) {
       scenario.options.odometry_noise.Scaled(options.odometry_noise_scale);
   if (options.pixel_sigma) scenario.options.observation.pixel_sigma = *options.pixel_sigma;
   const std::uint64_t seed = options.seed.value_or(scenario.seed);
-  ProgressBar simulate_bar("simulate", !options.quiet);
+  SimulateProgress simulate_bar("simulate", !options.quiet);
   const ScenarioRun run = RunScenario(scenario, seed, std::ref(simulate_bar));
   Dataset dataset = run.dataset;
 
@@ -108,7 +108,7 @@ int Run(const SimulateOptions& options) {
       const int threads = options.threads > 0
                               ? options.threads
                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      ProgressBar render_bar("render  ", !options.quiet);
+      SimulateProgress render_bar("render  ", !options.quiet);
       dataset.images = RenderDatasetImages(staging, renderer, scenario.cameras, run.images, threads,
                                            std::ref(render_bar));
     }

@@ -19,27 +19,27 @@ namespace camnet {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kJsonNaN = std::numeric_limits<double>::quiet_NaN();
 
-Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
-double ReadNumber(const Json& j) { return j.is_null() ? kNaN : j.get<double>(); }
+Json JsonNumber(double v) { return std::isfinite(v) ? Json(v) : Json(); }
+double ReadNumber(const Json& j) { return j.is_null() ? kJsonNaN : j.get<double>(); }
 
 Json ScoreJson(const ExploreStudyScore& s) {
   Json cameras = Json::array();
   for (const ExploreStudyCamera& c : s.cameras) {
-    cameras.push_back(
-        {c.cam, c.x, c.y, c.truth_x, c.truth_y, c.cov_xx, c.cov_xy, c.cov_yy, Number(c.error_m)});
+    cameras.push_back({c.cam, c.x, c.y, c.truth_x, c.truth_y, c.cov_xx, c.cov_xy, c.cov_yy,
+                       JsonNumber(c.error_m)});
   }
   return Json{{"cameras_mapped", s.cameras_mapped},
-              {"sigma3_area_m2_mean", Number(s.sigma3_area_m2_mean)},
-              {"camera_error_mean_m", Number(s.camera_error_mean_m)},
-              {"camera_error_max_m", Number(s.camera_error_max_m)},
-              {"camera_position_rmse_m", Number(s.camera_rmse_m)},
-              {"camera_position_rmse_aligned_m", Number(s.camera_rmse_aligned_m)},
-              {"sigma3_area_origin_frame_m2_mean", Number(s.sigma3_area_origin_m2_mean)},
-              {"camera_error_origin_frame_mean_m", Number(s.camera_error_origin_mean_m)},
-              {"navigation_error_m", Number(s.navigation_error_m)},
-              {"navigation_sigma3_area_m2", Number(s.navigation_sigma3_area_m2)},
+              {"sigma3_area_m2_mean", JsonNumber(s.sigma3_area_m2_mean)},
+              {"camera_error_mean_m", JsonNumber(s.camera_error_mean_m)},
+              {"camera_error_max_m", JsonNumber(s.camera_error_max_m)},
+              {"camera_position_rmse_m", JsonNumber(s.camera_rmse_m)},
+              {"camera_position_rmse_aligned_m", JsonNumber(s.camera_rmse_aligned_m)},
+              {"sigma3_area_origin_frame_m2_mean", JsonNumber(s.sigma3_area_origin_m2_mean)},
+              {"camera_error_origin_frame_mean_m", JsonNumber(s.camera_error_origin_mean_m)},
+              {"navigation_error_m", JsonNumber(s.navigation_error_m)},
+              {"navigation_sigma3_area_m2", JsonNumber(s.navigation_sigma3_area_m2)},
               {"cameras", cameras}};
 }
 
@@ -63,7 +63,7 @@ ExploreStudyScore ScoreFrom(const Json& j) {
   return s;
 }
 
-Json RunJson(const ExploreStudyRun& r, bool with_timing) {
+Json ExploreRunJson(const ExploreStudyRun& r, bool with_timing) {
   Json j{{"world_class", r.world_class},
          {"size", r.size},
          {"seed", r.seed},
@@ -74,11 +74,11 @@ Json RunJson(const ExploreStudyRun& r, bool with_timing) {
   if (!r.driven_by.empty()) {
     j["driven_by"] = r.driven_by;
     ForecastSummary forecast = r.forecast;
-    for (const auto& [key, value] : ForecastRatioFields(&forecast)) j[key] = Number(*value);
+    for (const auto& [key, value] : ForecastRatioFields(&forecast)) j[key] = JsonNumber(*value);
     j["verdict"] = r.verdict;
   }
   if (with_timing) {
-    j["planner_seconds_mean"] = Number(r.planner_seconds_mean);
+    j["planner_seconds_mean"] = JsonNumber(r.planner_seconds_mean);
     j["planner_seconds_max"] = r.planner_seconds_max;
     j["run_seconds"] = r.run_seconds;
   }
@@ -107,9 +107,9 @@ ExploreStudyRun RunFrom(const Json& j) {
     r.verdict = j.value("verdict", "");
   }
   r.planner_seconds_mean =
-      j.contains("planner_seconds_mean") ? ReadNumber(j["planner_seconds_mean"]) : kNaN;
-  r.planner_seconds_max = j.value("planner_seconds_max", kNaN);
-  r.run_seconds = j.value("run_seconds", kNaN);
+      j.contains("planner_seconds_mean") ? ReadNumber(j["planner_seconds_mean"]) : kJsonNaN;
+  r.planner_seconds_max = j.value("planner_seconds_max", kJsonNaN);
+  r.run_seconds = j.value("run_seconds", kJsonNaN);
   for (const auto& [backend, score] : j.at("scores").items()) r.scores[backend] = ScoreFrom(score);
   if (j.contains("nodes")) {
     r.nodes = j["nodes"].get<std::vector<std::array<double, 2>>>();
@@ -149,9 +149,9 @@ AdaptiveOptions AdaptiveFrom(const Json& j) {
 }
 
 Json IntervalJson(const MeanInterval& m) {
-  return Json{{"mean", Number(m.mean)},
-              {"lower", Number(m.lower)},
-              {"upper", Number(m.upper)},
+  return Json{{"mean", JsonNumber(m.mean)},
+              {"lower", JsonNumber(m.lower)},
+              {"upper", JsonNumber(m.upper)},
               {"n", m.count}};
 }
 
@@ -194,13 +194,13 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
                      {"sigma3_area_m2", IntervalJson(c.area)},
                      {"distance_m", IntervalJson(c.distance)},
                      {"camera_error_m", IntervalJson(c.error)},
-                     {"camera_error_min_m", Number(c.error_min_m)},
-                     {"camera_error_max_m", Number(c.error_max_m)},
+                     {"camera_error_min_m", JsonNumber(c.error_min_m)},
+                     {"camera_error_max_m", JsonNumber(c.error_max_m)},
                      {"camera_rmse_aligned_m", IntervalJson(c.rmse_aligned)},
                      {"sigma3_area_origin_frame_m2", IntervalJson(c.area_origin)},
                      {"camera_error_origin_frame_m", IntervalJson(c.error_origin)},
-                     {"camera_error_origin_frame_min_m", Number(c.error_origin_min_m)},
-                     {"camera_error_origin_frame_max_m", Number(c.error_origin_max_m)},
+                     {"camera_error_origin_frame_min_m", JsonNumber(c.error_origin_min_m)},
+                     {"camera_error_origin_frame_max_m", JsonNumber(c.error_origin_max_m)},
                      {"navigation_error_m", IntervalJson(c.navigation_error)},
                      {"navigation_sigma3_area_m2", IntervalJson(c.navigation_area)}});
   }
@@ -217,7 +217,7 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
   }
   j["summary"]["error_growth"] = growth;
   Json all = Json::array();
-  for (const ExploreStudyRun& r : runs) all.push_back(RunJson(r, with_timing));
+  for (const ExploreStudyRun& r : runs) all.push_back(ExploreRunJson(r, with_timing));
   j["runs"] = all;
   return j.dump(1) + "\n";
 }

@@ -8,7 +8,7 @@
 namespace camnet {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kStatNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<double> Finite(const std::vector<double>& values) {
   std::vector<double> out;
@@ -28,22 +28,22 @@ double FiniteMean(const std::vector<double>& values) {
     sum += x;
     ++n;
   }
-  return n == 0 ? kNaN : sum / n;
+  return n == 0 ? kStatNaN : sum / n;
 }
 
 double FiniteMin(const std::vector<double>& values) {
   const std::vector<double> v = Finite(values);
-  return v.empty() ? kNaN : *std::min_element(v.begin(), v.end());
+  return v.empty() ? kStatNaN : *std::min_element(v.begin(), v.end());
 }
 
 double FiniteMax(const std::vector<double>& values) {
   const std::vector<double> v = Finite(values);
-  return v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
+  return v.empty() ? kStatNaN : *std::max_element(v.begin(), v.end());
 }
 
 double FiniteMedian(const std::vector<double>& values) {
   std::vector<double> v = Finite(values);
-  if (v.empty()) return kNaN;
+  if (v.empty()) return kStatNaN;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return 0.5 * (v[(n - 1) / 2] + v[n / 2]);

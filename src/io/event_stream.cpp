@@ -11,7 +11,7 @@
 namespace camnet {
 namespace {
 
-std::string Trim(std::string_view s) {
+std::string TrimSpaces(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
     s.remove_suffix(1);
@@ -24,8 +24,8 @@ std::vector<std::string> Split(std::string_view text) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    fields.push_back(
-        Trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start)));
+    fields.push_back(TrimSpaces(
+        text.substr(start, comma == std::string_view::npos ? text.npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -71,7 +71,7 @@ std::optional<std::string> EventStreamParser::CloseImage(std::vector<StreamEvent
 void EventStreamParser::Line(std::string_view text, std::vector<StreamEvent>* events) {
   ++line_;
   std::vector<StreamEvent>& out = *events;
-  const std::string line = Trim(text);
+  const std::string line = TrimSpaces(text);
   const std::vector<std::string> f = Split(line);
   const std::string& kind = f.front();
   const bool detection_row = kind == "detection";

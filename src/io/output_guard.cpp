@@ -18,7 +18,7 @@ bool IsWithin(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
-std::string Quoted(const fs::path& given, const fs::path& resolved) {
+std::string QuotedPaths(const fs::path& given, const fs::path& resolved) {
   std::string text = "'" + given.string() + "'";
   if (resolved != given) text += " (" + resolved.string() + ")";
   return text;
@@ -66,9 +66,9 @@ void CheckOutputPath(const fs::path& out, const std::string& out_option,
     const bool contains = IsWithin(resolved_in, resolved_out);
     if (!inside && !contains) continue;
     const char* relation = inside && contains ? "is" : inside ? "lies inside" : "contains";
-    throw std::invalid_argument(out_option + " " + Quoted(out, resolved_out) + " " + relation +
+    throw std::invalid_argument(out_option + " " + QuotedPaths(out, resolved_out) + " " + relation +
                                 " the input " + input.option + " " +
-                                Quoted(input.path, resolved_in) +
+                                QuotedPaths(input.path, resolved_in) +
                                 ": writing there would overwrite what the command reads; choose "
                                 "an output outside its inputs");
   }

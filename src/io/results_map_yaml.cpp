@@ -18,7 +18,7 @@ namespace camnet {
 namespace {
 
 constexpr const char* kMapFormat = "camnet-map";
-constexpr double kRotationTolerance = 1e-9;
+constexpr double kMapRotationTolerance = 1e-9;
 
 std::string Row(const double* v, int n) {
   std::string s = "[";
@@ -38,7 +38,7 @@ std::string MatrixRows(const Eigen::Matrix<double, N, N>& m, const std::string& 
 }
 
 template <int N>
-Eigen::Matrix<double, N, N> ReadMatrix(const ConfigNode& node) {
+Eigen::Matrix<double, N, N> ReadSquareMatrix(const ConfigNode& node) {
   node.Check(node.IsSequence() && node.size() == N,
              "expected " + std::to_string(N) + " rows of " + std::to_string(N) + " numbers");
   Eigen::Matrix<double, N, N> m;
@@ -54,7 +54,7 @@ Eigen::Matrix<double, N, N> ReadMatrix(const ConfigNode& node) {
 
 template <int N>
 Eigen::Matrix<double, N, N> ReadCovariance(const ConfigNode& node) {
-  const Eigen::Matrix<double, N, N> C = ReadMatrix<N>(node);
+  const Eigen::Matrix<double, N, N> C = ReadSquareMatrix<N>(node);
   const std::string problem = results_checks::CovarianceProblem(C);
   if (!problem.empty()) node.Fail(problem);
   return C;
@@ -153,13 +153,13 @@ MapEstimate ReadMapYaml(const std::filesystem::path& path, std::string* dataset_
                       "cam ids must be ascending and unique");
     c.t_added_ns = node.Get<std::int64_t>("t_added_ns");
     const ConfigNode T_node = node["T_world_cam"];
-    const Eigen::Matrix4d T = ReadMatrix<4>(T_node);
+    const Eigen::Matrix4d T = ReadSquareMatrix<4>(T_node);
     T_node.Check(T(3, 0) == 0 && T(3, 1) == 0 && T(3, 2) == 0 && T(3, 3) == 1,
                  "last row must be [0, 0, 0, 1]");
     const Mat3 R = T.topLeftCorner<3, 3>();
-    T_node.Check(
-        (R.transpose() * R - Mat3::Identity()).norm() < kRotationTolerance && R.determinant() > 0,
-        "the rotation block is not a rotation");
+    T_node.Check((R.transpose() * R - Mat3::Identity()).norm() < kMapRotationTolerance &&
+                     R.determinant() > 0,
+                 "the rotation block is not a rotation");
     c.T_world_cam.matrix() = T;
     c.covariance = ReadCovariance<6>(node["covariance"]);
     c.num_accepted = node.Get<int>("num_accepted");

@@ -10,7 +10,7 @@
 namespace camnet {
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
+double SecondsSinceStart(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -25,7 +25,7 @@ MappingOutcome RunMapping(const Dataset& dataset, const std::filesystem::path& d
   const std::vector<ImageObservation> detections =
       DatasetDetections(dataset, dataset_dir, *setup.target, options.config.pipeline, progress,
                         &out.num_images_detected);
-  out.detect_seconds = SecondsSince(start);
+  out.detect_seconds = SecondsSinceStart(start);
 
   start = std::chrono::steady_clock::now();
   SessionOptions session_options = options;
@@ -52,7 +52,7 @@ MappingOutcome RunMapping(const Dataset& dataset, const std::filesystem::path& d
     if (progress && (k + 1 == n || k % 1024 == 0)) progress("filter", k + 1, n);
   }
   for (; next < detections.size(); ++next) session.AddDetections(detections[next]);
-  out.replay_seconds = SecondsSince(start);
+  out.replay_seconds = SecondsSinceStart(start);
   out.session = session.Finish(smooth, progress);
   return out;
 }

@@ -18,7 +18,7 @@ constexpr int kMaxCanvasScale = 4;
 // antialiased target edges never read outside the canvas.
 constexpr int kCanvasPad = 2;
 
-std::uint64_t SplitMix64(std::uint64_t x) {
+std::uint64_t MixBits(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
@@ -33,14 +33,14 @@ bool CameraView::SameCamera(const CameraModel& other) const {
 }
 
 std::uint64_t BackgroundSeed(std::uint64_t base, const CameraModel& camera) {
-  std::uint64_t h = SplitMix64(base);
-  h = SplitMix64(h ^ static_cast<std::uint64_t>(camera.width));
-  h = SplitMix64(h ^ static_cast<std::uint64_t>(camera.height));
+  std::uint64_t h = MixBits(base);
+  h = MixBits(h ^ static_cast<std::uint64_t>(camera.width));
+  h = MixBits(h ^ static_cast<std::uint64_t>(camera.height));
   for (int i = 0; i < kNumIntrinsics; ++i) {
     std::uint64_t bits = 0;
     const double value = camera.params[i];
     std::memcpy(&bits, &value, sizeof(bits));
-    h = SplitMix64(h ^ bits);
+    h = MixBits(h ^ bits);
   }
   return h;
 }

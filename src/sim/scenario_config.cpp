@@ -14,7 +14,7 @@ namespace camnet {
 namespace {
 
 using scenario_parts::ValidateAt;
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDegree = std::numbers::pi / 180.0;
 
 void ParseOdometryNoise(const ConfigNode& node, OdometryNoise* noise) {
   node.ExpectMap();
@@ -49,7 +49,7 @@ void ParseMotion(const ConfigNode& node, MotionOptions* m) {
   node.ExpectKeys({"step_length_m", "speed_mps", "turn_rate_deg_s", "image_interval_s"});
   m->step_length_m = node.Get<double>("step_length_m", m->step_length_m);
   m->speed_mps = node.Get<double>("speed_mps", m->speed_mps);
-  m->turn_rate_rad_s = node.Get<double>("turn_rate_deg_s", m->turn_rate_rad_s / kDeg) * kDeg;
+  m->turn_rate_rad_s = node.Get<double>("turn_rate_deg_s", m->turn_rate_rad_s / kDegree) * kDegree;
   m->image_interval_s = node.Get<double>("image_interval_s", m->image_interval_s);
   ValidateAt(node, [&] { m->Validate(); });
 }
@@ -99,7 +99,7 @@ void ParseListedCameras(const ConfigNode& list, const CameraModel& lens, Scenari
     const Eigen::Vector3d position = Point3(node["position"]);
     const Eigen::Vector3d look_at = Point3(node["look_at"]);
     ValidateAt(node, [&] {
-      cam.T_world_cam = LookAtPose(position, look_at, node.Get<double>("roll_deg", 0.0) * kDeg);
+      cam.T_world_cam = LookAtPose(position, look_at, node.Get<double>("roll_deg", 0.0) * kDegree);
     });
     cam.camera = scenario_parts::ParseLens(node, lens);
     s->cameras.push_back(cam);
@@ -110,7 +110,7 @@ void ParseListedCameras(const ConfigNode& list, const CameraModel& lens, Scenari
 
 void ParseWaypointRoute(const ConfigNode& root, Scenario* s) {
   const auto start = root.GetNumbers("start", 3);
-  s->start = Pose2{start[0], start[1], WrapAngle(start[2] * kDeg)};
+  s->start = Pose2{start[0], start[1], WrapAngle(start[2] * kDegree)};
   const ConfigNode route = root["route"];
   route.ExpectMap();
   route.ExpectKeys({"laps", "waypoints"});

@@ -27,9 +27,9 @@ std::string Cat(std::initializer_list<std::string> pieces) {
   return out;
 }
 
-std::string Quoted(const fs::path& p) { return Cat({"'", p.string(), "'"}); }
+std::string QuotedPath(const fs::path& p) { return Cat({"'", p.string(), "'"}); }
 
-fs::path Workspace() {
+fs::path ExploreWorkspace() {
   const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
   const fs::path d = fs::path(::testing::TempDir()) / Cat({"camnet_cli_explore_", test->name()});
   fs::remove_all(d);
@@ -37,7 +37,7 @@ fs::path Workspace() {
   return d;
 }
 
-nlohmann::json ReadJson(const fs::path& file) {
+nlohmann::json ReadJsonFile(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
 }
@@ -60,18 +60,18 @@ std::string GraphWorld(const fs::path& dir) {
   std::ofstream(file) << "name: graph6\nseed: 4\ntarget: " << CAMNET_SOURCE_DIR
                       << "/config/target_paper.yaml\nworld: {type: random_graph, graph: delaunay,"
                          " nodes: 6, extent: [20, 20], min_spacing: 6, seed: 4}\n";
-  return Quoted(file);
+  return QuotedPath(file);
 }
 
 TEST(CamnetExplore, WritesTheMapsResultsFolderAndExploreJson) {
-  const fs::path d = Workspace();
+  const fs::path d = ExploreWorkspace();
   const std::string world = GraphWorld(d);
   for (const char* backend : {"ekf", "smoother"}) {
     const fs::path out = d / backend;
     const auto r = RunCamnet(Cat({"explore -q --world ", world, " --strategy nearest --backend ",
-                                  backend, " --seed 3 --out ", Quoted(out)}));
+                                  backend, " --seed 3 --out ", QuotedPath(out)}));
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const nlohmann::json j = ReadJson(out / "explore.json");
+    const nlohmann::json j = ReadJsonFile(out / "explore.json");
     EXPECT_EQ(j.at("cameras_mapped").get<int>(), 6) << backend;
     EXPECT_EQ(j.at("backend"), backend);
     for (const char* key :
@@ -83,23 +83,23 @@ TEST(CamnetExplore, WritesTheMapsResultsFolderAndExploreJson) {
     const MappingResults results = ReadMappingResults(out);
     EXPECT_EQ(results.estimate.cameras.size(), 6u);
     // The run's own truth scores the folder as `camnet map`'s would be.
-    const auto e =
-        RunCamnet(Cat({"eval --dataset ", Quoted(out / "dataset"), " --results ", Quoted(out)}));
+    const auto e = RunCamnet(
+        Cat({"eval --dataset ", QuotedPath(out / "dataset"), " --results ", QuotedPath(out)}));
     EXPECT_EQ(e.exit_code, 0) << e.output;
   }
 }
 
 TEST(CamnetExplore, TheSameSeedGivesTheSameBytes) {
-  const fs::path d = Workspace();
+  const fs::path d = ExploreWorkspace();
   const std::string world = GraphWorld(d);
   for (const char* run : {"a", "b"}) {
     ASSERT_EQ(RunCamnet(Cat({"explore -q --world ", world, " --strategy depth --seed 5 --out ",
-                             Quoted(d / run)}))
+                             QuotedPath(d / run)}))
                   .exit_code,
               0);
   }
-  EXPECT_EQ(WithoutTiming(ReadJson(d / "a" / "explore.json")),
-            WithoutTiming(ReadJson(d / "b" / "explore.json")));
+  EXPECT_EQ(WithoutTiming(ReadJsonFile(d / "a" / "explore.json")),
+            WithoutTiming(ReadJsonFile(d / "b" / "explore.json")));
   // Every other file, the dataset with its truth included, byte for byte.
   int files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(d / "a")) {
@@ -117,13 +117,14 @@ TEST(CamnetExplore, TheSameSeedGivesTheSameBytes) {
 }
 
 TEST(CamnetExplore, MistakesFailWithAMessage) {
-  const fs::path d = Workspace();
+  const fs::path d = ExploreWorkspace();
   auto r = RunCamnet(
-      Cat({"explore --world ", GraphWorld(d), " --strategy sideways --out ", Quoted(d / "x")}));
+      Cat({"explore --world ", GraphWorld(d), " --strategy sideways --out ", QuotedPath(d / "x")}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("strategy"), std::string::npos) << r.output;
   std::ofstream(d / "bad.yaml") << "name: bad\nworld: {type: random_graph, nodes: -3}\n";
-  r = RunCamnet(Cat({"explore --world ", Quoted(d / "bad.yaml"), " --out ", Quoted(d / "y")}));
+  r = RunCamnet(
+      Cat({"explore --world ", QuotedPath(d / "bad.yaml"), " --out ", QuotedPath(d / "y")}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "y"));
@@ -135,7 +136,7 @@ TEST(CamnetExplore, MistakesFailWithAMessage) {
     text << in.rdbuf();
     return text.str();
   }();
-  r = RunCamnet(Cat({"explore --world ", world, " --out ", Quoted(d)}));
+  r = RunCamnet(Cat({"explore --world ", world, " --out ", QuotedPath(d)}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("graph6.yaml"), std::string::npos) << r.output;
   std::ifstream after(d / "graph6.yaml");
@@ -145,32 +146,32 @@ TEST(CamnetExplore, MistakesFailWithAMessage) {
 }
 
 TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
-  const fs::path d = Workspace();
+  const fs::path d = ExploreWorkspace();
   const std::string study =
       "experiment explore --world-class delaunay --sizes 4,5 --seeds 2 --strategies depth,origin "
       "--threads 1";
-  ASSERT_EQ(RunCamnet(Cat({study, " --out ", Quoted(d / "all.json")})).exit_code, 0);
+  ASSERT_EQ(RunCamnet(Cat({study, " --out ", QuotedPath(d / "all.json")})).exit_code, 0);
   for (const char* shard : {"0", "1"}) {
     const auto r = RunCamnet(
-        Cat({study, " --shard ", shard, "/2 --out ", Quoted(d / Cat({"s", shard, ".json"}))}));
+        Cat({study, " --shard ", shard, "/2 --out ", QuotedPath(d / Cat({"s", shard, ".json"}))}));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
-  auto r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "merged.json"), " ",
-                          Quoted(d / "s1.json"), " ", Quoted(d / "s0.json")}));
+  auto r = RunCamnet(Cat({"experiment explore-merge --out ", QuotedPath(d / "merged.json"), " ",
+                          QuotedPath(d / "s1.json"), " ", QuotedPath(d / "s0.json")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json all = WithoutTiming(ReadJson(d / "all.json"));
+  const nlohmann::json all = WithoutTiming(ReadJsonFile(d / "all.json"));
   EXPECT_EQ(all.at("runs").size(), 8u);
-  EXPECT_EQ(all, WithoutTiming(ReadJson(d / "merged.json")));
+  EXPECT_EQ(all, WithoutTiming(ReadJsonFile(d / "merged.json")));
   // One shard alone is not the study; the merge names what is missing and writes nothing.
-  r = RunCamnet(Cat(
-      {"experiment explore-merge --out ", Quoted(d / "half.json"), " ", Quoted(d / "s0.json")}));
+  r = RunCamnet(Cat({"experiment explore-merge --out ", QuotedPath(d / "half.json"), " ",
+                     QuotedPath(d / "s0.json")}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "half.json"));
   // The figures script reads the study: Table 2 with a row per strategy, Fig. 10d over the two
   // sizes; a file that is no study is refused by name.
   r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/explore_figures.py --out ",
-                                   Quoted(d / "figs"), " ", Quoted(d / "merged.json")}));
+                                   QuotedPath(d / "figs"), " ", QuotedPath(d / "merged.json")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream table(d / "figs" / "table2.md");
   std::stringstream rows;
@@ -180,13 +181,14 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
   }
   EXPECT_TRUE(fs::exists(d / "figs" / "fig10d_delaunay_ekf.png"));
   EXPECT_TRUE(fs::exists(d / "figs" / "fig9_delaunay_ekf.png"));
-  r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/explore_figures.py --out ",
-                                   Quoted(d / "figs"), " ", Quoted(d / "s0.json.missing")}));
+  r = testing::RunInSourceDir(
+      Cat({"/usr/bin/python3 apps/scripts/explore_figures.py --out ", QuotedPath(d / "figs"), " ",
+           QuotedPath(d / "s0.json.missing")}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("s0.json.missing"), std::string::npos) << r.output;
   // Nor may the merge replace one of its inputs.
-  r = RunCamnet(Cat({"experiment explore-merge --out ", Quoted(d / "s0.json"), " ",
-                     Quoted(d / "s0.json"), " ", Quoted(d / "s1.json")}));
+  r = RunCamnet(Cat({"experiment explore-merge --out ", QuotedPath(d / "s0.json"), " ",
+                     QuotedPath(d / "s0.json"), " ", QuotedPath(d / "s1.json")}));
   EXPECT_NE(r.exit_code, 0);
 }
 
@@ -194,13 +196,13 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
 // on its back-end and carries its forecasts' medians and a verdict field; the script writes the
 // table, the forecasts' honesty and the Pareto plot; bad strategy specs are refused.
 TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
-  const fs::path d = Workspace();
+  const fs::path d = ExploreWorkspace();
   auto r =
       RunCamnet(Cat({"experiment explore --world-class delaunay --sizes 6 --seeds 2 "
                      "--strategies nearest,adaptive@0.2,adaptive@2 --threads 1 --out ",
-                     Quoted(d / "sweep.json")}));
+                     QuotedPath(d / "sweep.json")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json study = ReadJson(d / "sweep.json");
+  const nlohmann::json study = ReadJsonFile(d / "sweep.json");
   int adaptive = 0;
   for (const nlohmann::json& run : study.at("runs")) {
     if (run.at("strategy").get<std::string>().rfind("adaptive", 0) != 0) continue;
@@ -216,14 +218,14 @@ TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
       RunCamnet(Cat({"experiment explore --world-class delaunay --sizes 6 --seeds 1 "
                      "--strategies adaptive@1.6 --criterion m --lambda-units relative "
                      "--threads 1 --out ",
-                     Quoted(d / "m.json")}));
+                     QuotedPath(d / "m.json")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json m = ReadJson(d / "m.json");
+  const nlohmann::json m = ReadJsonFile(d / "m.json");
   EXPECT_EQ(m.at("options").at("adaptive").at("criterion"), "m");
   EXPECT_EQ(m.at("options").at("adaptive").at("lambda_relative"), true);
   EXPECT_EQ(m.at("runs").size(), 1u);
   r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/adaptive_figures.py --out ",
-                                   Quoted(d / "figs"), " ", Quoted(d / "sweep.json")}));
+                                   QuotedPath(d / "figs"), " ", QuotedPath(d / "sweep.json")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("nearest"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d / "figs" / "adaptive.md"));
@@ -232,7 +234,7 @@ TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
     r =
         RunCamnet(Cat({"experiment explore --world-class delaunay --sizes 6 --seeds 1 "
                        "--strategies ",
-                       bad, " --out ", Quoted(d / "bad.json")}));
+                       bad, " --out ", QuotedPath(d / "bad.json")}));
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d / "bad.json"));

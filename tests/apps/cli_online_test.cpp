@@ -23,25 +23,25 @@ using testing::RunCamnet;
 using testing::RunInSourceDir;
 
 // The pieces joined (GCC 12 warns falsely on "..." + std::string&& chains).
-std::string Cat(std::initializer_list<std::string> pieces) {
+std::string Concat(std::initializer_list<std::string> pieces) {
   std::string out;
   for (const std::string& p : pieces) out += p;
   return out;
 }
 
-std::string Quoted(const fs::path& p) { return Cat({"'", p.string(), "'"}); }
+std::string ShellQuoted(const fs::path& p) { return Concat({"'", p.string(), "'"}); }
 
-std::string Bin() { return Quoted(CamnetBinary()); }
+std::string Bin() { return ShellQuoted(CamnetBinary()); }
 
 // A fresh folder with a simulated dataset per test (ctest runs tests as parallel processes).
-fs::path Workspace() {
+fs::path OnlineWorkspace() {
   const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(::testing::TempDir()) / Cat({"camnet_cli_online_", test->name()});
+  const fs::path d = fs::path(::testing::TempDir()) / Concat({"camnet_cli_online_", test->name()});
   fs::remove_all(d);
   fs::create_directories(d);
   const auto r =
-      RunCamnet(Cat({"simulate -q --scenario tests/pipeline/small_loop.yaml --seed 2 --out ",
-                     Quoted(d / "data")}));
+      RunCamnet(Concat({"simulate -q --scenario tests/pipeline/small_loop.yaml --seed 2 --out ",
+                        ShellQuoted(d / "data")}));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return d;
 }
@@ -70,14 +70,15 @@ void ExpectSameFolder(const fs::path& a, const fs::path& b) {
 }
 
 TEST(CamnetOnline, APipedDatasetGivesExactlyMapsResults) {
-  const fs::path d = Workspace();
-  const std::string data = Quoted(d / "data");
-  ASSERT_EQ(RunCamnet(Cat({"map -q --dataset ", data, " --backend both --out ", Quoted(d / "map")}))
+  const fs::path d = OnlineWorkspace();
+  const std::string data = ShellQuoted(d / "data");
+  ASSERT_EQ(RunCamnet(Concat({"map -q --dataset ", data, " --backend both --out ",
+                              ShellQuoted(d / "map")}))
                 .exit_code,
             0);
-  const auto r = RunInSourceDir(
-      Cat({Bin(), " events --dataset ", data, " | ", Bin(), " online -q --dataset ", data,
-           " --backend both --out ", Quoted(d / "online"), " > ", Quoted(d / "stdout.txt")}));
+  const auto r = RunInSourceDir(Concat(
+      {Bin(), " events --dataset ", data, " | ", Bin(), " online -q --dataset ", data,
+       " --backend both --out ", ShellQuoted(d / "online"), " > ", ShellQuoted(d / "stdout.txt")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ExpectSameFolder(d / "map", d / "online");
   // One robot line per odometry record and per image's detections, each a TUM line and a 3x3
@@ -96,7 +97,7 @@ TEST(CamnetOnline, APipedDatasetGivesExactlyMapsResults) {
     for (double v; fields >> v;) ++n;
     EXPECT_EQ(n, 17) << line;
   }
-  std::istringstream events(RunInSourceDir(Cat({Bin(), " events --dataset ", data})).output);
+  std::istringstream events(RunInSourceDir(Concat({Bin(), " events --dataset ", data})).output);
   int expected = 0;
   std::string previous;
   for (std::string line; std::getline(events, line);) {
@@ -109,67 +110,68 @@ TEST(CamnetOnline, APipedDatasetGivesExactlyMapsResults) {
 }
 
 TEST(CamnetOnline, ACutStreamLeavesACompleteReadableFolder) {
-  const fs::path d = Workspace();
-  const std::string data = Quoted(d / "data");
+  const fs::path d = OnlineWorkspace();
+  const std::string data = ShellQuoted(d / "data");
   const auto r = RunInSourceDir(
-      Cat({Bin(), " events --dataset ", data, " | head -n 3000 | ", Bin(), " online -q --dataset ",
-           data, " --out ", Quoted(d / "cut"), " > /dev/null"}));
+      Concat({Bin(), " events --dataset ", data, " | head -n 3000 | ", Bin(),
+              " online -q --dataset ", data, " --out ", ShellQuoted(d / "cut"), " > /dev/null"}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const MappingResults results = ReadMappingResults(d / "cut");
   EXPECT_FALSE(results.estimate.trajectory.empty());
   EXPECT_FALSE(fs::exists(d / "cut.partial"));
-  const auto e = RunCamnet(Cat({"eval --dataset ", data, " --results ", Quoted(d / "cut")}));
+  const auto e =
+      RunCamnet(Concat({"eval --dataset ", data, " --results ", ShellQuoted(d / "cut")}));
   EXPECT_EQ(e.exit_code, 0) << e.output;
 }
 
 TEST(CamnetOnline, SigtermWritesTheResultsAndExits) {
-  const fs::path d = Workspace();
-  const std::string data = Quoted(d / "data");
+  const fs::path d = OnlineWorkspace();
+  const std::string data = ShellQuoted(d / "data");
   // The stream stays open (sleep) after about 2000 lines, cut where an image ends: only the
   // signal ends the run, sent once the estimates come out.
-  const std::string out = Quoted(d / "stdout.txt");
+  const std::string out = ShellQuoted(d / "stdout.txt");
   // "true;" ends RunInSourceDir's "cd ... &&" list, so that "&" backgrounds the pipeline alone
   // and $! is camnet's pid.
   const auto r = RunInSourceDir(
-      Cat({"true; ( ", Bin(), " events --dataset ", data,
-           " | awk '{print} NR >= 2000 && $0 == \"\" {exit}'; sleep 60 ) | ", Bin(),
-           " online -q --dataset ", data, " --out ", Quoted(d / "stopped"), " > ", out,
-           " & pid=$!; for i in $(seq 100); do [ -s ", out, " ] && break; sleep 0.2; done; ",
-           "sleep 1; kill -TERM $pid; wait $pid"}));
+      Concat({"true; ( ", Bin(), " events --dataset ", data,
+              " | awk '{print} NR >= 2000 && $0 == \"\" {exit}'; sleep 60 ) | ", Bin(),
+              " online -q --dataset ", data, " --out ", ShellQuoted(d / "stopped"), " > ", out,
+              " & pid=$!; for i in $(seq 100); do [ -s ", out, " ] && break; sleep 0.2; done; ",
+              "sleep 1; kill -TERM $pid; wait $pid"}));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const MappingResults results = ReadMappingResults(d / "stopped");
   EXPECT_FALSE(results.estimate.trajectory.empty());
 }
 
 TEST(CamnetOnline, BadLinesNameTheirLineAndSkipBadLinesGoesOn) {
-  const fs::path d = Workspace();
-  const std::string data = Quoted(d / "data");
+  const fs::path d = OnlineWorkspace();
+  const std::string data = ShellQuoted(d / "data");
   const std::string lines =
       "printf 'odometry,0,0,0,0\\nodometry,100,0.1,0,0\\nodometry,200,x,0,0\\n"
       "odometry,300,0.1,0,0\\n' | ";
   const auto stop = RunInSourceDir(
-      Cat({lines, Bin(), " online -q --dataset ", data, " --out ", Quoted(d / "stop")}));
+      Concat({lines, Bin(), " online -q --dataset ", data, " --out ", ShellQuoted(d / "stop")}));
   EXPECT_EQ(stop.exit_code, 1);
   EXPECT_NE(stop.output.find("stdin:3: dx: expected a finite number, got 'x'"), std::string::npos)
       << stop.output;
   // What came before the bad line is not lost.
   EXPECT_EQ(ReadMappingResults(d / "stop").estimate.trajectory.size(), 2u);
 
-  const auto skip = RunInSourceDir(Cat({lines, Bin(), " online -q --skip-bad-lines --dataset ",
-                                        data, " --out ", Quoted(d / "skip")}));
+  const auto skip = RunInSourceDir(Concat({lines, Bin(), " online -q --skip-bad-lines --dataset ",
+                                           data, " --out ", ShellQuoted(d / "skip")}));
   EXPECT_EQ(skip.exit_code, 0) << skip.output;
   EXPECT_NE(skip.output.find("skipped: stdin:3"), std::string::npos) << skip.output;
   EXPECT_EQ(ReadMappingResults(d / "skip").estimate.trajectory.size(), 3u);
 
   const auto back =
-      RunInSourceDir(Cat({"printf 'odometry,500,0,0,0\\nodometry,400,0,0,0\\n' | ", Bin(),
-                          " online -q --dataset ", data, " --out ", Quoted(d / "back")}));
+      RunInSourceDir(Concat({"printf 'odometry,500,0,0,0\\nodometry,400,0,0,0\\n' | ", Bin(),
+                             " online -q --dataset ", data, " --out ", ShellQuoted(d / "back")}));
   EXPECT_EQ(back.exit_code, 1);
   EXPECT_NE(back.output.find("stdin:2: odometry at 400 ns: time goes backwards"), std::string::npos)
       << back.output;
 
-  const auto nothing = RunInSourceDir(Cat(
-      {"printf 'map\\n' | ", Bin(), " online -q --dataset ", data, " --out ", Quoted(d / "none")}));
+  const auto nothing = RunInSourceDir(Concat({"printf 'map\\n' | ", Bin(), " online -q --dataset ",
+                                              data, " --out ", ShellQuoted(d / "none")}));
   EXPECT_EQ(nothing.exit_code, 1);
   EXPECT_NE(nothing.output.find("no odometry came"), std::string::npos) << nothing.output;
   EXPECT_FALSE(fs::exists(d / "none"));

@@ -33,7 +33,7 @@
 namespace camnet {
 namespace {
 
-double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+double RotationAngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return LogSO3(a.linear() * b.linear().transpose()).norm();
 }
 
@@ -113,7 +113,7 @@ void ExpectRotationOnlyCalibration(const WorldCamera& camera, std::uint64_t seed
   for (const CalibratedImage& image : result.images) {
     const Eigen::Isometry3d& T_true = run.T_cam_robot.at(image.t_ns);
     worst_t = std::max(worst_t, (image.T_cam_target.translation() - T_true.translation()).norm());
-    worst_angle = std::max(worst_angle, AngleBetween(image.T_cam_target, T_true));
+    worst_angle = std::max(worst_angle, RotationAngleBetween(image.T_cam_target, T_true));
   }
   const double max_angle = tolerance.angle_deg * testing::kPi / 180.0;
   EXPECT_LT(worst_t, tolerance.translation_m) << "calibration images, m";
@@ -137,7 +137,7 @@ void ExpectRotationOnlyCalibration(const WorldCamera& camera, std::uint64_t seed
     ++measured;
     const Eigen::Isometry3d T_true = camera.T_world_cam.inverse() * Lift(request.T_world_robot);
     held_out_t = std::max(held_out_t, (z->T_cam_robot.translation() - T_true.translation()).norm());
-    held_out_angle = std::max(held_out_angle, AngleBetween(z->T_cam_robot, T_true));
+    held_out_angle = std::max(held_out_angle, RotationAngleBetween(z->T_cam_robot, T_true));
   }
   EXPECT_GE(measured, 5);
   EXPECT_LT(held_out_t, tolerance.translation_m) << "held-out images, m";

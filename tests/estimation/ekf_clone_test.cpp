@@ -26,7 +26,7 @@ using ekf_testing::NoisyMeasurement;
 using ekf_testing::SampleGaussian;
 using ekf_testing::XyzRpyDifference;
 
-Mat6 MeasurementCovariance() {
+Mat6 CloneMeasurementCovariance() {
   Mat6 C = Mat6::Zero();
   C.diagonal() << 2.5e-5, 2.5e-5, 2.25e-4, 2.5e-5, 2.5e-5, 4e-6;
   C(0, 4) = C(4, 0) = 1.2e-5;  // lateral translation vs tilt, as PnP couples them
@@ -41,7 +41,7 @@ struct Step {
 
 TEST(EkfCloneTest, HoldingAPoseChangesNothingUntilItIsUsed) {
   std::mt19937_64 rng(77);
-  const Mat6 C = MeasurementCovariance();
+  const Mat6 C = CloneMeasurementCovariance();
   const Pose2 start{0.2, 0.1, 0.3};
   const Mat3 P0 = Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal();
   Ekf with_clone(start, P0, 0);
@@ -107,7 +107,7 @@ TEST(EkfCloneTest, RejectsMisuse) {
   ekf.Propagate(5, Pose2{0.0, 0.0, 0.3}, Eigen::Vector3d(0, 0, 1e-4).asDiagonal());
   // A measurement from another time than the clone's cannot be placed from it.
   RelativePoseMeasurement z =
-      NoisyMeasurement(0, FromXyzRpy(cam), ekf.RobotPose(), MeasurementCovariance(), rng);
+      NoisyMeasurement(0, FromXyzRpy(cam), ekf.RobotPose(), CloneMeasurementCovariance(), rng);
   z.t_ns = 5;
   EXPECT_THROW(ekf.AugmentCamera(z), std::invalid_argument);
   EXPECT_NE(ekf.State().FindClone(0), nullptr);  // unchanged
@@ -131,7 +131,7 @@ TEST(EkfCloneTest, DelayedPlacementCovarianceMatchesMonteCarlo) {
       2e-4, 4e-4, -5e-5,         //
       1e-4, -5e-5, 3e-4;
   Ekf ekf(robot0, P_robot0, 0);
-  const Mat6 C = MeasurementCovariance();
+  const Mat6 C = CloneMeasurementCovariance();
   const Vec6 camera_a = ekf_testing::CameraLookingAt(Vec3(2.5, 0.5, 2.2), Vec3(0.5, -0.3, 0.5));
   ekf.AugmentCamera(NoisyMeasurement(0, FromXyzRpy(camera_a), robot0, C, rng));
   ekf.Propagate(1, Pose2{0.8, 0.1, 0.3}, Eigen::Vector3d(2e-4, 1e-4, 1e-4).asDiagonal());
@@ -205,7 +205,7 @@ TEST(EkfCloneTest, DelayedPlacementCovarianceMatchesMonteCarlo) {
 // manoeuvre's drift out of the robot; over many seeds both stay consistent with the truth.
 TEST(EkfCloneTest, DelayedPlacementRemovesManoeuvreDriftAndStaysConsistent) {
   constexpr int kSeeds = 400;
-  const Mat6 C = MeasurementCovariance();
+  const Mat6 C = CloneMeasurementCovariance();
   const Pose2 arrival{1.0, 2.0, 0.4};
   const Mat3 P_arrival = Eigen::Vector3d(4e-3, 4e-3, 3e-3).asDiagonal();  // ~6 cm, 3 deg
   const Vec6 camera = ekf_testing::CameraLookingAt(Vec3(3.0, 2.5, 2.3), Vec3(1.0, 2.0, 0.5));

@@ -27,7 +27,7 @@ using ekf_testing::Uniform;
 using ekf_testing::WorstRowRelativeError;
 using ekf_testing::XyzRpyDifference;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kJacobianTolerance = 1e-6;
 
 // [A | B]: each output row's derivatives w.r.t. every input the block touches. Rows are compared
@@ -66,10 +66,10 @@ std::vector<Configuration> TestConfigurations() {
   std::mt19937_64 rng(51);
   std::vector<Configuration> configs;
   for (int i = 0; i < 40; ++i) {
-    configs.push_back(RandomConfiguration(rng, Uniform(rng, -80.0 * kDeg, 80.0 * kDeg)));
+    configs.push_back(RandomConfiguration(rng, Uniform(rng, -80.0 * kDegree, 80.0 * kDegree)));
   }
   for (double pitch_deg : {89.9999, -89.9999, 89.0, -89.0}) {
-    for (int i = 0; i < 5; ++i) configs.push_back(RandomConfiguration(rng, pitch_deg * kDeg));
+    for (int i = 0; i < 5; ++i) configs.push_back(RandomConfiguration(rng, pitch_deg * kDegree));
   }
   return configs;
 }
@@ -102,7 +102,7 @@ TEST(EkfRelativePoseModelTest, MeasurementJacobiansMatchNumeric) {
     const auto H_camera = NumericJacobian<6, 6>(f_camera, 1e-4);
     const double error = WorstRowRelativeError(Stack(H.robot, H.camera), Stack(H_robot, H_camera));
     worst = std::max(worst, error);
-    EXPECT_LT(error, kJacobianTolerance) << "pitch " << config.camera[4] / kDeg;
+    EXPECT_LT(error, kJacobianTolerance) << "pitch " << config.camera[4] / kDegree;
   }
   std::cout << "H vs numeric, worst row-relative error: " << worst << "\n";
 }
@@ -129,7 +129,7 @@ TEST(EkfRelativePoseModelTest, AugmentationJacobiansMatchNumeric) {
     const double error =
         WorstRowRelativeError(Stack(G.robot, G.measurement), Stack(G_robot, G_measurement));
     worst = std::max(worst, error);
-    EXPECT_LT(error, kJacobianTolerance) << "pitch " << g0[4] / kDeg;
+    EXPECT_LT(error, kJacobianTolerance) << "pitch " << g0[4] / kDegree;
   }
   std::cout << "G vs numeric, worst row-relative error: " << worst << "\n";
 }

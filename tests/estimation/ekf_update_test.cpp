@@ -25,7 +25,7 @@ using ekf_testing::NoisyMeasurement;
 using ekf_testing::RandomCovariance;
 using ekf_testing::Uniform;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kOneDegree = std::numbers::pi / 180.0;
 
 Pose2 RandomIncrement(std::mt19937_64& rng) {
   return Pose2{Uniform(rng, -0.2, 0.5), Uniform(rng, -0.1, 0.1), Uniform(rng, -0.4, 0.4)};
@@ -253,7 +253,7 @@ TEST(EkfUpdateTest, CameraLookingStraightDownOrUpStaysConsistent) {
   for (double pitch_deg : {89.9999, -89.9999}) {
     std::mt19937_64 rng(1005);
     Vec6 camera_true;
-    camera_true << 1.0, 0.5, 2.5, 0.3, pitch_deg * kDeg, -1.2;
+    camera_true << 1.0, 0.5, 2.5, 0.3, pitch_deg * kOneDegree, -1.2;
     const Pose3 T_world_cam = FromXyzRpy(camera_true);
     Mat6 C = Mat6::Zero();
     C.diagonal() << 4e-6, 4e-6, 1e-5, 1e-6, 1e-6, 1e-6;
@@ -300,7 +300,7 @@ TEST(EkfUpdateTest, PitchPastVerticalSwitchesAnglesAndKeepsCovariance) {
     options.first_estimate_jacobians = first_estimate_jacobians;
     const Pose2 robot{0.2, -0.1, 0.4};
     Vec6 camera;
-    camera << 0.3, 0.0, 2.5, 0.4, 89.9 * kDeg, -0.7;
+    camera << 0.3, 0.0, 2.5, 0.4, 89.9 * kOneDegree, -0.7;
     Mat6 C_augment = Mat6::Zero();
     C_augment.diagonal() << 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4;
     Ekf ekf(robot, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal(), 0, options);
@@ -313,7 +313,7 @@ TEST(EkfUpdateTest, PitchPastVerticalSwitchesAnglesAndKeepsCovariance) {
     // The camera is really pitched 90.2 deg (written with those angles): a precise detection
     // pulls the estimate past vertical.
     Vec6 camera_true = camera;
-    camera_true[4] = 90.2 * kDeg;
+    camera_true[4] = 90.2 * kOneDegree;
     RelativePoseMeasurement z;
     z.cam = 5;
     z.T_cam_robot = PredictRelativePose(robot, camera_true);

@@ -27,7 +27,7 @@ using testing::MaxPositionError;
 using testing::MaxRotationError;
 using testing::RmsPositionError;
 
-Mat3 Covariance2d() {
+Mat3 OdometryCovariance2d() {
   Mat3 c;
   c << 4e-4, 1.5e-4, 3e-5,  //
       1.5e-4, 2e-4, -2e-5,  //
@@ -35,7 +35,7 @@ Mat3 Covariance2d() {
   return c;
 }
 
-Mat6 Covariance3d() {
+Mat6 OdometryCovariance3d() {
   Mat6 c = Mat6::Identity() * 2e-4;
   c(0, 1) = c(1, 0) = 8e-5;
   c(2, 4) = c(4, 2) = -5e-5;
@@ -53,7 +53,7 @@ void ExpectChi2Consistent(double half_chi2, int dof) {
 
 TEST(PoseGraphOptimizerTest, RecoversANoiseFreeSe2GraphFromAnyInitialization) {
   std::mt19937_64 rng(201);
-  const auto s = MakeSynthetic2d(120, Covariance2d(), rng);
+  const auto s = MakeSynthetic2d(120, OdometryCovariance2d(), rng);
   for (const auto init : {PoseGraphInitialization::kChordal, PoseGraphInitialization::kOdometry,
                           PoseGraphInitialization::kFile}) {
     SCOPED_TRACE(ToString(init));
@@ -76,7 +76,7 @@ TEST(PoseGraphOptimizerTest, RecoversANoiseFreeSe2GraphFromAnyInitialization) {
 
 TEST(PoseGraphOptimizerTest, RecoversANoiseFreeSe3GraphFromAnyInitialization) {
   std::mt19937_64 rng(202);
-  const auto s = MakeSynthetic3d(100, Covariance3d(), rng);
+  const auto s = MakeSynthetic3d(100, OdometryCovariance3d(), rng);
   for (const auto init : {PoseGraphInitialization::kChordal, PoseGraphInitialization::kOdometry,
                           PoseGraphInitialization::kFile}) {
     SCOPED_TRACE(ToString(init));
@@ -97,7 +97,7 @@ TEST(PoseGraphOptimizerTest, RecoversANoiseFreeSe3GraphFromAnyInitialization) {
 
 TEST(PoseGraphOptimizerTest, NoisySe2GraphHasAConsistentChi2AndBeatsDeadReckoning) {
   std::mt19937_64 rng(203);
-  const auto s = MakeSynthetic2d(300, Covariance2d(), rng);
+  const auto s = MakeSynthetic2d(300, OdometryCovariance2d(), rng);
   PoseGraph2d graph = s.noisy;
   const PoseGraphSummary summary = OptimizePoseGraph(PoseGraphOptions{}, &graph);
   EXPECT_TRUE(summary.converged) << summary.termination;
@@ -126,7 +126,7 @@ TEST(PoseGraphOptimizerTest, NoisySe2GraphHasAConsistentChi2AndBeatsDeadReckonin
 
 TEST(PoseGraphOptimizerTest, NoisySe3GraphHasAConsistentChi2AndBeatsDeadReckoning) {
   std::mt19937_64 rng(204);
-  const auto s = MakeSynthetic3d(200, Covariance3d(), rng);
+  const auto s = MakeSynthetic3d(200, OdometryCovariance3d(), rng);
   PoseGraph3d graph = s.noisy;
   const PoseGraphSummary summary = OptimizePoseGraph(PoseGraphOptions{}, &graph);
   EXPECT_TRUE(summary.converged) << summary.termination;
@@ -145,7 +145,7 @@ TEST(PoseGraphOptimizerTest, NoisySe3GraphHasAConsistentChi2AndBeatsDeadReckonin
 
 TEST(PoseGraphOptimizerTest, HoldsTheFixedVertices) {
   std::mt19937_64 rng(205);
-  auto s = MakeSynthetic2d(60, Covariance2d(), rng);
+  auto s = MakeSynthetic2d(60, OdometryCovariance2d(), rng);
   PoseGraph2d graph = s.noisy;
   graph.fixed = {10, 20};
   const Pose2 p10 = graph.poses.at(10), p20 = graph.poses.at(20);
@@ -160,7 +160,7 @@ TEST(PoseGraphOptimizerTest, HoldsTheFixedVertices) {
 
 TEST(PoseGraphOptimizerTest, RefusesBadOptionsAndFileInitializationWithoutVertices) {
   std::mt19937_64 rng(206);
-  auto s = MakeSynthetic2d(10, Covariance2d(), rng);
+  auto s = MakeSynthetic2d(10, OdometryCovariance2d(), rng);
   PoseGraphOptions options;
   options.max_iterations = 0;
   EXPECT_THROW(OptimizePoseGraph(options, &s.noisy), std::invalid_argument);

@@ -30,7 +30,7 @@ using testing::RandomUnitVector;
 using testing::Residual;
 using testing::Uniform;
 
-constexpr int kTrials = 100;
+constexpr int kCameraFactorTrials = 100;
 
 // A wall camera 2–3 m from the robot and 1–2 m above the floor, looking at the target (OpenCV
 // axes: z forward, y down), with a few degrees of random roll.
@@ -84,7 +84,7 @@ std::vector<Block> Blocks(const PoseScene& s) {
 
 TEST(CameraRobotPoseFactorTest, ZeroAtTheTrueMeasurement) {
   std::mt19937_64 rng(51);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kCameraFactorTrials; ++trial) {
     const PoseScene s = RandomPoseScene(rng);
     const std::unique_ptr<ceres::CostFunction> cost(
         CameraRobotPoseFactor::Create(s.T_cam_robot, Mat6::Identity()));
@@ -95,7 +95,7 @@ TEST(CameraRobotPoseFactorTest, ZeroAtTheTrueMeasurement) {
 TEST(CameraRobotPoseFactorTest, ErrorIsTheMeasurementNoiseInTheBoxPlusTangent) {
   // z = h ⊞ ν  ⇒  e = z ⊟ h = ν and ‖r‖² = νᵀ Σ⁻¹ ν, for a non-diagonal Σ.
   std::mt19937_64 rng(52);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kCameraFactorTrials; ++trial) {
     const PoseScene s = RandomPoseScene(rng);
     const Vec6 noise = RandomTangent(rng, 0.2, 1.0);
     const Pose3 z = BoxPlus(s.T_cam_robot, noise);
@@ -113,7 +113,7 @@ TEST(CameraRobotPoseFactorTest, ErrorIsTheMeasurementNoiseInTheBoxPlusTangent) {
 
 TEST(CameraRobotPoseFactorTest, JacobiansMatchNumericDifferences) {
   std::mt19937_64 rng(53);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kCameraFactorTrials; ++trial) {
     const PoseScene s = RandomPoseScene(rng);
     const Pose3 z =
         trial % 2 == 0 ? s.T_cam_robot : BoxPlus(s.T_cam_robot, RandomTangent(rng, 0.2, 1.0));
@@ -151,7 +151,7 @@ std::vector<Block> Blocks(const CornerScene& s) {
 
 TEST(CornerReprojectionFactorTest, SquaredResidualIsChi2WithNonDiagonalPixelInformation) {
   std::mt19937_64 rng(61);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kCameraFactorTrials; ++trial) {
     const CornerScene s = RandomCornerScene(rng);
     const Vec2 observed = s.uv + Vec2(Uniform(rng, -2, 2), Uniform(rng, -2, 2));
     const Mat2 information = RandomSpd<2>(rng, 10.0);
@@ -165,7 +165,7 @@ TEST(CornerReprojectionFactorTest, SquaredResidualIsChi2WithNonDiagonalPixelInfo
 
 TEST(CornerReprojectionFactorTest, ZeroAtTheTrueProjection) {
   std::mt19937_64 rng(62);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kCameraFactorTrials; ++trial) {
     const CornerScene s = RandomCornerScene(rng);
     const std::unique_ptr<ceres::CostFunction> cost(
         CornerReprojectionFactor::Create(s.p_robot, s.uv, Mat2::Identity() / 0.3));
@@ -175,7 +175,7 @@ TEST(CornerReprojectionFactorTest, ZeroAtTheTrueProjection) {
 
 TEST(CornerReprojectionFactorTest, JacobiansMatchNumericDifferences) {
   std::mt19937_64 rng(63);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kCameraFactorTrials; ++trial) {
     const CornerScene s = RandomCornerScene(rng);
     const Vec2 observed = s.uv + Vec2(Uniform(rng, -2, 2), Uniform(rng, -2, 2));
     const std::unique_ptr<ceres::CostFunction> cost(CornerReprojectionFactor::Create(

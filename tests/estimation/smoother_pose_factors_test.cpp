@@ -34,7 +34,7 @@ using testing::RandomTangent;
 using testing::Residual;
 using testing::Uniform;
 
-constexpr int kTrials = 100;
+constexpr int kPoseFactorTrials = 100;
 
 Pose2 PerturbPose2(const Pose2& p, std::mt19937_64& rng, double t, double a) {
   return Pose2{p.x + Uniform(rng, -t, t), p.y + Uniform(rng, -t, t),
@@ -51,7 +51,7 @@ Vec3 Pose2BetweenErrorReference(const Pose2& w_i, const Pose2& w_j, const Pose2&
 
 TEST(Pose2BetweenFactorTest, ZeroAtTheMeasuredRelativePose) {
   std::mt19937_64 rng(21);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose2 w_i = RandomPose2(rng), w_j = RandomPose2(rng);
     const std::unique_ptr<ceres::CostFunction> cost(Pose2BetweenFactor::Create(
         Between(w_i, w_j), SqrtInformationFromInformation<3>(RandomSpd<3>(rng, 50.0))));
@@ -61,7 +61,7 @@ TEST(Pose2BetweenFactorTest, ZeroAtTheMeasuredRelativePose) {
 
 TEST(Pose2BetweenFactorTest, SquaredResidualIsChi2WithNonDiagonalInformation) {
   std::mt19937_64 rng(22);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose2 w_i = RandomPose2(rng), w_j = RandomPose2(rng);
     const Pose2 z = PerturbPose2(Between(w_i, w_j), rng, 0.5, 1.0);
     const Mat3 information = RandomSpd<3>(rng, 50.0);
@@ -76,7 +76,7 @@ TEST(Pose2BetweenFactorTest, SquaredResidualIsChi2WithNonDiagonalInformation) {
 
 TEST(Pose2BetweenFactorTest, JacobiansMatchNumericDifferences) {
   std::mt19937_64 rng(23);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose2 w_i = RandomPose2(rng), w_j = RandomPose2(rng);
     // Half the trials at the truth, half with errors up to 1 rad.
     const double a = trial % 2 == 0 ? 0.0 : 1.0;
@@ -107,7 +107,7 @@ Vec6 Pose3BetweenErrorReference(const Pose3& w_i, const Pose3& w_j, const Pose3&
 
 TEST(Pose3BetweenFactorTest, ZeroAtTheMeasuredRelativePose) {
   std::mt19937_64 rng(31);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose3 w_i = RandomPose3(rng), w_j = RandomPose3(rng);
     const std::unique_ptr<ceres::CostFunction> cost(Pose3BetweenFactor::Create(
         Between(w_i, w_j), SqrtInformationFromInformation<6>(RandomSpd<6>(rng, 50.0))));
@@ -117,7 +117,7 @@ TEST(Pose3BetweenFactorTest, ZeroAtTheMeasuredRelativePose) {
 
 TEST(Pose3BetweenFactorTest, SquaredResidualIsChi2WithNonDiagonalInformation) {
   std::mt19937_64 rng(32);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose3 w_i = RandomPose3(rng), w_j = RandomPose3(rng);
     // Errors up to 2.5 rad: the Log is exact well past where 2·vec(q) would flatten out.
     const Pose3 z = BoxPlus(Between(w_i, w_j), RandomTangent(rng, 1.0, 2.5));
@@ -150,7 +150,7 @@ TEST(Pose3BetweenFactorTest, RotationErrorIsTwiceG2oQuaternionVectorForSmallErro
 
 TEST(Pose3BetweenFactorTest, JacobiansMatchNumericDifferences) {
   std::mt19937_64 rng(34);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose3 w_i = RandomPose3(rng), w_j = RandomPose3(rng);
     const Pose3 z = trial % 2 == 0 ? Between(w_i, w_j)
                                    : BoxPlus(Between(w_i, w_j), RandomTangent(rng, 1.0, 2.0));
@@ -164,7 +164,7 @@ TEST(Pose3BetweenFactorTest, JacobiansMatchNumericDifferences) {
 
 TEST(Pose2PriorFactorTest, SquaredResidualIsChi2AndJacobiansMatch) {
   std::mt19937_64 rng(41);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose2 mean = RandomPose2(rng);
     const Pose2 pose = PerturbPose2(mean, rng, 1.0, 1.0);
     const Mat3 covariance = RandomSpd<3>(rng, 0.01);
@@ -180,7 +180,7 @@ TEST(Pose2PriorFactorTest, SquaredResidualIsChi2AndJacobiansMatch) {
 TEST(Pose3PriorFactorTest, ErrorIsTheBoxPlusTangentOfTheMean) {
   // At T = T̄ ⊞ ξ the error is ξ, so the prior's covariance is in the manifold's tangent.
   std::mt19937_64 rng(42);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose3 mean = RandomPose3(rng);
     const Vec6 xi = RandomTangent(rng, 1.0, 2.5);
     const Mat6 covariance = RandomSpd<6>(rng, 0.01);
@@ -195,7 +195,7 @@ TEST(Pose3PriorFactorTest, ErrorIsTheBoxPlusTangentOfTheMean) {
 
 TEST(Pose3PriorFactorTest, JacobiansMatchNumericDifferences) {
   std::mt19937_64 rng(43);
-  for (int trial = 0; trial < kTrials; ++trial) {
+  for (int trial = 0; trial < kPoseFactorTrials; ++trial) {
     const Pose3 mean = RandomPose3(rng);
     const Pose3 pose = trial % 2 == 0 ? mean : BoxPlus(mean, RandomTangent(rng, 1.0, 2.0));
     const std::unique_ptr<ceres::CostFunction> cost(

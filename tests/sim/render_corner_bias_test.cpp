@@ -29,7 +29,7 @@
 namespace camnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPiBias = 3.14159265358979323846;
 constexpr double kTagSize = 0.055;  // the paper target's black square
 
 using Polygon = std::vector<Eigen::Vector2d>;
@@ -263,7 +263,7 @@ TEST(RenderCornerBias, RendererMatchesTheExactBoxFilter) {
         CornerStats exact, rendered;
         double extra_black = 0.0, perimeter = 0.0;
         for (int i = 0; i < 6; ++i) {
-          const Scene scene = MakeScene(distance, tilt_deg * kPi / 180.0, 0.13 * i,
+          const Scene scene = MakeScene(distance, tilt_deg * kPiBias / 180.0, 0.13 * i,
                                         0.0137 * (i % 3) - 0.02, 0.011 * (i / 3) - 0.01, target);
           const GrayImage reference = ReferenceRender(scene, options);
           const GrayImage image = renderer.Render(scene.camera, scene.T_cam_robot, 1);

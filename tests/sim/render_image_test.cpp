@@ -28,7 +28,7 @@ CameraModel TestCamera() {
   return camera;
 }
 
-const TargetModel& PaperTarget() {
+const TargetModel& ImagePaperTarget() {
   static const TargetModel target =
       LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
   return target;
@@ -39,14 +39,14 @@ Eigen::Isometry3d InFrontOfPanel0(double distance) {
   Eigen::Isometry3d T_cam_panel = Eigen::Isometry3d::Identity();
   T_cam_panel.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
   T_cam_panel.translation() = Eigen::Vector3d(0.0, 0.0, distance);
-  return T_cam_panel * PaperTarget().panels()[0].T_robot_panel.inverse();
+  return T_cam_panel * ImagePaperTarget().panels()[0].T_robot_panel.inverse();
 }
 
 // Looking away from the target: only the background is in view.
 Eigen::Isometry3d LookingAway() {
   Eigen::Isometry3d T_cam_panel = Eigen::Isometry3d::Identity();
   T_cam_panel.translation() = Eigen::Vector3d(0.0, 0.0, -2.0);
-  return T_cam_panel * PaperTarget().panels()[0].T_robot_panel.inverse();
+  return T_cam_panel * ImagePaperTarget().panels()[0].T_robot_panel.inverse();
 }
 
 RenderOptions FlatNoiseless() {
@@ -64,7 +64,7 @@ double Mean(const RenderedImage& image) {
 }
 
 TEST(RendererImage, HasTheCameraSize) {
-  const Renderer renderer(PaperTarget(), RenderOptions{});
+  const Renderer renderer(ImagePaperTarget(), RenderOptions{});
   const RenderedImage image = renderer.Render(TestCamera(), InFrontOfPanel0(2.0), 3);
   EXPECT_EQ(image.width, 640);
   EXPECT_EQ(image.height, 480);
@@ -72,7 +72,7 @@ TEST(RendererImage, HasTheCameraSize) {
 }
 
 TEST(RendererImage, SameSeedGivesIdenticalPixelsAndDifferentSeedsDifferentNoise) {
-  const Renderer renderer(PaperTarget(), RenderOptions{});
+  const Renderer renderer(ImagePaperTarget(), RenderOptions{});
   const Eigen::Isometry3d pose = InFrontOfPanel0(2.0);
   const RenderedImage a = renderer.Render(TestCamera(), pose, 5);
   // Something else in between must not change what seed 5 gives.
@@ -80,7 +80,7 @@ TEST(RendererImage, SameSeedGivesIdenticalPixelsAndDifferentSeedsDifferentNoise)
   const RenderedImage b = renderer.Render(TestCamera(), pose, 5);
   EXPECT_EQ(a.pixels, b.pixels);
   // A fresh renderer builds the same maps and background.
-  EXPECT_EQ(Renderer(PaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 5).pixels,
+  EXPECT_EQ(Renderer(ImagePaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 5).pixels,
             a.pixels);
 
   const RenderedImage c = renderer.Render(TestCamera(), pose, 6);
@@ -93,7 +93,7 @@ TEST(RendererImage, SameSeedGivesIdenticalPixelsAndDifferentSeedsDifferentNoise)
 TEST(RendererImage, SensorNoiseIsWhiteGaussianWithTheConfiguredSigma) {
   RenderOptions options = FlatNoiseless();
   options.noise_sigma = 3.0;
-  const Renderer renderer(PaperTarget(), options);
+  const Renderer renderer(ImagePaperTarget(), options);
   const RenderedImage image = renderer.Render(TestCamera(), LookingAway(), 17);
   double sum = 0.0, sum_sq = 0.0, sum_lag = 0.0;
   const double level = options.background_level;
@@ -118,7 +118,7 @@ TEST(RendererImage, ExposureGainScalesTheWholeImage) {
   RenderOptions options = FlatNoiseless();
   options.exposure_min = options.exposure_max = 1.3;
   const RenderedImage image =
-      Renderer(PaperTarget(), options).Render(TestCamera(), LookingAway(), 1);
+      Renderer(ImagePaperTarget(), options).Render(TestCamera(), LookingAway(), 1);
   const auto expected = static_cast<std::uint8_t>(std::lround(1.3 * options.background_level));
   for (const std::uint8_t p : image.pixels) ASSERT_EQ(p, expected);
 }
@@ -127,7 +127,7 @@ TEST(RendererImage, ExposureIsDrawnUniformlyPerImage) {
   RenderOptions options = FlatNoiseless();
   options.exposure_min = 0.8;
   options.exposure_max = 1.2;
-  const Renderer renderer(PaperTarget(), options);
+  const Renderer renderer(ImagePaperTarget(), options);
   const int n = 200;
   int low = 0, high = 0;
   double min_gain = 10.0, max_gain = 0.0;
@@ -152,7 +152,7 @@ TEST(RendererImage, BackgroundIsFixedPerCameraAndSeededByBackgroundSeed) {
   RenderOptions options;
   options.noise_sigma = 0.0;
   options.exposure_min = options.exposure_max = 1.0;
-  const Renderer renderer(PaperTarget(), options);
+  const Renderer renderer(ImagePaperTarget(), options);
   const RenderedImage a = renderer.Render(TestCamera(), LookingAway(), 1);
   EXPECT_EQ(renderer.Render(TestCamera(), LookingAway(), 2).pixels, a.pixels);
   // Textured: far from flat.
@@ -162,14 +162,15 @@ TEST(RendererImage, BackgroundIsFixedPerCameraAndSeededByBackgroundSeed) {
   EXPECT_GT(std::sqrt(sum_sq / a.pixels.size()), 10.0);
 
   options.background_seed = 99;
-  const RenderedImage b = Renderer(PaperTarget(), options).Render(TestCamera(), LookingAway(), 1);
+  const RenderedImage b =
+      Renderer(ImagePaperTarget(), options).Render(TestCamera(), LookingAway(), 1);
   EXPECT_NE(b.pixels, a.pixels);
 }
 
 TEST(RendererImage, CacheEvictionRebuildsTheSameCamera) {
   RenderOptions options;
   options.max_cached_cameras = 1;
-  const Renderer renderer(PaperTarget(), options);
+  const Renderer renderer(ImagePaperTarget(), options);
   CameraModel other = TestCamera();
   other.params[kIndexFx] = 800.0;
   const RenderedImage first = renderer.Render(TestCamera(), InFrontOfPanel0(2.0), 4);
@@ -181,7 +182,7 @@ TEST(RendererImage, AntiAliasingConservesEachTagsArea) {
   // Fronto-parallel, undistorted, no blur, no shading: over a window of white paper around
   // the centre tag the grey sum must equal white * area - (white - black) * black area,
   // with the black area counted from libapriltag's own pattern of that tag.
-  const TargetModel& target = PaperTarget();
+  const TargetModel& target = ImagePaperTarget();
   const TargetTag* tag = target.FindTag(target.panels()[0].tag_ids[4]);
   ASSERT_NE(tag, nullptr);
   ASSERT_LT(tag->center_panel.norm(), 1e-12) << "expected the centre tag at the panel centre";
@@ -228,7 +229,7 @@ TEST(RendererImage, AntiAliasingConservesEachTagsArea) {
 }
 
 TEST(RendererImage, ConcurrentRendersMatchSequentialOnes) {
-  const Renderer renderer(PaperTarget(), RenderOptions{});
+  const Renderer renderer(ImagePaperTarget(), RenderOptions{});
   const Eigen::Isometry3d pose = InFrontOfPanel0(1.8);
   std::vector<RenderedImage> parallel(4);
   {
@@ -247,16 +248,16 @@ TEST(RendererImage, OpenCVsThreadCountDoesNotChangeThePixels) {
   const Eigen::Isometry3d pose = InFrontOfPanel0(1.7);
   const int threads = cv::getNumThreads();
   const RenderedImage pooled =
-      Renderer(PaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 8);
+      Renderer(ImagePaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 8);
   cv::setNumThreads(1);
   const RenderedImage single =
-      Renderer(PaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 8);
+      Renderer(ImagePaperTarget(), RenderOptions{}).Render(TestCamera(), pose, 8);
   cv::setNumThreads(threads);
   EXPECT_EQ(single.pixels, pooled.pixels);
 }
 
 TEST(RendererImage, RejectsBadCamerasPosesAndOptions) {
-  const Renderer renderer(PaperTarget(), RenderOptions{});
+  const Renderer renderer(ImagePaperTarget(), RenderOptions{});
   CameraModel no_focal = TestCamera();
   no_focal.params[kIndexFx] = 0.0;
   EXPECT_THROW(renderer.Render(no_focal, InFrontOfPanel0(2.0), 1), std::invalid_argument);
@@ -270,7 +271,7 @@ TEST(RendererImage, RejectsBadCamerasPosesAndOptions) {
   EXPECT_THROW(renderer.Render(TestCamera(), nan_pose, 1), std::invalid_argument);
   RenderOptions bad;
   bad.supersample = 0;
-  EXPECT_THROW(Renderer(PaperTarget(), bad), std::invalid_argument);
+  EXPECT_THROW(Renderer(ImagePaperTarget(), bad), std::invalid_argument);
 }
 
 }  // namespace

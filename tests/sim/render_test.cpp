@@ -25,9 +25,9 @@
 namespace camnet {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPiRender = 3.14159265358979323846;
 
-CameraModel TestCamera() {
+CameraModel RenderTestCamera() {
   CameraModel camera;
   camera.width = 640;
   camera.height = 480;
@@ -35,7 +35,7 @@ CameraModel TestCamera() {
   return camera;
 }
 
-TargetModel PaperTarget() {
+TargetModel RenderPaperTarget() {
   return LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
 }
 
@@ -125,7 +125,7 @@ class VisibilityOracle {
     const int n = static_cast<int>(samples.size());
     if (in_image == 0 || unoccluded == 0) return Visibility::kInvisible;
     if (in_image_with_margin < n || unoccluded < n) return Visibility::kBorderline;
-    if (cos_view < std::cos(70.0 * kPi / 180.0)) return Visibility::kBorderline;
+    if (cos_view < std::cos(70.0 * kPiRender / 180.0)) return Visibility::kBorderline;
     if (ShortestSidePx(tag) < min_side_px_) return Visibility::kBorderline;
     return Visibility::kVisible;
   }
@@ -179,7 +179,7 @@ class VisibilityOracle {
 // near panel height, aimed near (not exactly at) the target, slightly rolled.
 std::vector<Eigen::Isometry3d> RandomPoses(int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> azimuth(0.0, 2.0 * kPi);
+  std::uniform_real_distribution<double> azimuth(0.0, 2.0 * kPiRender);
   std::uniform_real_distribution<double> range(1.5, 2.5);
   std::uniform_real_distribution<double> height(-0.2, 0.7);
   std::uniform_real_distribution<double> aim_offset(-0.2, 0.2);
@@ -285,8 +285,8 @@ void Report(const char* what, const AccuracySummary& s) {
 }
 
 TEST(RendererDetection, CleanRendersGiveExactlyTheVisibleTagsWithSubPixelCorners) {
-  const Renderer renderer(PaperTarget(), CleanOptions());
-  const AccuracySummary summary = CheckPoses(renderer, TestCamera(), RandomPoses(16, 7));
+  const Renderer renderer(RenderPaperTarget(), CleanOptions());
+  const AccuracySummary summary = CheckPoses(renderer, RenderTestCamera(), RandomPoses(16, 7));
   Report("clean, distorted camera", summary);
   // The poses must exercise the check: most of the target's two facing panels per view.
   EXPECT_GE(summary.visible, 16 * 8);
@@ -299,9 +299,9 @@ TEST(RendererDetection, CleanRendersGiveExactlyTheVisibleTagsWithSubPixelCorners
 }
 
 TEST(RendererDetection, WithoutDistortionCornersAreAsAccurate) {
-  CameraModel pinhole = TestCamera();
+  CameraModel pinhole = RenderTestCamera();
   pinhole.params.tail<5>().setZero();
-  const Renderer renderer(PaperTarget(), CleanOptions());
+  const Renderer renderer(RenderPaperTarget(), CleanOptions());
   const AccuracySummary summary = CheckPoses(renderer, pinhole, RandomPoses(8, 11));
   Report("clean, pinhole camera", summary);
   EXPECT_GE(summary.visible, 8 * 8);
@@ -311,8 +311,8 @@ TEST(RendererDetection, WithoutDistortionCornersAreAsAccurate) {
 }
 
 TEST(RendererDetection, DefaultNoiseAndExposureStillGiveTheVisibleTags) {
-  const Renderer renderer(PaperTarget(), RenderOptions{});
-  const AccuracySummary summary = CheckPoses(renderer, TestCamera(), RandomPoses(8, 13));
+  const Renderer renderer(RenderPaperTarget(), RenderOptions{});
+  const AccuracySummary summary = CheckPoses(renderer, RenderTestCamera(), RandomPoses(8, 13));
   Report("default noise and exposure", summary);
   EXPECT_GE(summary.visible, 8 * 8);
   EXPECT_LE(summary.Rms(), 0.3);
@@ -321,9 +321,9 @@ TEST(RendererDetection, DefaultNoiseAndExposureStillGiveTheVisibleTags) {
 TEST(RendererDetection, LibraryDefaultDecimationFindsTagsAbove20Px) {
   // libapriltag's default quad_decimate = 2 searches quads at half resolution: its decoding
   // limit moves up from ~15 px to just under 20 px, and small tags' corners get coarser.
-  const Renderer renderer(PaperTarget(), CleanOptions());
+  const Renderer renderer(RenderPaperTarget(), CleanOptions());
   const AccuracySummary summary =
-      CheckPoses(renderer, TestCamera(), RandomPoses(16, 7), {2.0, 20.0});
+      CheckPoses(renderer, RenderTestCamera(), RandomPoses(16, 7), {2.0, 20.0});
   Report("clean, quad_decimate 2", summary);
   EXPECT_GE(summary.visible, 16 * 5);
   EXPECT_LE(summary.Rms(), 0.3);
@@ -333,10 +333,10 @@ TEST(RendererDetection, PlatesHideTheTagsBehindThem) {
   // From azimuth -25 deg, in the sector between plates 2 and 0 and close to plate 0: plate 1's
   // cw face (in the sector between plates 0 and 1) faces the camera, but plate 0 stands in
   // front of most of it.
-  const TargetModel target = PaperTarget();
-  const CameraModel camera = TestCamera();
+  const TargetModel target = RenderPaperTarget();
+  const CameraModel camera = RenderTestCamera();
   const Eigen::Vector3d centre(0.0, 0.0, 0.49);
-  const double a = -25.0 * kPi / 180.0;
+  const double a = -25.0 * kPiRender / 180.0;
   const Eigen::Isometry3d T_cam_robot =
       LookAt(centre + Eigen::Vector3d(1.8 * std::cos(a), 1.8 * std::sin(a), 0.3), centre, 0.0);
   const Renderer renderer(target, CleanOptions());
@@ -358,13 +358,13 @@ TEST(RendererDetection, PlatesHideTheTagsBehindThem) {
 }
 
 TEST(RendererDetection, TargetBehindTheCameraShowsNoTags) {
-  const Renderer renderer(PaperTarget(), CleanOptions());
+  const Renderer renderer(RenderPaperTarget(), CleanOptions());
   const Eigen::Vector3d centre(0.0, 0.0, 0.49);
   // Camera 2 m in front of the target, looking away from it.
   const Eigen::Isometry3d T_cam_robot =
       LookAt(centre + Eigen::Vector3d(2.0, 0.0, 0.0), centre + Eigen::Vector3d(4.0, 0.0, 0.0), 0.0);
   const AprilTagDetector detector(1.0);
-  EXPECT_TRUE(detector.Detect(renderer.Render(TestCamera(), T_cam_robot, 1)).empty());
+  EXPECT_TRUE(detector.Detect(renderer.Render(RenderTestCamera(), T_cam_robot, 1)).empty());
 }
 
 }  // namespace

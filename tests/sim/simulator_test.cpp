@@ -15,13 +15,13 @@
 namespace camnet {
 namespace {
 
-TargetModel PaperTarget() {
+TargetModel SimulatorPaperTarget() {
   return LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
 }
 
 // One camera on the north side of a straight east-west corridor at y = 0,
 // looking at (5, 0).
-std::vector<WorldCamera> CorridorCamera() {
+std::vector<WorldCamera> SimulatorCorridorCamera() {
   WorldCamera c;
   c.id = 2;
   c.camera = DefaultWebcam();
@@ -36,7 +36,8 @@ int ImagesOf(const Simulator& sim, int cam) {
 }
 
 TEST(Simulator, UncalibratedCamerasRecordNothing) {
-  Simulator sim(CorridorCamera(), PaperTarget(), SimulatorOptions{}, Pose2{0, 0, 0}, 1);
+  Simulator sim(SimulatorCorridorCamera(), SimulatorPaperTarget(), SimulatorOptions{},
+                Pose2{0, 0, 0}, 1);
   sim.DriveThrough({{10.0, 0.0}});
   EXPECT_FALSE(sim.IsCalibrated(2));
   EXPECT_TRUE(sim.images().empty());
@@ -47,7 +48,7 @@ TEST(Simulator, CalibrationThenPassesFollowThePolicy) {
   SimulatorOptions options;
   options.observe.max_per_pass = 5;
   options.observe.every_n_steps = 2;
-  Simulator sim(CorridorCamera(), PaperTarget(), options, Pose2{0, 0, 0}, 1);
+  Simulator sim(SimulatorCorridorCamera(), SimulatorPaperTarget(), options, Pose2{0, 0, 0}, 1);
   sim.DriveThrough({{5.0, 0.0}});
   const std::int64_t t_begin = sim.time_ns();
   const int taken = sim.Calibrate(2);
@@ -87,7 +88,8 @@ TEST(Simulator, CalibrationThenPassesFollowThePolicy) {
 // distance is taken in the covariance's range and its mean compared with the
 // mean rank (the chi-square degrees of freedom).
 TEST(Simulator, OdometryErrorsMatchTheModel) {
-  Simulator sim(CorridorCamera(), PaperTarget(), SimulatorOptions{}, Pose2{0, 0, 0}, 17);
+  Simulator sim(SimulatorCorridorCamera(), SimulatorPaperTarget(), SimulatorOptions{},
+                Pose2{0, 0, 0}, 17);
   for (int lap = 0; lap < 20; ++lap) sim.DriveThrough({{4.0, 0.0}, {4.0, 3.0}, {0.0, 0.0}});
   const Dataset d = sim.MakeDataset("loop", testing::SourceDir() / "config" / "target_paper.yaml");
   const OdometryModel model(d.odometry_noise);
@@ -124,7 +126,8 @@ TEST(Simulator, OdometryErrorsMatchTheModel) {
 
 TEST(Simulator, SameSeedSameRun) {
   auto run = [](std::uint64_t seed) {
-    Simulator sim(CorridorCamera(), PaperTarget(), SimulatorOptions{}, Pose2{0, 0, 0}, seed);
+    Simulator sim(SimulatorCorridorCamera(), SimulatorPaperTarget(), SimulatorOptions{},
+                  Pose2{0, 0, 0}, seed);
     sim.DriveThrough({{5.0, 0.0}});
     sim.Calibrate(2);
     sim.DriveThrough({{9.0, 0.0}});
@@ -143,7 +146,7 @@ TEST(Simulator, SameSeedSameRun) {
 }
 
 TEST(Simulator, UnknownCameraIsAnError) {
-  Simulator sim(CorridorCamera(), PaperTarget(), SimulatorOptions{}, Pose2{}, 1);
+  Simulator sim(SimulatorCorridorCamera(), SimulatorPaperTarget(), SimulatorOptions{}, Pose2{}, 1);
   EXPECT_THROW(sim.Calibrate(7), std::out_of_range);
   EXPECT_THROW(sim.IsCalibrated(7), std::out_of_range);
 }

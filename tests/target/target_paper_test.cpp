@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-TargetModel PaperTarget() {
+TargetModel PaperTargetModel() {
   return LoadTarget(testing::SourceDir() / "config" / "target_paper.yaml");
 }
 
@@ -53,8 +53,8 @@ FittedPlane FitPlane(const TargetModel& target, int panel) {
   return {centroid, normal, max_residual};
 }
 
-TEST(PaperTarget, SixPanelsOf3x3Tags) {
-  const TargetModel target = PaperTarget();
+TEST(PaperTargetModel, SixPanelsOf3x3Tags) {
+  const TargetModel target = PaperTargetModel();
   EXPECT_EQ(target.family(), "tag36h11");
   ASSERT_EQ(target.panels().size(), 6u);
   EXPECT_EQ(target.NumTags(), 54u);
@@ -74,10 +74,10 @@ TEST(PaperTarget, SixPanelsOf3x3Tags) {
   }
 }
 
-TEST(PaperTarget, TagsFormA3x3GridOnEachLetterPage) {
+TEST(PaperTargetModel, TagsFormA3x3GridOnEachLetterPage) {
   // 5.5 cm squares 1.5 cm apart: centres 7 cm apart around the page centre,
   // ids in reading order (first row on top as printed).
-  const TargetModel target = PaperTarget();
+  const TargetModel target = PaperTargetModel();
   for (int k = 0; k < 6; ++k) {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) {
@@ -99,8 +99,8 @@ TEST(PaperTarget, TagsFormA3x3GridOnEachLetterPage) {
   }
 }
 
-TEST(PaperTarget, PanelsAreVerticalUprightAndAtRobotHeight) {
-  const TargetModel target = PaperTarget();
+TEST(PaperTargetModel, PanelsAreVerticalUprightAndAtRobotHeight) {
+  const TargetModel target = PaperTargetModel();
   const auto [lo, hi] = target.ExtentInRobot();
   // Lowest tag corner: panel bottom 0.35 m + (0.2794 - 0.195) / 2 margin.
   EXPECT_NEAR(lo.z(), 0.35 + (0.2794 - 0.195) / 2, 1e-9);
@@ -117,8 +117,8 @@ TEST(PaperTarget, PanelsAreVerticalUprightAndAtRobotHeight) {
   }
 }
 
-TEST(PaperTarget, PlateAnglesRecoveredFromCornerGeometry) {
-  const TargetModel target = PaperTarget();
+TEST(PaperTargetModel, PlateAnglesRecoveredFromCornerGeometry) {
+  const TargetModel target = PaperTargetModel();
   std::vector<FittedPlane> planes;
   for (int k = 0; k < 6; ++k) planes.push_back(FitPlane(target, k));
 
@@ -167,10 +167,10 @@ TEST(PaperTarget, PlateAnglesRecoveredFromCornerGeometry) {
   EXPECT_NEAR(angles[2], 140.0, 1e-6);
 }
 
-TEST(PaperTarget, EachPanelFacesAwayFromTheAxis) {
+TEST(PaperTargetModel, EachPanelFacesAwayFromTheAxis) {
   // A viewer in front of a face (1 m along its normal) sees the printed side:
   // the tags' winding is counter-clockwise on their screen, with p0 bottom-left.
-  const TargetModel target = PaperTarget();
+  const TargetModel target = PaperTargetModel();
   for (int k = 0; k < 6; ++k) {
     const FittedPlane plane = FitPlane(target, k);
     const Eigen::Vector3d eye = plane.centroid + plane.normal;

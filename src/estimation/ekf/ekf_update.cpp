@@ -23,8 +23,8 @@ namespace camnet {
 
 namespace {
 
-constexpr int kR = EkfState::kRobotSize;
-constexpr int kC = EkfState::kCameraSize;
+constexpr int kRobotDim = EkfState::kRobotSize;
+constexpr int kCameraDim = EkfState::kCameraSize;
 
 // Copies the strict upper triangle of the square matrix P onto its lower triangle, tile by
 // tile so both the row-wise reads and the column-wise writes stay in cache.
@@ -70,10 +70,10 @@ ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shar
     H = PredictRelativePoseJacobians(state_.robot_, camera.xyz_rpy);
   }
 
-  Eigen::MatrixXd PHt(P.rows(), kC);
-  PHt.noalias() = P.leftCols<kR>() * H.robot.transpose();
-  PHt.noalias() += P.middleCols<kC>(o) * H.camera.transpose();
-  Mat6 S = H.robot * PHt.topRows<kR>() + H.camera * PHt.middleRows<kC>(o) + C;
+  Eigen::MatrixXd PHt(P.rows(), kCameraDim);
+  PHt.noalias() = P.leftCols<kRobotDim>() * H.robot.transpose();
+  PHt.noalias() += P.middleCols<kCameraDim>(o) * H.camera.transpose();
+  Mat6 S = H.robot * PHt.topRows<kRobotDim>() + H.camera * PHt.middleRows<kCameraDim>(o) + C;
   S = 0.5 * (S + S.transpose());
   const Eigen::LLT<Mat6> llt(S);
   if (llt.info() != Eigen::Success) {
@@ -129,11 +129,11 @@ void Ekf::JosephUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& K, con
   if (E.squaredNorm() <= 1e-16 * F.squaredNorm()) {
     P.selfadjointView<Eigen::Upper>().rankUpdate(F, -1.0);
   } else {
-    Eigen::MatrixXd A(n, 2 * kC);
-    A.leftCols<kC>() = E;
-    A.rightCols<kC>() = F;
+    Eigen::MatrixXd A(n, 2 * kCameraDim);
+    A.leftCols<kCameraDim>() = E;
+    A.rightCols<kCameraDim>() = F;
     Eigen::MatrixXd B = A;
-    B.rightCols<kC>() *= -1.0;
+    B.rightCols<kCameraDim>() *= -1.0;
     P.triangularView<Eigen::Upper>() += A * B.transpose();
   }
   MirrorUpperToLower(P);
@@ -154,7 +154,7 @@ void Ekf::ApplyCorrection(const Eigen::VectorXd& dx) {
   auto P = state_.MutableCovariance();
   for (EkfCamera& camera : state_.cameras_) {
     Vec6& c = camera.xyz_rpy;
-    c += dx.segment<kC>(camera.offset);
+    c += dx.segment<kCameraDim>(camera.offset);
     // Past +-90 deg, (roll, pitch, yaw) and (roll + pi, +-pi - pitch, yaw + pi) are the same
     // rotation; switching to the second keeps pitch in range, and since d(+-pi - pitch) =
     // -d pitch the pitch row and column of P change sign.

@@ -24,7 +24,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double SecondsSince(Clock::time_point start) {
+double SecondsSinceStart(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
@@ -85,7 +85,7 @@ PoseGraphSummary Optimize(const PoseGraphOptions& options, typename Traits::Grap
       }
       break;
   }
-  summary.initialization_seconds = SecondsSince(init_start);
+  summary.initialization_seconds = SecondsSinceStart(init_start);
   summary.initial_half_chi2 = HalfChi2(*graph, options.information);
   summary.initial_sesync = SeSyncObjective(*graph);
 
@@ -135,7 +135,7 @@ PoseGraphSummary Optimize(const PoseGraphOptions& options, typename Traits::Grap
   ceres::Solver::Summary ceres_summary;
   const Clock::time_point solve_start = Clock::now();
   ceres::Solve(solver_options, &problem, &ceres_summary);
-  summary.solve_seconds = SecondsSince(solve_start);
+  summary.solve_seconds = SecondsSinceStart(solve_start);
   summary.linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
   summary.evaluation_seconds = ceres_summary.residual_evaluation_time_in_seconds +
                                ceres_summary.jacobian_evaluation_time_in_seconds;
