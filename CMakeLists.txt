@@ -16,6 +16,17 @@ option(CAMNET_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 # is compiled with libFuzzer's coverage instrumentation; only the fuzz targets link libFuzzer.
 option(CAMNET_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
+# A unity build compiles each target's sources in batches of 8 as one translation unit, so the
+# heavy headers (Eigen, Ceres, gtest, CLI11) are parsed and their templates instantiated once per
+# batch instead of once per file (docs/performance.md, "Build time"). File-local names must
+# therefore be unique within a target. OFF suits edit-compile loops: a change then recompiles
+# one file, not its batch.
+option(CAMNET_UNITY_BUILD "Compile sources in batches (unity build)" ON)
+if(CAMNET_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 add_compile_options(-Wall -Wextra)
 # A compiler cache when there is one (the build works the same without it).
 find_program(CAMNET_CCACHE ccache)

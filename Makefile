@@ -1,6 +1,8 @@
 # Thin convenience targets over CMake. The two a new user needs:
 #   make demo   installs what is missing, builds, runs the default office scenario
 #   make test   installs what is missing, builds, runs every test
+# CMAKE_ARGS is passed to the configure step, e.g. make test CMAKE_ARGS=-DCAMNET_UNITY_BUILD=OFF
+# (one translation unit per file: faster edit-compile loops, a slower cold build).
 PRESET ?= release
 BUILD_DIR ?= build/$(PRESET)
 JOBS ?= $(shell nproc)
@@ -25,7 +27,7 @@ deps-asan:
 	@bash apps/scripts/install_deps.sh asan
 
 configure:
-	@cmake --preset $(PRESET) >/dev/null
+	@cmake --preset $(PRESET) $(CMAKE_ARGS) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
