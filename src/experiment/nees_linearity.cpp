@@ -69,7 +69,7 @@ struct UpdateValues {
   }
 };
 
-Json PooledJson(const PooledNees& p) {
+Json LinearityPooledJson(const PooledNees& p) {
   Json o;
   o["runs"] = p.samples;
   o["average_nees"] = p.average;
@@ -79,13 +79,13 @@ Json PooledJson(const PooledNees& p) {
 
 Json SplitJson(const NeesSplitSummary& s) {
   Json o;
-  o["nees"] = PooledJson(s.nees);
-  o["shadow"] = PooledJson(s.shadow);
-  o["nonlinear"] = PooledJson(s.nonlinear);
-  o["nonlinear_from_propagation"] = PooledJson(s.propagation);
-  o["nonlinear_from_placement"] = PooledJson(s.placement);
-  o["nonlinear_from_update"] = PooledJson(s.update);
-  o["nonlinear_from_placement_and_update"] = PooledJson(s.placement_and_update);
+  o["nees"] = LinearityPooledJson(s.nees);
+  o["shadow"] = LinearityPooledJson(s.shadow);
+  o["nonlinear"] = LinearityPooledJson(s.nonlinear);
+  o["nonlinear_from_propagation"] = LinearityPooledJson(s.propagation);
+  o["nonlinear_from_placement"] = LinearityPooledJson(s.placement);
+  o["nonlinear_from_update"] = LinearityPooledJson(s.update);
+  o["nonlinear_from_placement_and_update"] = LinearityPooledJson(s.placement_and_update);
   return o;
 }
 

@@ -24,7 +24,7 @@ using ekf_testing::CameraLookingAt;
 using ekf_testing::Chi2Quantile;
 using ekf_testing::RandomCovariance;
 
-class MapTruth final : public EkfTruth {
+class ProbeMapTruth final : public EkfTruth {
  public:
   std::map<std::int64_t, Pose2> robot;
   std::map<int, Pose3> cameras;
@@ -40,7 +40,7 @@ class MapTruth final : public EkfTruth {
 // a return to the first (a revisit). The noises are scale times draws from Q0, C0, so runs at
 // two scales with one seed see the same noise up to that factor.
 struct ProbeRun {
-  std::shared_ptr<MapTruth> truth = std::make_shared<MapTruth>();
+  std::shared_ptr<ProbeMapTruth> truth = std::make_shared<ProbeMapTruth>();
   std::vector<Pose2> increments;
   Mat3 Q0;
   Mat6 C0;

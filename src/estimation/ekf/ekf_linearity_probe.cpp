@@ -15,8 +15,8 @@ namespace camnet {
 
 namespace {
 
-constexpr int kR = EkfState::kRobotSize;
-constexpr int kC = EkfState::kCameraSize;
+constexpr int kRobotDim = EkfState::kRobotSize;
+constexpr int kCameraDim = EkfState::kCameraSize;
 
 Vec3 RobotError(const Pose2& estimate, const Pose2& truth) {
   return Vec3(estimate.x - truth.x, estimate.y - truth.y, WrapAngle(estimate.theta - truth.theta));
@@ -39,20 +39,21 @@ EkfLinearityProbe::EkfLinearityProbe(std::shared_ptr<const EkfTruth> truth)
 
 Eigen::VectorXd EkfLinearityProbe::ErrorSet::Gather(const EkfState& state) const {
   Eigen::VectorXd e(state.Dim());
-  e.head<kR>() = robot;
+  e.head<kRobotDim>() = robot;
   for (const EkfCamera& camera : state.Cameras()) {
-    e.segment<kC>(camera.offset) = cameras.at(camera.cam);
+    e.segment<kCameraDim>(camera.offset) = cameras.at(camera.cam);
   }
   for (const EkfRobotClone& clone : state.Clones())
-    e.segment<kR>(clone.offset) = clones.at(clone.cam);
+    e.segment<kRobotDim>(clone.offset) = clones.at(clone.cam);
   return e;
 }
 
 void EkfLinearityProbe::ErrorSet::Scatter(const EkfState& state, const Eigen::VectorXd& e) {
-  robot = e.head<kR>();
+  robot = e.head<kRobotDim>();
   for (const EkfCamera& camera : state.Cameras())
-    cameras[camera.cam] = e.segment<kC>(camera.offset);
-  for (const EkfRobotClone& clone : state.Clones()) clones[clone.cam] = e.segment<kR>(clone.offset);
+    cameras[camera.cam] = e.segment<kCameraDim>(camera.offset);
+  for (const EkfRobotClone& clone : state.Clones())
+    clones[clone.cam] = e.segment<kRobotDim>(clone.offset);
 }
 
 void EkfLinearityProbe::Propagate(std::int64_t t_before, std::int64_t t_after, const Pose2& robot,
@@ -101,16 +102,16 @@ void EkfLinearityProbe::Augment(int cam, std::int64_t t_ns, const Pose2& robot,
 
 Eigen::VectorXd EkfLinearityProbe::ActualError(const EkfState& state) const {
   Eigen::VectorXd e(state.Dim());
-  e.head<kR>() = RobotError(state.Robot(), truth_->RobotAt(state.TimeNs()));
+  e.head<kRobotDim>() = RobotError(state.Robot(), truth_->RobotAt(state.TimeNs()));
   for (const EkfCamera& camera : state.Cameras()) {
     const Vec6 truth = TrueXyzRpyNear(truth_->CameraPose(camera.cam), camera.xyz_rpy);
     Vec6 d = camera.xyz_rpy - truth;
     d[3] = WrapAngle(d[3]);
     d[5] = WrapAngle(d[5]);
-    e.segment<kC>(camera.offset) = d;
+    e.segment<kCameraDim>(camera.offset) = d;
   }
   for (const EkfRobotClone& clone : state.Clones()) {
-    e.segment<kR>(clone.offset) = RobotError(clone.pose, truth_->RobotAt(clone.t_ns));
+    e.segment<kRobotDim>(clone.offset) = RobotError(clone.pose, truth_->RobotAt(clone.t_ns));
   }
   return e;
 }
@@ -134,11 +135,11 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   const RelativePoseJacobians H = PredictRelativePoseJacobians(robot_true, cam_true);
   const Eigen::VectorXd e = ActualError(state);
   const Vec6 r_linear =
-      nu - H.robot * e.head<kR>() - H.camera * e.segment<kC>(camera.offset).eval();
+      nu - H.robot * e.head<kRobotDim>() - H.camera * e.segment<kCameraDim>(camera.offset).eval();
   const Vec6 d = r - r_linear;
   Eigen::VectorXd e_s = sets_[0].Gather(state);
-  const Vec6 r_shadow =
-      nu - H.robot * e_s.head<kR>() - H.camera * e_s.segment<kC>(camera.offset).eval();
+  const Vec6 r_shadow = nu - H.robot * e_s.head<kRobotDim>() -
+                        H.camera * e_s.segment<kCameraDim>(camera.offset).eval();
 
   const auto whiten = [&L](const Vec6& v) {
     return L.triangularView<Eigen::Lower>().solve(v).squaredNorm();
@@ -171,13 +172,14 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   sets_[0].Scatter(state, e_s);
   for (int i = 1; i < kSets; ++i) {
     Eigen::VectorXd delta = sets_[i].Gather(state);
-    const Vec6 H_delta = H.robot * delta.head<kR>() + H.camera * delta.segment<kC>(camera.offset);
+    const Vec6 H_delta =
+        H.robot * delta.head<kRobotDim>() + H.camera * delta.segment<kCameraDim>(camera.offset);
     delta -= K * H_delta;
     if (i == 1 + static_cast<int>(Source::kUpdate)) delta += K * d;
     sets_[i].Scatter(state, delta);
   }
-  pending_Kd_.head<kR>() = K.topRows<kR>() * d;
-  pending_Kd_.tail<kC>() = K.middleRows<kC>(camera.offset) * d;
+  pending_Kd_.head<kRobotDim>() = K.topRows<kRobotDim>() * d;
+  pending_Kd_.tail<kCameraDim>() = K.middleRows<kCameraDim>(camera.offset) * d;
   pending_cam_ = cam;
 }
 
@@ -186,10 +188,10 @@ void EkfLinearityProbe::AfterUpdate(const EkfState& state) {
   const int o = state.Camera(pending_cam_).offset;
   const auto P = state.Covariance();
   Eigen::Matrix<double, 9, 9> joint;
-  joint.topLeftCorner<kR, kR>() = P.topLeftCorner<kR, kR>();
-  joint.topRightCorner<kR, kC>() = P.block<kR, kC>(0, o);
-  joint.bottomLeftCorner<kC, kR>() = P.block<kC, kR>(o, 0);
-  joint.bottomRightCorner<kC, kC>() = P.block<kC, kC>(o, o);
+  joint.topLeftCorner<kRobotDim, kRobotDim>() = P.topLeftCorner<kRobotDim, kRobotDim>();
+  joint.topRightCorner<kRobotDim, kCameraDim>() = P.block<kRobotDim, kCameraDim>(0, o);
+  joint.bottomLeftCorner<kCameraDim, kRobotDim>() = P.block<kCameraDim, kRobotDim>(o, 0);
+  joint.bottomRightCorner<kCameraDim, kCameraDim>() = P.block<kCameraDim, kCameraDim>(o, o);
   updates_.back().posterior_nonlinear = Mahalanobis<9>(pending_Kd_, joint);
   pending_cam_ = -1;
 }
@@ -209,20 +211,20 @@ EkfLinearityReport EkfLinearityProbe::Report(
   for (int i = 0; i < 3; ++i) parts[i] = sets_[1 + i].Gather(state);
   const auto P = state.Covariance();
   for (const EkfCamera& camera : state.Cameras()) {
-    Mat6 C = P.block<kC, kC>(camera.offset, camera.offset);
+    Mat6 C = P.block<kCameraDim, kCameraDim>(camera.offset, camera.offset);
     if (const auto it = bias_covariance_xyz_rpy.find(camera.cam);
         it != bias_covariance_xyz_rpy.end()) {
       C += it->second;
     }
     const auto nees = [&](const Eigen::VectorXd& v) {
-      return Mahalanobis<6>(Vec6(v.segment<kC>(camera.offset)), C);
+      return Mahalanobis<6>(Vec6(v.segment<kCameraDim>(camera.offset)), C);
     };
     report.cameras.push_back({camera.cam, nees(e), nees(e_s), nees(e - e_s), nees(parts[0]),
                               nees(parts[1]), nees(parts[2]), nees(parts[1] + parts[2])});
   }
-  const Mat3 P_rr = P.topLeftCorner<kR, kR>();
+  const Mat3 P_rr = P.topLeftCorner<kRobotDim, kRobotDim>();
   const auto nees = [&](const Eigen::VectorXd& v) {
-    return Mahalanobis<3>(Vec3(v.head<kR>()), P_rr);
+    return Mahalanobis<3>(Vec3(v.head<kRobotDim>()), P_rr);
   };
   report.robot = {-1,
                   nees(e),
