@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
 
 namespace camnet::testing {
@@ -21,6 +22,12 @@ inline std::filesystem::path SharedDataDir() {
 }
 
 inline std::filesystem::path SourceDir() { return CAMNET_SOURCE_DIR; }
+
+// A uniform draw in [lo, hi). One definition for every test folder's helpers: a unity build
+// puts several test files, and the helper headers they include, in one translation unit.
+inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
 
 }  // namespace camnet::testing
 

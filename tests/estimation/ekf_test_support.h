@@ -16,12 +16,11 @@
 #include "camnet/geometry/pose3.h"
 #include "camnet/geometry/rpy.h"
 #include "camnet/geometry/so3.h"
+#include "test_support.h"
 
 namespace camnet::ekf_testing {
 
-inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+using camnet::testing::Uniform;
 
 // A standard-normal vector.
 template <int N>

@@ -19,14 +19,11 @@
 #include "camnet/geometry/pose2.h"
 #include "camnet/geometry/pose3.h"
 #include "camnet/geometry/types.h"
+#include "test_support.h"
 
 namespace camnet::testing {
 
 inline constexpr double kPi = std::numbers::pi;
-
-inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
 
 inline Vec3 RandomUnitVector(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "camnet/geometry/types.h"
+#include "test_support.h"
 
 namespace camnet::testing {
 
@@ -19,10 +20,6 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kNumericStep = 1e-6;
 // How many random points each Jacobian test visits.
 inline constexpr int kRandomPoints = 200;
-
-inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
 
 inline Vec3 UniformVec3(std::mt19937_64& rng, double lo, double hi) {
   return Vec3(Uniform(rng, lo, hi), Uniform(rng, lo, hi), Uniform(rng, lo, hi));
