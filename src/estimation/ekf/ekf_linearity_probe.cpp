@@ -15,8 +15,8 @@ namespace camnet {
 
 namespace {
 
-constexpr int kRobotDim = EkfState::kRobotSize;
-constexpr int kCameraDim = EkfState::kCameraSize;
+constexpr int kProbeRobotDim = EkfState::kRobotSize;
+constexpr int kProbeCameraDim = EkfState::kCameraSize;
 
 Vec3 RobotError(const Pose2& estimate, const Pose2& truth) {
   return Vec3(estimate.x - truth.x, estimate.y - truth.y, WrapAngle(estimate.theta - truth.theta));
@@ -39,21 +39,21 @@ EkfLinearityProbe::EkfLinearityProbe(std::shared_ptr<const EkfTruth> truth)
 
 Eigen::VectorXd EkfLinearityProbe::ErrorSet::Gather(const EkfState& state) const {
   Eigen::VectorXd e(state.Dim());
-  e.head<kRobotDim>() = robot;
+  e.head<kProbeRobotDim>() = robot;
   for (const EkfCamera& camera : state.Cameras()) {
-    e.segment<kCameraDim>(camera.offset) = cameras.at(camera.cam);
+    e.segment<kProbeCameraDim>(camera.offset) = cameras.at(camera.cam);
   }
   for (const EkfRobotClone& clone : state.Clones())
-    e.segment<kRobotDim>(clone.offset) = clones.at(clone.cam);
+    e.segment<kProbeRobotDim>(clone.offset) = clones.at(clone.cam);
   return e;
 }
 
 void EkfLinearityProbe::ErrorSet::Scatter(const EkfState& state, const Eigen::VectorXd& e) {
-  robot = e.head<kRobotDim>();
+  robot = e.head<kProbeRobotDim>();
   for (const EkfCamera& camera : state.Cameras())
-    cameras[camera.cam] = e.segment<kCameraDim>(camera.offset);
+    cameras[camera.cam] = e.segment<kProbeCameraDim>(camera.offset);
   for (const EkfRobotClone& clone : state.Clones())
-    clones[clone.cam] = e.segment<kRobotDim>(clone.offset);
+    clones[clone.cam] = e.segment<kProbeRobotDim>(clone.offset);
 }
 
 void EkfLinearityProbe::Propagate(std::int64_t t_before, std::int64_t t_after, const Pose2& robot,
@@ -102,16 +102,16 @@ void EkfLinearityProbe::Augment(int cam, std::int64_t t_ns, const Pose2& robot,
 
 Eigen::VectorXd EkfLinearityProbe::ActualError(const EkfState& state) const {
   Eigen::VectorXd e(state.Dim());
-  e.head<kRobotDim>() = RobotError(state.Robot(), truth_->RobotAt(state.TimeNs()));
+  e.head<kProbeRobotDim>() = RobotError(state.Robot(), truth_->RobotAt(state.TimeNs()));
   for (const EkfCamera& camera : state.Cameras()) {
     const Vec6 truth = TrueXyzRpyNear(truth_->CameraPose(camera.cam), camera.xyz_rpy);
     Vec6 d = camera.xyz_rpy - truth;
     d[3] = WrapAngle(d[3]);
     d[5] = WrapAngle(d[5]);
-    e.segment<kCameraDim>(camera.offset) = d;
+    e.segment<kProbeCameraDim>(camera.offset) = d;
   }
   for (const EkfRobotClone& clone : state.Clones()) {
-    e.segment<kRobotDim>(clone.offset) = RobotError(clone.pose, truth_->RobotAt(clone.t_ns));
+    e.segment<kProbeRobotDim>(clone.offset) = RobotError(clone.pose, truth_->RobotAt(clone.t_ns));
   }
   return e;
 }
@@ -134,12 +134,12 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   const Vec6 nu = BoxMinus(T_cam_robot, PredictRelativePose(robot_true, cam_true));
   const RelativePoseJacobians H = PredictRelativePoseJacobians(robot_true, cam_true);
   const Eigen::VectorXd e = ActualError(state);
-  const Vec6 r_linear =
-      nu - H.robot * e.head<kRobotDim>() - H.camera * e.segment<kCameraDim>(camera.offset).eval();
+  const Vec6 r_linear = nu - H.robot * e.head<kProbeRobotDim>() -
+                        H.camera * e.segment<kProbeCameraDim>(camera.offset).eval();
   const Vec6 d = r - r_linear;
   Eigen::VectorXd e_s = sets_[0].Gather(state);
-  const Vec6 r_shadow = nu - H.robot * e_s.head<kRobotDim>() -
-                        H.camera * e_s.segment<kCameraDim>(camera.offset).eval();
+  const Vec6 r_shadow = nu - H.robot * e_s.head<kProbeRobotDim>() -
+                        H.camera * e_s.segment<kProbeCameraDim>(camera.offset).eval();
 
   const auto whiten = [&L](const Vec6& v) {
     return L.triangularView<Eigen::Lower>().solve(v).squaredNorm();
@@ -172,14 +172,14 @@ void EkfLinearityProbe::Update(const EkfState& state, int cam, std::int64_t t_ns
   sets_[0].Scatter(state, e_s);
   for (int i = 1; i < kSets; ++i) {
     Eigen::VectorXd delta = sets_[i].Gather(state);
-    const Vec6 H_delta =
-        H.robot * delta.head<kRobotDim>() + H.camera * delta.segment<kCameraDim>(camera.offset);
+    const Vec6 H_delta = H.robot * delta.head<kProbeRobotDim>() +
+                         H.camera * delta.segment<kProbeCameraDim>(camera.offset);
     delta -= K * H_delta;
     if (i == 1 + static_cast<int>(Source::kUpdate)) delta += K * d;
     sets_[i].Scatter(state, delta);
   }
-  pending_Kd_.head<kRobotDim>() = K.topRows<kRobotDim>() * d;
-  pending_Kd_.tail<kCameraDim>() = K.middleRows<kCameraDim>(camera.offset) * d;
+  pending_Kd_.head<kProbeRobotDim>() = K.topRows<kProbeRobotDim>() * d;
+  pending_Kd_.tail<kProbeCameraDim>() = K.middleRows<kProbeCameraDim>(camera.offset) * d;
   pending_cam_ = cam;
 }
 
@@ -188,10 +188,14 @@ void EkfLinearityProbe::AfterUpdate(const EkfState& state) {
   const int o = state.Camera(pending_cam_).offset;
   const auto P = state.Covariance();
   Eigen::Matrix<double, 9, 9> joint;
-  joint.topLeftCorner<kRobotDim, kRobotDim>() = P.topLeftCorner<kRobotDim, kRobotDim>();
-  joint.topRightCorner<kRobotDim, kCameraDim>() = P.block<kRobotDim, kCameraDim>(0, o);
-  joint.bottomLeftCorner<kCameraDim, kRobotDim>() = P.block<kCameraDim, kRobotDim>(o, 0);
-  joint.bottomRightCorner<kCameraDim, kCameraDim>() = P.block<kCameraDim, kCameraDim>(o, o);
+  joint.topLeftCorner<kProbeRobotDim, kProbeRobotDim>() =
+      P.topLeftCorner<kProbeRobotDim, kProbeRobotDim>();
+  joint.topRightCorner<kProbeRobotDim, kProbeCameraDim>() =
+      P.block<kProbeRobotDim, kProbeCameraDim>(0, o);
+  joint.bottomLeftCorner<kProbeCameraDim, kProbeRobotDim>() =
+      P.block<kProbeCameraDim, kProbeRobotDim>(o, 0);
+  joint.bottomRightCorner<kProbeCameraDim, kProbeCameraDim>() =
+      P.block<kProbeCameraDim, kProbeCameraDim>(o, o);
   updates_.back().posterior_nonlinear = Mahalanobis<9>(pending_Kd_, joint);
   pending_cam_ = -1;
 }
@@ -211,20 +215,20 @@ EkfLinearityReport EkfLinearityProbe::Report(
   for (int i = 0; i < 3; ++i) parts[i] = sets_[1 + i].Gather(state);
   const auto P = state.Covariance();
   for (const EkfCamera& camera : state.Cameras()) {
-    Mat6 C = P.block<kCameraDim, kCameraDim>(camera.offset, camera.offset);
+    Mat6 C = P.block<kProbeCameraDim, kProbeCameraDim>(camera.offset, camera.offset);
     if (const auto it = bias_covariance_xyz_rpy.find(camera.cam);
         it != bias_covariance_xyz_rpy.end()) {
       C += it->second;
     }
     const auto nees = [&](const Eigen::VectorXd& v) {
-      return Mahalanobis<6>(Vec6(v.segment<kCameraDim>(camera.offset)), C);
+      return Mahalanobis<6>(Vec6(v.segment<kProbeCameraDim>(camera.offset)), C);
     };
     report.cameras.push_back({camera.cam, nees(e), nees(e_s), nees(e - e_s), nees(parts[0]),
                               nees(parts[1]), nees(parts[2]), nees(parts[1] + parts[2])});
   }
-  const Mat3 P_rr = P.topLeftCorner<kRobotDim, kRobotDim>();
+  const Mat3 P_rr = P.topLeftCorner<kProbeRobotDim, kProbeRobotDim>();
   const auto nees = [&](const Eigen::VectorXd& v) {
-    return Mahalanobis<3>(Vec3(v.head<kRobotDim>()), P_rr);
+    return Mahalanobis<3>(Vec3(v.head<kProbeRobotDim>()), P_rr);
   };
   report.robot = {-1,
                   nees(e),
