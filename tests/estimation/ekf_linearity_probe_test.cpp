@@ -22,25 +22,14 @@ namespace {
 
 using ekf_testing::CameraLookingAt;
 using ekf_testing::Chi2Quantile;
+using ekf_testing::MapTruth;
 using ekf_testing::RandomCovariance;
-
-class ProbeMapTruth final : public EkfTruth {
- public:
-  std::map<std::int64_t, Pose2> robot;
-  std::map<int, Pose3> cameras;
-  Pose2 RobotAt(std::int64_t t_ns) const override {
-    auto it = robot.upper_bound(t_ns);
-    if (it == robot.begin()) throw std::out_of_range("no pose");
-    return std::prev(it)->second;
-  }
-  Pose3 CameraPose(int cam) const override { return cameras.at(cam); }
-};
 
 // A run past two cameras, the second met after a turn and a stretch without measurements, then
 // a return to the first (a revisit). The noises are scale times draws from Q0, C0, so runs at
 // two scales with one seed see the same noise up to that factor.
 struct ProbeRun {
-  std::shared_ptr<ProbeMapTruth> truth = std::make_shared<ProbeMapTruth>();
+  std::shared_ptr<MapTruth> truth = std::make_shared<MapTruth>();
   std::vector<Pose2> increments;
   Mat3 Q0;
   Mat6 C0;

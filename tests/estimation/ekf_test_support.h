@@ -8,10 +8,15 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <map>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "camnet/core/relative_pose_measurement.h"
+#include "camnet/estimation/ekf/ekf_truth.h"
 #include "camnet/geometry/pose2.h"
 #include "camnet/geometry/pose3.h"
 #include "camnet/geometry/rpy.h"
@@ -143,5 +148,19 @@ inline double Chi2Quantile(double p, double k) {
   const double a = 2.0 / (9.0 * k);
   return k * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
 }
+
+// The truth an ideal EKF reads (EkfTruth), from tables: the robot's pose holds from its time
+// stamp until the next one.
+class MapTruth final : public EkfTruth {
+ public:
+  std::map<std::int64_t, Pose2> robot;
+  std::map<int, Pose3> cameras;
+  Pose2 RobotAt(std::int64_t t_ns) const override {
+    auto it = robot.upper_bound(t_ns);
+    if (it == robot.begin()) throw std::out_of_range("no pose");
+    return std::prev(it)->second;
+  }
+  Pose3 CameraPose(int cam) const override { return cameras.at(cam); }
+};
 
 }  // namespace camnet::ekf_testing

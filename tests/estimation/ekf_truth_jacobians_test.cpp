@@ -18,20 +18,9 @@ namespace camnet {
 namespace {
 
 using ekf_testing::CameraLookingAt;
+using ekf_testing::MapTruth;
 using ekf_testing::NoisyMeasurement;
 using ekf_testing::RandomCovariance;
-
-class MapTruth final : public EkfTruth {
- public:
-  std::map<std::int64_t, Pose2> robot;
-  std::map<int, Pose3> cameras;
-  Pose2 RobotAt(std::int64_t t_ns) const override {
-    auto it = robot.upper_bound(t_ns);
-    if (it == robot.begin()) throw std::out_of_range("no pose");
-    return std::prev(it)->second;
-  }
-  Pose3 CameraPose(int cam) const override { return cameras.at(cam); }
-};
 
 // A run past two cameras: the true poses, and the noisy (or exact) odometry and measurements.
 struct TruthRun {
