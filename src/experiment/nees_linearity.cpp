@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "experiment/pooled_nees_json.h"
+
 namespace camnet {
 namespace {
 
@@ -69,23 +71,15 @@ struct UpdateValues {
   }
 };
 
-Json LinearityPooledJson(const PooledNees& p) {
-  Json o;
-  o["runs"] = p.samples;
-  o["average_nees"] = p.average;
-  o["band"] = {p.band.lower, p.band.upper};
-  return o;
-}
-
 Json SplitJson(const NeesSplitSummary& s) {
   Json o;
-  o["nees"] = LinearityPooledJson(s.nees);
-  o["shadow"] = LinearityPooledJson(s.shadow);
-  o["nonlinear"] = LinearityPooledJson(s.nonlinear);
-  o["nonlinear_from_propagation"] = LinearityPooledJson(s.propagation);
-  o["nonlinear_from_placement"] = LinearityPooledJson(s.placement);
-  o["nonlinear_from_update"] = LinearityPooledJson(s.update);
-  o["nonlinear_from_placement_and_update"] = LinearityPooledJson(s.placement_and_update);
+  o["nees"] = PooledNeesJson(s.nees);
+  o["shadow"] = PooledNeesJson(s.shadow);
+  o["nonlinear"] = PooledNeesJson(s.nonlinear);
+  o["nonlinear_from_propagation"] = PooledNeesJson(s.propagation);
+  o["nonlinear_from_placement"] = PooledNeesJson(s.placement);
+  o["nonlinear_from_update"] = PooledNeesJson(s.update);
+  o["nonlinear_from_placement_and_update"] = PooledNeesJson(s.placement_and_update);
   return o;
 }
 

@@ -12,21 +12,12 @@
 #include "camnet/pipeline/ekf_ground_truth.h"
 #include "camnet/pipeline/run_mapping.h"
 #include "camnet/sim/scenario_runner.h"
+#include "experiment/pooled_nees_json.h"
 
 namespace camnet {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-Json PooledJson(const PooledNees& p) {
-  Json o;
-  o["runs"] = p.samples;
-  o["dof"] = p.dof;
-  o["average_nees"] = p.average;
-  o["band"] = {p.band.lower, p.band.upper};
-  o["inside"] = p.inside;
-  return o;
-}
 
 }  // namespace
 
@@ -140,13 +131,13 @@ std::string NeesStudyJson(const std::string& scenario_file, int seeds, int first
   j["first_estimate_propagation"] = ekf.first_estimate_propagation;
   j["ekf_jacobians"] = EkfJacobiansName(ekf);
   for (const auto& [cam, pooled] : s.cameras)
-    j["cameras"][std::to_string(cam)] = PooledJson(pooled);
-  j["cameras_pooled"] = PooledJson(s.cameras_pooled);
-  j["robot_final"] = PooledJson(s.robot_final);
+    j["cameras"][std::to_string(cam)] = PooledNeesJson(pooled);
+  j["cameras_pooled"] = PooledNeesJson(s.cameras_pooled);
+  j["robot_final"] = PooledNeesJson(s.robot_final);
   for (const auto& [cam, pooled] : s.dead_reckoning_cameras)
-    j["dead_reckoning_cameras"][std::to_string(cam)] = PooledJson(pooled);
-  j["dead_reckoning_cameras_pooled"] = PooledJson(s.dead_reckoning_cameras_pooled);
-  j["dead_reckoning_robot_final"] = PooledJson(s.dead_reckoning_robot_final);
+    j["dead_reckoning_cameras"][std::to_string(cam)] = PooledNeesJson(pooled);
+  j["dead_reckoning_cameras_pooled"] = PooledNeesJson(s.dead_reckoning_cameras_pooled);
+  j["dead_reckoning_robot_final"] = PooledNeesJson(s.dead_reckoning_robot_final);
   j["gated_out"] = s.gated_out;
   j["observations"] = s.observations;
   j["delayed_placements"] = s.delayed_placements;

@@ -1,5 +1,5 @@
 #pragma once
-// What smoothing.cpp and smoothing_move_test.cpp share (camnet/pipeline/smoothing.h).
+// What smoothing.cpp and smoothing_per_pass_solves.cpp share (camnet/pipeline/smoothing.h).
 
 #include "camnet/pipeline/smoothing.h"
 

@@ -1,4 +1,4 @@
-// The smoother with the moved-camera test (camnet/pipeline/smoother_move_test.h): the plain
+// The smoother's solves for the moved-camera test (camnet/pipeline/smoother_move_test.h): the plain
 // solve, the per-pass solve and the test, and the solve split at the moves found.
 
 #include <algorithm>
