@@ -78,6 +78,9 @@ TEST_P(ChainMapCovarianceTest, BlocksAreThoseOfTheDenseInverse) {
     if (m > 0) {
       worst =
           std::max(worst, MaxRelative(covariance.ChainMapCross(i), Sigma.block(k * i, c0, k, m)));
+    } else {
+      EXPECT_EQ(covariance.ChainMapCross(i).rows(), k);
+      EXPECT_EQ(covariance.ChainMapCross(i).cols(), 0);
     }
   }
   // An arbitrary linear map of everything.

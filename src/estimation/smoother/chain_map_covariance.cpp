@@ -103,6 +103,9 @@ ChainMapCovariance::ChainMapCovariance(const Eigen::SparseMatrix<double>& inform
 
 Eigen::MatrixXd ChainMapCovariance::SolveChain(const Eigen::MatrixXd& Y) const {
   const int r = static_cast<int>(Y.cols());
+  // No columns (a map of size 0): nothing to solve. Eigen's blocks of an empty matrix at a
+  // non-zero row offset are pointer arithmetic on a null pointer (UBSan).
+  if (r == 0) return Eigen::MatrixXd(k_ * n_, 0);
   Eigen::MatrixXd Z = Y;
   // Forward: Z_i = Y_i − E_iᵀ S_{i−1}⁻¹ Z_{i−1}.
   for (int i = 1; i < n_; ++i) {
@@ -134,6 +137,7 @@ Eigen::MatrixXd ChainMapCovariance::ChainMapCross(int i) const {
     throw std::invalid_argument("ChainMapCovariance::ChainMapCross: no chain block " +
                                 std::to_string(i));
   }
+  if (m_ == 0) return Eigen::MatrixXd(k_, 0);
   return -X_.middleRows(k_ * i, k_) * map_covariance_;
 }
 
