@@ -59,9 +59,22 @@ bool FloorPlan::Occupied(int col, int row) const {
   return occupied_[static_cast<std::size_t>(row) * width_ + col] != 0;
 }
 
+namespace {
+
+// floor(cells) as an int for a plan `size` cells wide. A coordinate more than a cell outside
+// (or NaN) becomes -1 or size + 1: still outside, with no conversion of a value out of int's
+// range (undefined behaviour, e.g. for a point 1e67 m away).
+int FloorCell(double cells, int size) {
+  if (!(cells >= -1.0)) return -1;
+  if (cells >= size + 1.0) return size + 1;
+  return static_cast<int>(std::floor(cells));
+}
+
+}  // namespace
+
 void FloorPlan::CellOf(const Eigen::Vector2d& p, int* col, int* row) const {
-  *col = static_cast<int>(std::floor((p.x() - origin_.x()) / mpp_.x()));
-  *row = height_ - 1 - static_cast<int>(std::floor((p.y() - origin_.y()) / mpp_.y()));
+  *col = FloorCell((p.x() - origin_.x()) / mpp_.x(), width_);
+  *row = height_ - 1 - FloorCell((p.y() - origin_.y()) / mpp_.y(), height_);
 }
 
 Eigen::Vector2d FloorPlan::CellCenter(int col, int row) const {
@@ -87,6 +100,12 @@ bool FloorPlan::SegmentBlocked(const Eigen::Vector2d& a, const Eigen::Vector2d& 
   const double w0 = (a.y() - origin_.y()) / mpp_.y();
   const double u1 = (b.x() - origin_.x()) / mpp_.x();
   const double w1 = (b.y() - origin_.y()) / mpp_.y();
+  // Outside the image is occupied, and the traversal tests both end cells: an end outside (or
+  // not finite) blocks. The casts below then stay in range.
+  const auto inside = [](double c, int size) { return c >= 0.0 && c < size; };
+  if (!inside(u0, width_) || !inside(w0, height_) || !inside(u1, width_) || !inside(w1, height_)) {
+    return true;
+  }
   int cu = static_cast<int>(std::floor(u0));
   int cw = static_cast<int>(std::floor(w0));
   const int eu = static_cast<int>(std::floor(u1));
@@ -198,8 +217,9 @@ double FloorPlan::Clearance(const Eigen::Vector2d& p, double max_m) const {
   int col = 0, row = 0;
   CellOf(p, &col, &row);
   const Eigen::Vector2d centre = CellCenter(col, row);
-  const int rx = static_cast<int>(std::ceil(max_m / mpp_.x()));
-  const int ry = static_cast<int>(std::ceil(max_m / mpp_.y()));
+  // Past the image every cell is a wall, so no search needs to reach farther than its size.
+  const int rx = static_cast<int>(std::min(std::ceil(max_m / mpp_.x()), width_ + 1.0));
+  const int ry = static_cast<int>(std::min(std::ceil(max_m / mpp_.y()), height_ + 1.0));
   double best = max_m;
   for (int dy = -ry; dy <= ry; ++dy) {
     for (int dx = -rx; dx <= rx; ++dx) {

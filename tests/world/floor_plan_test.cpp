@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "camnet/config/config_node.h"
@@ -153,6 +154,25 @@ TEST(FloorPlan, HospitalSectionPathsAreCollisionFree) {
             (room - corridor_west).norm() + 0.5);
   // Along the corridor the view is open.
   EXPECT_FALSE(plan.SegmentBlocked(at_pixel(200, 140), at_pixel(400, 140)));
+}
+
+// Points far outside the plan (or not finite) are outside, with no cell index out of int's
+// range (the asan build's UBSan checks the conversion).
+TEST(FloorPlan, PointsFarOutsideOrNotFiniteAreOutside) {
+  const FloorPlan plan(4, 3, std::vector<std::uint8_t>(12, 0), Eigen::Vector2d(0.5, 0.5));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(1e67, 0.5), Eigen::Vector2d(-1e67, 0.5), Eigen::Vector2d(0.5, 1e300),
+        Eigen::Vector2d(0.5, -1e300), Eigen::Vector2d(nan, 0.5), Eigen::Vector2d(0.5, nan)}) {
+    EXPECT_FALSE(plan.IsFree(p)) << p.transpose();
+    EXPECT_TRUE(plan.SegmentBlocked(Eigen::Vector2d(1.0, 0.7), p)) << p.transpose();
+    EXPECT_TRUE(plan.SegmentBlocked(p, Eigen::Vector2d(1.0, 0.7))) << p.transpose();
+    EXPECT_EQ(plan.Clearance(p, 1e9), 0.0) << p.transpose();
+  }
+  EXPECT_TRUE(plan.IsFree(Eigen::Vector2d(1.0, 0.7)));
+  EXPECT_FALSE(plan.SegmentBlocked(Eigen::Vector2d(0.1, 0.1), Eigen::Vector2d(1.9, 1.4)));
+  // The clearance search stops at the plan's size: every cell past the image is a wall.
+  EXPECT_NEAR(plan.Clearance(Eigen::Vector2d(1.0, 0.7), 1e9), 1.0, 1e-12);
 }
 
 }  // namespace
