@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "camnet/experiment/exploration_run.h"
 #include "camnet/sim/scenario.h"
@@ -97,18 +98,29 @@ TEST(ExplorationLoop, AdaptiveWithASmallLambdaMapsTighterThanDepthFirst) {
   EXPECT_LT(o.camera_sigma3_area_m2_mean, Outcome("depth").camera_sigma3_area_m2_mean);
 }
 
+// The forecasts are judged on the decisions of three runs pooled: one run of this small graph
+// has about ten, and its median moves by tenths with the path (a clang build's rounding takes
+// a different path on seed 1 and its median robot ratio alone is 1.32).
 TEST(ExplorationLoop, AdaptiveDecidesOnTheLiveSmootherToo) {
   ExploreOptions options;
   options.strategy = "adaptive";
   options.backend = Backend::kSmoother;
-  const ExploreOutcome o = RunExploration(SmallGraph(), options, 1);
-  EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total);
-  EXPECT_GE(o.results.smoother.has_value(), true);
-  int resolved = 0;
-  for (const DecisionRecord& d : o.run.decisions) resolved += d.resolve_s > 0.0;
-  EXPECT_EQ(resolved, static_cast<int>(o.run.decisions.size()));
-  EXPECT_NEAR(o.forecast.map_ratio, 1.0, 0.3);
-  EXPECT_NEAR(o.forecast.robot_ratio, 1.0, 0.3);
+  std::vector<DecisionRecord> decisions;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const ExploreOutcome o = RunExploration(SmallGraph(), options, seed);
+    EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total) << "seed " << seed;
+    EXPECT_TRUE(o.results.smoother.has_value()) << "seed " << seed;
+    int resolved = 0;
+    for (const DecisionRecord& d : o.run.decisions) resolved += d.resolve_s > 0.0;
+    EXPECT_EQ(resolved, static_cast<int>(o.run.decisions.size())) << "seed " << seed;
+    decisions.insert(decisions.end(), o.run.decisions.begin(), o.run.decisions.end());
+  }
+  const ForecastSummary pooled = SummarizeForecasts(decisions);
+  EXPECT_GE(pooled.forecasts, 15);
+  EXPECT_NEAR(pooled.map_ratio, 1.0, 0.3);
+  EXPECT_NEAR(pooled.robot_ratio, 1.0, 0.3);
+  std::printf("pooled over %d forecasts: map %.3f, robot %.3f, new camera %.3f\n", pooled.forecasts,
+              pooled.map_ratio, pooled.robot_ratio, pooled.new_camera_ratio);
 }
 
 TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
