@@ -1,4 +1,4 @@
-// `camnet experiment explore --world-class delaunay|complete|hospital|small_office|office
+// `camnet experiment explore --world-class delaunay|complete|hospital|hospital_corridor|...
 // --sizes 5,10,...,50 --seeds N --strategies depth,nearest,origin --backend ekf|smoother|both`:
 // the exploration study of docs/exploration.md (camnet/experiment/explore_study.h), the paper's
 // Table 2 and Fig. 10d, one JSON (--out). `--shard i/n` runs one slice of the jobs;
@@ -118,7 +118,8 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
   auto* cmd = experiment.add_subcommand(
       "explore", "Exploration strategies over many worlds: uncertainty, distance, error growth");
   cmd->add_option("--world-class", args->world_class,
-                  "delaunay, complete, hospital (needs ../shared/data), small_office or office")
+                  "delaunay, complete, hospital, hospital_corridor (both need ../shared/data), "
+                  "small_office or office")
       ->check(CLI::IsMember(ExploreWorldClasses()))
       ->capture_default_str();
   cmd->add_option("--sizes", args->sizes, "Comma-separated world sizes (camera nodes)")

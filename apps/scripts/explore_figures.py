@@ -78,7 +78,7 @@ def table2(studies, backend):
                 continue
             ref = at.get("nearest")
             wc = next(iter(at.values()))["world_class"]
-            paper = PAPER["hospital" if wc == "hospital" else "graph"]
+            paper = PAPER["hospital" if wc.startswith("hospital") else "graph"]
             for s in strategies(list(at.values())):
                 c = at[s]
                 ra = rd = pa = pd = "-"

@@ -167,16 +167,17 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
 }  // namespace
 
 const std::vector<std::string>& ExploreWorldClasses() {
-  static const std::vector<std::string> names = {"delaunay", "complete", "hospital", "small_office",
-                                                 "office"};
+  static const std::vector<std::string> names = {"delaunay",          "complete",     "hospital",
+                                                 "hospital_corridor", "small_office", "office"};
   return names;
 }
 
 void ExploreStudyOptions::Validate() const {
   if (std::find(ExploreWorldClasses().begin(), ExploreWorldClasses().end(), world_class) ==
       ExploreWorldClasses().end()) {
-    throw std::invalid_argument("unknown world class '" + world_class +
-                                "' (known: delaunay, complete, hospital, small_office, office)");
+    throw std::invalid_argument(
+        "unknown world class '" + world_class +
+        "' (known: delaunay, complete, hospital, hospital_corridor, small_office, office)");
   }
   if (sizes.empty()) throw std::invalid_argument("no sizes given");
   for (int n : sizes) {
@@ -193,7 +194,7 @@ void ExploreStudyOptions::Validate() const {
                                 std::to_string(shard_count) + " is not i/n with 0 <= i < n");
   }
   if (!(navigation_m >= 0.0)) throw std::invalid_argument("navigation_m must be >= 0");
-  if (world_class == "hospital" &&
+  if ((world_class == "hospital" || world_class == "hospital_corridor") &&
       !std::filesystem::is_regular_file(shared_data / "stage_hospital" / "hospital.png")) {
     throw std::invalid_argument("the hospital world needs the Stage map: " +
                                 (shared_data / "stage_hospital" / "hospital.png").string() +
@@ -212,6 +213,18 @@ std::string ExploreWorldYaml(const ExploreStudyOptions& options, int size, int s
       << "\nworld:\n  type: random_graph\n  graph: " << c << "\n  nodes: " << size
       << "\n  extent: [" << extent << ", " << extent << "]\n  min_spacing: 5.0\n  seed: " << seed
       << "\n";
+    return y.str();
+  }
+  if (c == "hospital_corridor") {
+    // The same building, the cameras along its main corridor (y = 15.3 m, x from 8 to 122 m),
+    // evenly spaced: a chain (docs/exploration.md, Worlds).
+    y << "name: hospital_corridor" << size << "_seed" << seed << "\nseed: " << seed
+      << "\ntarget: " << target << "\nworld:\n  type: floor_plan\n  image: "
+      << (options.shared_data / "stage_hospital" / "hospital.png").string()
+      << "\n  metres_per_pixel: [0.04493, 0.05051]\n  coarsen: 3\n  robot_radius: 0.3\n"
+      << "  corridor_nodes: {count: " << size
+      << ", from: [8.0, 15.3], to: [122.0, 15.3], min_clearance: 0.3, max_offset: 2.5}\n"
+      << "  graph: delaunay\n  seed: " << seed << "\n";
     return y.str();
   }
   if (c == "hospital") {

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <set>
+#include <sstream>
 
 #include "camnet/core/limits.h"
 #include "camnet/world/camera_placement.h"
@@ -13,6 +15,10 @@
 
 namespace camnet::scenario_parts {
 namespace {
+
+// The largest clearance or offset a node search takes (a wall search's radius, steps across a
+// corridor): a building's corridors are metres wide. The messages below say 100.
+constexpr double kMaxClearanceM = 100.0;
 
 Eigen::Vector2d Pair(const ConfigNode& node) {
   node.Check(node.IsSequence() && node.size() == 2, "expected two numbers");
@@ -69,7 +75,10 @@ std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const Floor
   node["count"].Check(count >= 2 && count <= limits::kMaxCameras,
                       "count must be in [2, " + std::to_string(limits::kMaxCameras) + "]");
   const double spacing = node.Get<double>("min_spacing", 2.0);
+  node.Check(std::isfinite(spacing) && spacing >= 0.0, "min_spacing must be >= 0");
   const double clearance = node.Get<double>("min_clearance", 0.5);
+  node.Check(clearance >= 0.0 && clearance <= kMaxClearanceM,
+             "min_clearance must be in [0, 100] m");
   std::mt19937_64 rng(static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", 0)));
   const Eigen::Vector2d size = inflated.size_m();
   std::uniform_real_distribution<double> ux(0.0, size.x());
@@ -98,6 +107,74 @@ std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const Floor
   node.Check(static_cast<int>(nodes.size()) == count,
              "could place only " + std::to_string(nodes.size()) + " of " + std::to_string(count) +
                  " nodes in reachable free space");
+  return nodes;
+}
+
+// `count` nodes evenly spaced by arc length along the robot's shortest path from `from` to `to`
+// (A* on the inflated plan: a corridor's course, round what stands in it), each moved across
+// the path, at most `max_offset` either way, to the point farthest from any wall (the
+// corridor's middle), which must have `min_clearance`: cameras along a corridor, a chain. A
+// node with no such point, or ends with no path between them, is an error.
+std::vector<Eigen::Vector2d> CorridorNodes(const ConfigNode& node, const FloorPlan& inflated) {
+  node.ExpectMap();
+  node.ExpectKeys({"count", "from", "to", "min_clearance", "max_offset"});
+  const int count = node.Get<int>("count");
+  node["count"].Check(count >= 2 && count <= limits::kMaxCameras,
+                      "count must be in [2, " + std::to_string(limits::kMaxCameras) + "]");
+  const Eigen::Vector2d from = Pair(node["from"]);
+  const Eigen::Vector2d to = Pair(node["to"]);
+  node["from"].Check(inflated.IsFree(from), "is not in free space");
+  node["to"].Check(inflated.IsFree(to), "is not in free space");
+  node["to"].Check((to - from).norm() > 0.0, "must differ from 'from'");
+  const double clearance = node.Get<double>("min_clearance", 0.5);
+  node.Check(clearance >= 0.0 && clearance <= kMaxClearanceM,
+             "min_clearance must be in [0, 100] m");
+  const double max_offset = node.Get<double>("max_offset", 2.0);
+  node.Check(max_offset >= 0.0 && max_offset <= kMaxClearanceM, "max_offset must be in [0, 100] m");
+  const auto route = PlanGridPath(inflated, from, to);
+  node.Check(route.has_value() && route->size() >= 2, "no path from 'from' to 'to'");
+  const std::vector<Eigen::Vector2d>& path = *route;
+  const double length = PolylineLength(path);
+  const double step = inflated.metres_per_pixel().minCoeff() / 2.0;
+  std::vector<Eigen::Vector2d> nodes;
+  std::size_t segment = 0;  // path[segment] -> path[segment + 1] holds arc length `done`
+  double done = 0.0;        // arc length at path[segment]
+  for (int k = 0; k < count; ++k) {
+    const double s = length * (static_cast<double>(k) / (count - 1));
+    while (segment + 2 < path.size() && done + (path[segment + 1] - path[segment]).norm() < s) {
+      done += (path[segment + 1] - path[segment]).norm();
+      ++segment;
+    }
+    const Eigen::Vector2d a = path[segment], b = path[segment + 1];
+    const double ab = (b - a).norm();
+    const Eigen::Vector2d along =
+        ab > 0.0 ? Eigen::Vector2d((b - a) / ab) : Eigen::Vector2d::UnitX();
+    const Eigen::Vector2d centre = a + along * std::clamp(s - done, 0.0, ab);
+    const Eigen::Vector2d across(-along.y(), along.x());
+    // The corridor's middle here: the point of largest clearance across the path (capped at
+    // the search's reach; ties to the one nearer the path).
+    std::optional<Eigen::Vector2d> found;
+    double best = -1.0;
+    for (double d = 0.0; d <= max_offset + 1e-12; d += step) {
+      for (const double side : {1.0, -1.0}) {
+        const Eigen::Vector2d p = centre + side * d * across;
+        if (!inflated.IsFree(p)) continue;
+        const double c = inflated.Clearance(p, max_offset + clearance);
+        if (c >= clearance && c > best + 1e-9) {
+          best = c;
+          found = p;
+        }
+      }
+    }
+    if (!found) {
+      std::ostringstream m;
+      m << "node " << k << " at (" << centre.x() << ", " << centre.y()
+        << ") has no point with clearance " << clearance << " m within " << max_offset
+        << " m across the corridor";
+      node.Fail(m.str());
+    }
+    nodes.push_back(*found);
+  }
   return nodes;
 }
 
@@ -203,7 +280,7 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
     s->graph = MakeGraph(world, nodes);
   } else {
     world.ExpectKeys({"type", "image", "metres_per_pixel", "origin", "robot_radius", "threshold",
-                      "coarsen", "nodes", "random_nodes", "graph", "seed"});
+                      "coarsen", "nodes", "random_nodes", "corridor_nodes", "graph", "seed"});
     const ConfigNode image = world["image"];
     const std::filesystem::path image_path = image.As<std::string>();
     const std::filesystem::path file =
@@ -214,6 +291,7 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
     world["metres_per_pixel"].Check(mpp.x() > 0 && mpp.y() > 0, "must be positive");
     const Eigen::Vector2d origin =
         world.Has("origin") ? Pair(world["origin"]) : Eigen::Vector2d::Zero();
+    world.Check(origin.allFinite(), "origin must be finite");
     const int threshold = world.Get<int>("threshold", 128);
     world.Check(threshold >= 1 && threshold <= 255, "threshold must be 1..255");
     const int coarsen = world.Get<int>("coarsen", 1);
@@ -223,8 +301,10 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
     const double radius = world.Get<double>("robot_radius", 0.3);
     world.Check(radius >= 0.0, "robot_radius must be >= 0");
     const FloorPlan inflated = plan->Inflated(radius);
-    world.Check(world.Has("nodes") != world.Has("random_nodes"),
-                "give exactly one of 'nodes' and 'random_nodes'");
+    world.Check(int{world.Has("nodes")} + int{world.Has("random_nodes")} +
+                        int{world.Has("corridor_nodes")} ==
+                    1,
+                "give exactly one of 'nodes', 'random_nodes' and 'corridor_nodes'");
     if (const auto list = world.Optional("nodes")) {
       list->Check(list->IsSequence() && list->size() >= 2, "expected at least two [x, y]");
       for (std::size_t i = 0; i < list->size(); ++i) {
@@ -233,8 +313,10 @@ void BuildGeneratedWorld(const ConfigNode& root, const CameraModel& lens, double
                                                   std::to_string(radius) + " m)");
         nodes.push_back(p);
       }
-    } else {
+    } else if (world.Has("random_nodes")) {
       nodes = RandomFreeNodes(world["random_nodes"], inflated);
+    } else {
+      nodes = CorridorNodes(world["corridor_nodes"], inflated);
     }
     s->graph = RouteEdges(MakeGraph(world, nodes), inflated);
     s->floor_plan = plan;

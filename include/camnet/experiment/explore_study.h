@@ -23,6 +23,8 @@ namespace camnet {
 // The worlds: "delaunay" and "complete" (random camera graphs of `size` nodes, about 50 m^2
 // per node), "hospital" (the Stage hospital floor plan, `size` cameras at random free points of
 // the building with clearance, its Delaunay graph routed by A*; needs the external data),
+// "hospital_corridor" (the same building, `size` cameras evenly spaced along its main corridor:
+// a chain),
 // "small_office" (the project's own floor plan in datasets/, its 6 cameras; size ignored) and
 // "office" (config/office.yaml's cycle of cameras; size ignored).
 const std::vector<std::string>& ExploreWorldClasses();
