@@ -17,8 +17,11 @@ namespace camnet::scenario_parts {
 namespace {
 
 // The largest clearance or offset a node search takes (a wall search's radius, steps across a
-// corridor): a building's corridors are metres wide. The messages below say 100.
-constexpr double kMaxClearanceM = 100.0;
+// corridor): a building's corridors are metres wide. The messages below say 10.
+constexpr double kMaxClearanceM = 10.0;
+// Points tried on either side of a corridor node (at least every half cell, fewer on a fine
+// plan with a wide offset): the search's cost stays bounded by numbers from the file.
+constexpr int kMaxOffsetSteps = 100;
 
 Eigen::Vector2d Pair(const ConfigNode& node) {
   node.Check(node.IsSequence() && node.size() == 2, "expected two numbers");
@@ -77,8 +80,7 @@ std::vector<Eigen::Vector2d> RandomFreeNodes(const ConfigNode& node, const Floor
   const double spacing = node.Get<double>("min_spacing", 2.0);
   node.Check(std::isfinite(spacing) && spacing >= 0.0, "min_spacing must be >= 0");
   const double clearance = node.Get<double>("min_clearance", 0.5);
-  node.Check(clearance >= 0.0 && clearance <= kMaxClearanceM,
-             "min_clearance must be in [0, 100] m");
+  node.Check(clearance >= 0.0 && clearance <= kMaxClearanceM, "min_clearance must be in [0, 10] m");
   std::mt19937_64 rng(static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", 0)));
   const Eigen::Vector2d size = inflated.size_m();
   std::uniform_real_distribution<double> ux(0.0, size.x());
@@ -127,15 +129,15 @@ std::vector<Eigen::Vector2d> CorridorNodes(const ConfigNode& node, const FloorPl
   node["to"].Check(inflated.IsFree(to), "is not in free space");
   node["to"].Check((to - from).norm() > 0.0, "must differ from 'from'");
   const double clearance = node.Get<double>("min_clearance", 0.5);
-  node.Check(clearance >= 0.0 && clearance <= kMaxClearanceM,
-             "min_clearance must be in [0, 100] m");
+  node.Check(clearance >= 0.0 && clearance <= kMaxClearanceM, "min_clearance must be in [0, 10] m");
   const double max_offset = node.Get<double>("max_offset", 2.0);
-  node.Check(max_offset >= 0.0 && max_offset <= kMaxClearanceM, "max_offset must be in [0, 100] m");
+  node.Check(max_offset >= 0.0 && max_offset <= kMaxClearanceM, "max_offset must be in [0, 10] m");
   const auto route = PlanGridPath(inflated, from, to);
   node.Check(route.has_value() && route->size() >= 2, "no path from 'from' to 'to'");
   const std::vector<Eigen::Vector2d>& path = *route;
   const double length = PolylineLength(path);
-  const double step = inflated.metres_per_pixel().minCoeff() / 2.0;
+  const double step =
+      std::max(inflated.metres_per_pixel().minCoeff() / 2.0, max_offset / kMaxOffsetSteps);
   std::vector<Eigen::Vector2d> nodes;
   std::size_t segment = 0;  // path[segment] -> path[segment + 1] holds arc length `done`
   double done = 0.0;        // arc length at path[segment]

@@ -128,6 +128,19 @@ TEST(CorridorNodes, NoPathOrNoClearPointIsAnErrorNamingIt) {
   }
 }
 
+// The search's radius and steps come from the file: capped.
+TEST(CorridorNodes, AnOffsetPastTheCapIsRefused) {
+  std::string text = CorridorScenario(9);
+  const std::string from = "max_offset: 1.2";
+  text.replace(text.find(from), from.size(), "max_offset: 1e9");
+  try {
+    LoadScenario(Write(CorridorDir(false), text));
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("max_offset must be in [0, 10] m"));
+  }
+}
+
 TEST(CorridorNodes, ExactlyOneWayOfGivingTheNodes) {
   const fs::path dir = CorridorDir(false);
   try {
