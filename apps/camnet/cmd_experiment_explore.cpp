@@ -39,6 +39,7 @@ struct ExploreStudyArgs {
   std::string shard = "0/1";
   std::string out;
   std::string knowledge = "map";
+  std::string sightings = "all";
   AdaptiveArgs adaptive;
 };
 
@@ -91,6 +92,7 @@ int RunStudy(const ExploreStudyArgs& args) {
   options.config_file = args.config;
   options.navigation_m = args.navigation_m;
   options.building_map = args.knowledge == "map";
+  options.transit_sightings = args.sightings == "all";
   options.adaptive = ToAdaptiveOptions(args.adaptive);
   options.threads = args.threads;
   if (std::sscanf(args.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2) {
@@ -146,6 +148,7 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
   cmd->add_option("--shard", args->shard, "Run slice i of n of the jobs (i/n)")
       ->capture_default_str();
   AddKnowledgeOption(*cmd, &args->knowledge);
+  AddSightingsOption(*cmd, &args->sightings);
   AddAdaptiveOptions(*cmd, &args->adaptive);
   cmd->add_option("--out", args->out, "Write the study as JSON");
   cmd->callback([args] { SetExitCode(RunStudy(*args)); });

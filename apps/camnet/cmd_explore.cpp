@@ -34,6 +34,7 @@ struct ExploreArgs {
   std::uint64_t seed = 1;
   std::string out;
   std::string knowledge = "map";
+  std::string sightings = "all";
   double max_distance_m = 1.0e7;
   bool quiet = false;
   AdaptiveArgs adaptive;
@@ -49,6 +50,7 @@ int RunExplore(const ExploreArgs& args) {
   options.backend = ParseBackend(args.backend);
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
   options.loop.max_distance_m = args.max_distance_m;
+  options.loop.transit_sightings = args.sightings == "all";
   const ExploreOutcome o = RunExploration(world, options, args.seed, [&](const DecisionRecord& d) {
     if (args.quiet) return;
     std::fprintf(stderr, "decision %3d at node %3d: %-40s %6.1f m, %d camera(s), %.1f m driven\n",
@@ -82,6 +84,14 @@ void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge) {
                  "it; where one leads is learned by driving it) or 'map' (a building map: every "
                  "edge's ends, not the cameras)")
       ->check(CLI::IsMember({"edges", "map"}))
+      ->capture_default_str();
+}
+
+void AddSightingsOption(CLI::App& cmd, std::string* sightings) {
+  cmd.add_option("--sightings", *sightings,
+                 "Which cameras see the robot: 'all' (every camera it passes) or 'goal' (only "
+                 "where a plan ends: the goal's camera, and a camera found there)")
+      ->check(CLI::IsMember({"all", "goal"}))
       ->capture_default_str();
 }
 
@@ -171,6 +181,7 @@ void AddExploreCommand(CLI::App& app) {
   cmd->add_option("--max-distance", args->max_distance_m, "Stop after driving this far (m)")
       ->check(CLI::PositiveNumber);
   AddKnowledgeOption(*cmd, &args->knowledge);
+  AddSightingsOption(*cmd, &args->sightings);
   AddAdaptiveOptions(*cmd, &args->adaptive);
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");

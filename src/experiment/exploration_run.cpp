@@ -172,7 +172,9 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.backend = BackendName(options.backend);
   out.seed = seed;
   out.knowledge = options.building_map ? "map" : "edges";
+  out.sightings = options.loop.transit_sightings ? "all" : "goal";
   out.run = Explore(robot, session, *strategy, run_options.loop, on_decision);
+  out.muted_detections = session.MutedDetections();
   out.results = session.Finish(smoother);
   out.truth = robot.Truth();
   if (options.navigation_m > 0.0) {
@@ -216,6 +218,8 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   j["backend"] = o.backend;
   j["seed"] = o.seed;
   j["knowledge"] = o.knowledge;
+  j["sightings"] = o.sightings;
+  j["muted_detections"] = o.muted_detections;
   j["distance_m"] = o.distance_m;
   j["camera_sigma3_area_m2_mean"] = Number(o.camera_sigma3_area_m2_mean);
   j["camera_position_rmse_m"] = Number(o.metrics.camera_position_rmse_m);

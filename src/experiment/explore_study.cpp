@@ -109,6 +109,7 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
     explore.config = options.config;
     explore.navigation_m = options.navigation_m;
     explore.building_map = options.building_map;
+    explore.loop.transit_sightings = options.transit_sightings;
     // The paper's strategies read no covariance: one run serves both back-ends (its EKF map
     // and, with the smoother, the session's final refinement of the same run). A strategy that
     // reads the belief drives a run of its own on each back-end, scored on that back-end.

@@ -98,6 +98,23 @@ void Arrive(ExplorationRobot& robot, MappingSession& session, ExplorationState* 
   }
 }
 
+// With transit sightings off: the mapped cameras that may not see the robot on `route` (every
+// one but those of the route's last place, when that place is known; a route ending on an
+// unexplored edge ends at no mapped camera).
+std::set<int> CamerasPassed(const ExplorationState& state, const Route& route) {
+  std::optional<int> end = state.node;
+  for (int edge : route.edges) {
+    end = state.graph.Explored(edge) ? std::optional<int>(state.graph.OtherEnd(edge, *end))
+                                     : std::nullopt;
+    if (!end) break;
+  }
+  std::set<int> passed;
+  for (const auto& [cam, node] : state.camera_node) {
+    if (!end || node != *end) passed.insert(cam);
+  }
+  return passed;
+}
+
 }  // namespace
 
 void ExplorationOptions::Validate() const {
@@ -165,9 +182,13 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
     forecast = plan->forecast;
     found.reset();
     state.new_camera.reset();
+    const std::set<int> muted =
+        options.transit_sightings ? std::set<int>{} : CamerasPassed(state, plan->route);
     for (int edge : plan->route.edges) {
       const int from = state.node;
+      session.MuteCameras(muted);
       robot.Drive(edge, session);
+      session.MuteCameras({});  // the manoeuvre at a new place is seen
       Arrive(robot, session, &state, &run);
       state.graph.Drove(edge, from, state.node);
       if (state.new_camera) found = state.new_camera;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -235,6 +236,8 @@ struct MappingSession::Impl {
   std::map<int, pipeline_internal::CameraMeasurement> placements;
   std::map<int, std::size_t> placement_detection;
   int dropped_before_start = 0;
+  std::set<int> muted;  // MuteCameras
+  int muted_detections = 0;
   bool any_event = false;
   std::int64_t t_latest_ns = 0;
   std::int64_t t_last_resolve_ns = 0;
@@ -284,6 +287,10 @@ void MappingSession::AddDetections(const ImageObservation& observation) {
   s.CheckTime(observation.t_ns, "detections");
   s.CheckInsideImage(observation);
   const int cam = observation.cam;
+  if (s.muted.count(cam) != 0) {
+    ++s.muted_detections;
+    return;
+  }
   const CameraTracker::Step step = s.tracker.Add(observation);
   const bool delayed = s.options.config.pipeline.delayed_camera_placement;
   if (step.first_pose_sighting && delayed && s.feed) {
@@ -306,6 +313,10 @@ void MappingSession::AddDetections(const ImageObservation& observation) {
 }
 
 void MappingSession::RequestSolve() { impl_->Resolve(); }
+
+void MappingSession::MuteCameras(std::set<int> cams) { impl_->muted = std::move(cams); }
+
+int MappingSession::MutedDetections() const { return impl_->muted_detections; }
 
 bool MappingSession::Started() const { return impl_->feed != nullptr; }
 

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 
 #include "camnet/experiment/exploration_run.h"
 #include "camnet/sim/scenario.h"
@@ -132,6 +134,44 @@ TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
     returns += d.reason.find("relocalize at node 0") != std::string::npos;
   }
   EXPECT_GE(returns, 5);  // after most new cameras
+}
+
+// Seen only where its plans end, the robot drives the same way (the paper's strategies read no
+// belief), every detection of a passed camera is dropped and counted, the origin still sees
+// every return, and the map that relied on sightings in transit loosens.
+TEST(ExplorationLoop, SightingsOnlyAtAPlansGoal) {
+  std::map<std::string, ExploreOutcome> goal;
+  for (const std::string name : {"depth", "origin"}) {
+    ExploreOptions options;
+    options.strategy = name;
+    options.loop.transit_sightings = false;
+    goal.emplace(name, RunExploration(SmallGraph(), options, 1));
+  }
+  const auto count = [](const ExploreOutcome& o, std::optional<int> cam = std::nullopt) {
+    int n = 0;
+    for (const ImageObservation& d : *o.results.run.detections) n += !cam || d.cam == *cam;
+    return n;
+  };
+  for (const auto& [name, o] : goal) {
+    const ExploreOutcome& all = Outcome(name);
+    EXPECT_EQ(o.sightings, "goal");
+    EXPECT_EQ(all.sightings, "all");
+    EXPECT_EQ(all.muted_detections, 0);
+    EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total) << name;
+    ASSERT_EQ(o.run.decisions.size(), all.run.decisions.size()) << name;
+    for (std::size_t k = 0; k < o.run.decisions.size(); ++k) {
+      EXPECT_EQ(o.run.decisions[k].reason, all.run.decisions[k].reason) << name;
+    }
+    EXPECT_EQ(o.distance_m, all.distance_m) << name;
+    // The simulator's images are the same; the session drops the passed cameras' share.
+    EXPECT_GT(o.muted_detections, 0) << name;
+    EXPECT_EQ(count(o) + o.muted_detections, count(all)) << name;
+  }
+  // Return-to-Origin's goal is the origin: its camera still sees each return, Depth-first's
+  // passes are muted.
+  EXPECT_GT(count(goal.at("origin"), 0), count(goal.at("depth"), 0));
+  EXPECT_GT(goal.at("origin").camera_sigma3_area_m2_mean,
+            Outcome("origin").camera_sigma3_area_m2_mean);
 }
 
 TEST(ExplorationLoop, TheSameSeedGivesTheSameBytes) {

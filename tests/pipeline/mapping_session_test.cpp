@@ -27,19 +27,21 @@ namespace {
 // The dataset's events, odometry first at equal times (detections of one time by camera, as
 // the pipeline orders them), fed up to (not including) time t_end.
 void Replay(const Dataset& dataset, MappingSession* session,
-            std::int64_t t_end = std::numeric_limits<std::int64_t>::max()) {
+            std::int64_t t_end = std::numeric_limits<std::int64_t>::max(),
+            std::int64_t t_begin = std::numeric_limits<std::int64_t>::min()) {
   std::vector<ImageObservation> detections = *dataset.detections;
   std::stable_sort(detections.begin(), detections.end(),
                    [](const ImageObservation& a, const ImageObservation& b) {
                      return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.cam < b.cam;
                    });
   std::size_t next = 0;
+  while (next < detections.size() && detections[next].t_ns < t_begin) ++next;
   for (const OdometryRecord& record : dataset.odometry) {
     if (record.t_ns >= t_end) break;
     for (; next < detections.size() && detections[next].t_ns < record.t_ns; ++next) {
       session->AddDetections(detections[next]);
     }
-    session->AddOdometry(record);
+    if (record.t_ns >= t_begin) session->AddOdometry(record);
   }
   for (; next < detections.size() && detections[next].t_ns < t_end; ++next) {
     session->AddDetections(detections[next]);
@@ -135,6 +137,53 @@ TEST(MappingSession, CameraStatesFollowTheRun) {
   const Eigen::MatrixXd P = full.Filter().CamerasCovariance(cams);
   EXPECT_EQ(P.rows(), 6 * static_cast<int>(cams.size()));
   EXPECT_GT(P.diagonal().minCoeff(), 0.0);
+}
+
+// A muted camera is as if it had not seen the robot: the run equals the batch pipeline's on the
+// dataset without its detections from that moment, and each dropped detection is counted.
+TEST(MappingSession, AMutedCameraIsAsIfItHadNotSeen) {
+  const Dataset& dataset = testing::SmallLoopDataset(1);
+  const std::vector<ImageObservation>& detections = *dataset.detections;
+  const int cam = detections.front().cam;  // the first camera: measured all along the run
+  const std::int64_t t_mute = (dataset.odometry.front().t_ns + dataset.odometry.back().t_ns) / 2;
+  MappingSession session(SessionSetupOf(dataset, {}), SessionOptions{});
+  Replay(dataset, &session, t_mute);
+  session.MuteCameras({cam});
+  Replay(dataset, &session, std::numeric_limits<std::int64_t>::max(), t_mute);
+  const SessionResults online = session.Finish(false);
+
+  Dataset without = dataset;
+  std::vector<ImageObservation> kept;
+  int dropped = 0;
+  for (const ImageObservation& d : detections) {
+    if (d.cam == cam && d.t_ns >= t_mute) {
+      ++dropped;
+    } else {
+      kept.push_back(d);
+    }
+  }
+  without.detections = kept;
+  ASSERT_GT(dropped, 0);
+  EXPECT_EQ(session.MutedDetections(), dropped);
+  EXPECT_EQ(online.run.detections->size(), kept.size());
+  const MappingPipeline pipeline{MappingPipelineOptions{}};
+  const TargetModel target = LoadTarget(without.target_config);
+  const PreparedRun batch = pipeline.Prepare(without, {}, target);
+  std::unique_ptr<Estimator> ekf = MakeEstimator(Backend::kEkf, without, BackendOptions{});
+  const MappingRun batch_run = pipeline.Filter(without, batch, *ekf, "ekf");
+  EXPECT_EQ(online.ekf.statistics.num_observations, batch_run.statistics.num_observations);
+  ExpectSameMap(online.ekf.results.estimate, batch_run.results.estimate);
+
+  // Unmuted, it is measured again.
+  MappingSession again(SessionSetupOf(dataset, {}), SessionOptions{});
+  Replay(dataset, &again, t_mute);
+  again.MuteCameras({cam});
+  again.MuteCameras({});
+  Replay(dataset, &again, std::numeric_limits<std::int64_t>::max(), t_mute);
+  EXPECT_EQ(again.MutedDetections(), 0);
+  EXPECT_EQ(
+      again.Finish(false).ekf.statistics.num_observations,
+      RunMapping(dataset, {}, SessionOptions{}, false).session.ekf.statistics.num_observations);
 }
 
 TEST(MappingSession, RefusesTimeGoingBackwards) {

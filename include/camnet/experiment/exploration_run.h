@@ -78,7 +78,9 @@ struct ExploreOutcome {
   std::string strategy;
   std::string backend;
   std::uint64_t seed = 0;
-  std::string knowledge;  // "edges" or "map" (ExploreOptions::building_map)
+  std::string knowledge;     // "edges" or "map" (ExploreOptions::building_map)
+  std::string sightings;     // "all" or "goal" (ExplorationOptions::transit_sightings)
+  int muted_detections = 0;  // dropped in transit (MappingSession::MuteCameras)
   ExplorationRun run;
   SessionResults results;  // the session's Finish (the smoother's refinement for kSmoother)
   Dataset truth;           // the run with ground truth

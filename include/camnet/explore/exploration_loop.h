@@ -22,7 +22,13 @@ struct ExplorationOptions {
   bool smoother_belief = false;
   int max_decisions = 100000;     // >= 1
   double max_distance_m = 1.0e7;  // > 0: stop once the robot has driven this far
-  void Validate() const;          // std::invalid_argument naming the field
+  // True: every camera that sees the robot measures it, the ones it passes on the way too.
+  // False: the robot is seen only where a plan ends: by the camera of the plan's goal (a
+  // mapped camera's place) while it drives the last edge, and by a camera it finds there. The
+  // mapped cameras it passes are muted (MappingSession::MuteCameras). The paper does not say
+  // which its robot did; docs/exploration.md measures both.
+  bool transit_sightings = true;
+  void Validate() const;  // std::invalid_argument naming the field
 };
 
 struct DecisionRecord {

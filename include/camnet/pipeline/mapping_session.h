@@ -31,6 +31,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,12 @@ class MappingSession {
   void AddDetections(const ImageObservation& observation);
   // Re-solves the live smoother now (no-op without one).
   void RequestSolve();
+  // From now on, detections of these cameras are dropped (time-checked, then neither recorded
+  // nor measured), until the next call; an empty set mutes none. The explorer mutes the
+  // cameras a robot passes when it is to be seen only where it stops
+  // (ExplorationOptions::transit_sightings).
+  void MuteCameras(std::set<int> cams);
+  int MutedDetections() const;  // dropped so far
 
   // --- the state at any moment
   bool Started() const;  // an odometry record arrived
