@@ -89,9 +89,10 @@ void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge) {
 
 void AddSightingsOption(CLI::App& cmd, std::string* sightings) {
   cmd.add_option("--sightings", *sightings,
-                 "Which cameras see the robot: 'all' (every camera it passes) or 'goal' (only "
-                 "where a plan ends: the goal's camera, and a camera found there)")
-      ->check(CLI::IsMember({"all", "goal"}))
+                 "Which cameras see the robot: 'all' (every camera it passes) or 'stops' (only "
+                 "at the places a plan names: the one it heads for and where it ends; the "
+                 "paper's strategies only)")
+      ->check(CLI::IsMember({"all", "stops"}))
       ->capture_default_str();
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "camnet/eval/nees.h"
 #include "camnet/eval/origin_frame.h"
@@ -142,6 +143,11 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   adaptive.prediction.odometry = world.scenario.options.odometry_noise;
   adaptive.pixel_sigma_px = world.scenario.options.observation.pixel_sigma;
   std::unique_ptr<Strategy> strategy = MakeStrategy(options.strategy, setup.target, adaptive);
+  if (!options.loop.transit_sightings && strategy->NeedsBelief()) {
+    throw std::invalid_argument("sightings 'stops' is for the paper's strategies: strategy '" +
+                                options.strategy +
+                                "' forecasts a sighting by every mapped camera it passes");
+  }
   setup.initial_pose = world.start;
   setup.odometry_noise = world.scenario.options.odometry_noise;
   setup.pixel_sigma = world.scenario.options.observation.pixel_sigma;
@@ -172,7 +178,7 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.backend = BackendName(options.backend);
   out.seed = seed;
   out.knowledge = options.building_map ? "map" : "edges";
-  out.sightings = options.loop.transit_sightings ? "all" : "goal";
+  out.sightings = options.loop.transit_sightings ? "all" : "stops";
   out.run = Explore(robot, session, *strategy, run_options.loop, on_decision);
   out.muted_detections = session.MutedDetections();
   out.results = session.Finish(smoother);

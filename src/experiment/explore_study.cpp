@@ -187,7 +187,13 @@ void ExploreStudyOptions::Validate() const {
   limits::CheckRange("seeds", seeds, 1, limits::kMaxSeeds);
   limits::CheckThreadCount("threads", threads);
   if (strategies.empty()) throw std::invalid_argument("no strategies given");
-  for (const std::string& s : strategies) CheckStrategySpec(s);  // throws for unknown names
+  for (const std::string& s : strategies) {
+    CheckStrategySpec(s);  // throws for unknown names
+    if (!transit_sightings && ReadsBelief(s)) {
+      throw std::invalid_argument("sightings 'stops' is for the paper's strategies, not '" + s +
+                                  "' (its forecast counts every mapped camera it passes)");
+    }
+  }
   adaptive.Validate();
   if (backends.empty()) throw std::invalid_argument("no back-ends given");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {

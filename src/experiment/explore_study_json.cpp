@@ -180,7 +180,7 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
       {"backends", backends},
       {"config_file", options.config_file},
       {"knowledge", options.building_map ? "map" : "edges"},
-      {"sightings", options.transit_sightings ? "all" : "goal"},
+      {"sightings", options.transit_sightings ? "all" : "stops"},
       {"navigation_m", options.navigation_m},
       {"adaptive", AdaptiveJson(options.adaptive)},
       {"shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)}};
@@ -253,9 +253,9 @@ ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
     options.building_map = knowledge == "map";
     // Studies written before the key existed saw the robot everywhere.
     const std::string sightings = o.value("sightings", std::string("all"));
-    if (sightings != "all" && sightings != "goal") {
+    if (sightings != "all" && sightings != "stops") {
       throw ConfigError(file.string() + ": options.sightings '" + sightings +
-                        "' is neither 'all' nor 'goal'");
+                        "' is neither 'all' nor 'stops'");
     }
     options.transit_sightings = sightings == "all";
     options.navigation_m = o.at("navigation_m").get<double>();

@@ -98,9 +98,9 @@ void Arrive(ExplorationRobot& robot, MappingSession& session, ExplorationState* 
   }
 }
 
-// With transit sightings off: the mapped cameras that may not see the robot on `route` (every
-// one but those of the route's last place, when that place is known; a route ending on an
-// unexplored edge ends at no mapped camera).
+// With transit sightings off: the mapped cameras that may not see the robot on `route`, every
+// one but those of its stops: the place it heads for (route.to) and its last place when that
+// is known (a route ending on an unexplored edge ends at a new place, with no mapped camera).
 std::set<int> CamerasPassed(const ExplorationState& state, const Route& route) {
   std::optional<int> end = state.node;
   for (int edge : route.edges) {
@@ -110,7 +110,7 @@ std::set<int> CamerasPassed(const ExplorationState& state, const Route& route) {
   }
   std::set<int> passed;
   for (const auto& [cam, node] : state.camera_node) {
-    if (!end || node != *end) passed.insert(cam);
+    if ((!end || node != *end) && node != route.to) passed.insert(cam);
   }
   return passed;
 }

@@ -86,7 +86,23 @@ TEST(ExploreStudy, TheMergeRefusesWhatIsNotOneStudy) {
   ExploreStudyFile cut = s1;
   cut.runs.pop_back();
   EXPECT_THROW(MergeExploreStudyShards({s0, cut}), std::invalid_argument);
+  ExploreStudyFile seen = s1;
+  seen.options.transit_sightings = false;  // the same worlds, seen only at the stops
+  EXPECT_THROW(MergeExploreStudyShards({s0, seen}), std::invalid_argument);
   EXPECT_NO_THROW(MergeExploreStudyShards({s1, s0}));
+}
+
+TEST(ExploreStudy, SightingsAtStopsAreRecordedAndOnlyForThePapersStrategies) {
+  ExploreStudyOptions o = SmallStudy();
+  o.sizes = {4};
+  o.seeds = 1;
+  o.transit_sightings = false;
+  const ExploreStudyFile read =
+      ReadExploreStudy(Write("stops.json", ExploreStudyJson(o, RunExploreStudy(o), false)));
+  EXPECT_FALSE(read.options.transit_sightings);
+  EXPECT_TRUE(Shard(0, 2, "all.json").options.transit_sightings);
+  o.strategies = {"nearest", "adaptive"};
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
 TEST(ExploreStudy, ReadingAFileThatIsNoStudyNamesIt) {

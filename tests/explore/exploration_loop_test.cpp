@@ -136,25 +136,25 @@ TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
   EXPECT_GE(returns, 5);  // after most new cameras
 }
 
-// Seen only where its plans end, the robot drives the same way (the paper's strategies read no
+// Seen only at its stops, the robot drives the same way (the paper's strategies read no
 // belief), every detection of a passed camera is dropped and counted, the origin still sees
 // every return, and the map that relied on sightings in transit loosens.
-TEST(ExplorationLoop, SightingsOnlyAtAPlansGoal) {
-  std::map<std::string, ExploreOutcome> goal;
+TEST(ExplorationLoop, SightingsOnlyAtAPlansStops) {
+  std::map<std::string, ExploreOutcome> stops;
   for (const std::string name : {"depth", "origin"}) {
     ExploreOptions options;
     options.strategy = name;
     options.loop.transit_sightings = false;
-    goal.emplace(name, RunExploration(SmallGraph(), options, 1));
+    stops.emplace(name, RunExploration(SmallGraph(), options, 1));
   }
   const auto count = [](const ExploreOutcome& o, std::optional<int> cam = std::nullopt) {
     int n = 0;
     for (const ImageObservation& d : *o.results.run.detections) n += !cam || d.cam == *cam;
     return n;
   };
-  for (const auto& [name, o] : goal) {
+  for (const auto& [name, o] : stops) {
     const ExploreOutcome& all = Outcome(name);
-    EXPECT_EQ(o.sightings, "goal");
+    EXPECT_EQ(o.sightings, "stops");
     EXPECT_EQ(all.sightings, "all");
     EXPECT_EQ(all.muted_detections, 0);
     EXPECT_EQ(static_cast<int>(o.cameras.size()), o.cameras_total) << name;
@@ -167,11 +167,15 @@ TEST(ExplorationLoop, SightingsOnlyAtAPlansGoal) {
     EXPECT_GT(o.muted_detections, 0) << name;
     EXPECT_EQ(count(o) + o.muted_detections, count(all)) << name;
   }
-  // Return-to-Origin's goal is the origin: its camera still sees each return, Depth-first's
-  // passes are muted.
-  EXPECT_GT(count(goal.at("origin"), 0), count(goal.at("depth"), 0));
-  EXPECT_GT(goal.at("origin").camera_sigma3_area_m2_mean,
+  // Return-to-Origin's returns stop at the origin: its camera still sees each, Depth-first's
+  // passes are muted. A predicting strategy is refused (its forecast counts every camera).
+  EXPECT_GT(count(stops.at("origin"), 0), count(stops.at("depth"), 0));
+  EXPECT_GT(stops.at("origin").camera_sigma3_area_m2_mean,
             Outcome("origin").camera_sigma3_area_m2_mean);
+  ExploreOptions adaptive;
+  adaptive.strategy = "adaptive";
+  adaptive.loop.transit_sightings = false;
+  EXPECT_THROW(RunExploration(SmallGraph(), adaptive, 1), std::invalid_argument);
 }
 
 TEST(ExplorationLoop, TheSameSeedGivesTheSameBytes) {

@@ -23,10 +23,12 @@ struct ExplorationOptions {
   int max_decisions = 100000;     // >= 1
   double max_distance_m = 1.0e7;  // > 0: stop once the robot has driven this far
   // True: every camera that sees the robot measures it, the ones it passes on the way too.
-  // False: the robot is seen only where a plan ends: by the camera of the plan's goal (a
-  // mapped camera's place) while it drives the last edge, and by a camera it finds there. The
-  // mapped cameras it passes are muted (MappingSession::MuteCameras). The paper does not say
-  // which its robot did; docs/exploration.md measures both.
+  // False: the robot is seen only at the places a plan names (its stops): the place it heads
+  // for (Route::to: a return's camera, the frontier it explores from) and where it ends (a
+  // camera found there). The mapped cameras of the other places it passes are muted
+  // (MappingSession::MuteCameras). The paper does not say which its robot did;
+  // docs/exploration.md measures both. For the paper's strategies only: a predicting
+  // strategy's forecast counts every camera passed (RunExploration refuses the pair).
   bool transit_sightings = true;
   void Validate() const;  // std::invalid_argument naming the field
 };
