@@ -92,7 +92,7 @@ int RunStudy(const ExploreStudyArgs& args) {
   options.config_file = args.config;
   options.navigation_m = args.navigation_m;
   options.building_map = args.knowledge == "map";
-  options.transit_sightings = args.sightings == "all";
+  options.sightings = ParseSightings(args.sightings);
   options.adaptive = ToAdaptiveOptions(args.adaptive);
   options.threads = args.threads;
   if (std::sscanf(args.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2) {

@@ -50,7 +50,7 @@ int RunExplore(const ExploreArgs& args) {
   options.backend = ParseBackend(args.backend);
   if (!args.config.empty()) options.config = LoadMappingConfig(args.config);
   options.loop.max_distance_m = args.max_distance_m;
-  options.loop.transit_sightings = args.sightings == "all";
+  options.loop.sightings = ParseSightings(args.sightings);
   const ExploreOutcome o = RunExploration(world, options, args.seed, [&](const DecisionRecord& d) {
     if (args.quiet) return;
     std::fprintf(stderr, "decision %3d at node %3d: %-40s %6.1f m, %d camera(s), %.1f m driven\n",
@@ -89,10 +89,10 @@ void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge) {
 
 void AddSightingsOption(CLI::App& cmd, std::string* sightings) {
   cmd.add_option("--sightings", *sightings,
-                 "Which cameras see the robot: 'all' (every camera it passes) or 'stops' (only "
-                 "at the places a plan names: the one it heads for and where it ends; the "
-                 "paper's strategies only)")
-      ->check(CLI::IsMember({"all", "stops"}))
+                 "Which cameras see the robot: 'all' (every camera it passes), 'stops' (only "
+                 "at the places a plan names: the one it heads for and where it ends) or 'ends' "
+                 "(only where a plan ends); stops and ends for the paper's strategies only")
+      ->check(CLI::IsMember({"all", "stops", "ends"}))
       ->capture_default_str();
 }
 

@@ -32,7 +32,7 @@ void AddEventsCommand(CLI::App& app);
 void AddExploreCommand(CLI::App& app);
 // `--knowledge edges|map` (docs/exploration.md), shared by explore and experiment explore.
 void AddKnowledgeOption(CLI::App& cmd, std::string* knowledge);
-// --sightings all|stops (ExplorationOptions::transit_sightings).
+// --sightings all|stops|ends (ExplorationOptions::sightings).
 void AddSightingsOption(CLI::App& cmd, std::string* sightings);
 // The adaptive strategy's settings (docs/exploration.md), shared the same way.
 struct AdaptiveArgs {

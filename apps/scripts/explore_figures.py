@@ -79,6 +79,9 @@ def table2(studies, backend):
             ref = at.get("nearest")
             wc = next(iter(at.values()))["world_class"]
             paper = PAPER["hospital" if wc.startswith("hospital") else "graph"]
+            # A study whose robot was seen only at its stops (--sightings stops) says so.
+            world = wc + (" (sightings at stops)"
+                          if study["options"].get("sightings", "all") == "stops" else "")
             for s in strategies(list(at.values())):
                 c = at[s]
                 ra = rd = pa = pd = "-"
@@ -94,7 +97,7 @@ def table2(studies, backend):
                     pa = f"{paper[s][0] / paper['nearest'][0]:.2f}"
                     pd = f"{paper[s][1] / paper['nearest'][1]:.2f}"
                 lines.append(
-                    f"| {wc} | {size} | {s} | {c['runs']} | {fmt(c['sigma3_area_m2'], 3)} | "
+                    f"| {world} | {size} | {s} | {c['runs']} | {fmt(c['sigma3_area_m2'], 3)} | "
                     f"{fmt(c['sigma3_area_origin_frame_m2'], 3)} | "
                     f"{fmt(c['distance_m'], 0)} | {ra} | {pa} | {rd} | {pd} |"
                 )

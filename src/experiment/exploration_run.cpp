@@ -143,9 +143,9 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   adaptive.prediction.odometry = world.scenario.options.odometry_noise;
   adaptive.pixel_sigma_px = world.scenario.options.observation.pixel_sigma;
   std::unique_ptr<Strategy> strategy = MakeStrategy(options.strategy, setup.target, adaptive);
-  if (!options.loop.transit_sightings && strategy->NeedsBelief()) {
-    throw std::invalid_argument("sightings 'stops' is for the paper's strategies: strategy '" +
-                                options.strategy +
+  if (options.loop.sightings != Sightings::kAll && strategy->NeedsBelief()) {
+    throw std::invalid_argument(std::string("sightings '") + SightingsName(options.loop.sightings) +
+                                "' is for the paper's strategies: strategy '" + options.strategy +
                                 "' forecasts a sighting by every mapped camera it passes");
   }
   setup.initial_pose = world.start;
@@ -178,7 +178,7 @@ ExploreOutcome RunExploration(const ExplorationWorld& world, const ExploreOption
   out.backend = BackendName(options.backend);
   out.seed = seed;
   out.knowledge = options.building_map ? "map" : "edges";
-  out.sightings = options.loop.transit_sightings ? "all" : "stops";
+  out.sightings = SightingsName(options.loop.sightings);
   out.run = Explore(robot, session, *strategy, run_options.loop, on_decision);
   out.muted_detections = session.MutedDetections();
   out.results = session.Finish(smoother);

@@ -109,7 +109,7 @@ std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size
     explore.config = options.config;
     explore.navigation_m = options.navigation_m;
     explore.building_map = options.building_map;
-    explore.loop.transit_sightings = options.transit_sightings;
+    explore.loop.sightings = options.sightings;
     // The paper's strategies read no covariance: one run serves both back-ends (its EKF map
     // and, with the smoother, the session's final refinement of the same run). A strategy that
     // reads the belief drives a run of its own on each back-end, scored on that back-end.
@@ -189,8 +189,9 @@ void ExploreStudyOptions::Validate() const {
   if (strategies.empty()) throw std::invalid_argument("no strategies given");
   for (const std::string& s : strategies) {
     CheckStrategySpec(s);  // throws for unknown names
-    if (!transit_sightings && ReadsBelief(s)) {
-      throw std::invalid_argument("sightings 'stops' is for the paper's strategies, not '" + s +
+    if (sightings != Sightings::kAll && ReadsBelief(s)) {
+      throw std::invalid_argument(std::string("sightings '") + SightingsName(sightings) +
+                                  "' is for the paper's strategies, not '" + s +
                                   "' (its forecast counts every mapped camera it passes)");
     }
   }

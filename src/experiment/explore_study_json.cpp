@@ -180,7 +180,7 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
       {"backends", backends},
       {"config_file", options.config_file},
       {"knowledge", options.building_map ? "map" : "edges"},
-      {"sightings", options.transit_sightings ? "all" : "stops"},
+      {"sightings", SightingsName(options.sightings)},
       {"navigation_m", options.navigation_m},
       {"adaptive", AdaptiveJson(options.adaptive)},
       {"shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)}};
@@ -252,12 +252,7 @@ ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
     }
     options.building_map = knowledge == "map";
     // Studies written before the key existed saw the robot everywhere.
-    const std::string sightings = o.value("sightings", std::string("all"));
-    if (sightings != "all" && sightings != "stops") {
-      throw ConfigError(file.string() + ": options.sightings '" + sightings +
-                        "' is neither 'all' nor 'stops'");
-    }
-    options.transit_sightings = sightings == "all";
+    options.sightings = ParseSightings(o.value("sightings", std::string("all")));
     options.navigation_m = o.at("navigation_m").get<double>();
     if (o.contains("adaptive")) options.adaptive = AdaptiveFrom(o["adaptive"]);
     const std::string shard = o.at("shard").get<std::string>();
@@ -284,7 +279,7 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
     return o.world_class == first.world_class && o.sizes == first.sizes && o.seeds == first.seeds &&
            o.first_seed == first.first_seed && o.strategies == first.strategies &&
            o.backends == first.backends && o.config_file == first.config_file &&
-           o.building_map == first.building_map && o.transit_sightings == first.transit_sightings &&
+           o.building_map == first.building_map && o.sightings == first.sightings &&
            o.navigation_m == first.navigation_m && o.shard_count == first.shard_count;
   };
   // The job index of a (size, seed), as RunExploreStudy numbers them.

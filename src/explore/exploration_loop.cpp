@@ -98,10 +98,12 @@ void Arrive(ExplorationRobot& robot, MappingSession& session, ExplorationState* 
   }
 }
 
-// With transit sightings off: the mapped cameras that may not see the robot on `route`, every
-// one but those of its stops: the place it heads for (route.to) and its last place when that
-// is known (a route ending on an unexplored edge ends at a new place, with no mapped camera).
-std::set<int> CamerasPassed(const ExplorationState& state, const Route& route) {
+// The mapped cameras that may not see the robot on `route`: none with kAll; else every one but
+// those of its last place when that is known (a route ending on an unexplored edge ends at a
+// new place, with no mapped camera) and, with kStops, of the place it heads for (route.to).
+std::set<int> CamerasPassed(const ExplorationState& state, const Route& route,
+                            Sightings sightings) {
+  if (sightings == Sightings::kAll) return {};
   std::optional<int> end = state.node;
   for (int edge : route.edges) {
     end = state.graph.Explored(edge) ? std::optional<int>(state.graph.OtherEnd(edge, *end))
@@ -110,12 +112,32 @@ std::set<int> CamerasPassed(const ExplorationState& state, const Route& route) {
   }
   std::set<int> passed;
   for (const auto& [cam, node] : state.camera_node) {
-    if ((!end || node != *end) && node != route.to) passed.insert(cam);
+    const bool stop = (end && node == *end) || (sightings == Sightings::kStops && node == route.to);
+    if (!stop) passed.insert(cam);
   }
   return passed;
 }
 
 }  // namespace
+
+const char* SightingsName(Sightings s) {
+  switch (s) {
+    case Sightings::kAll:
+      return "all";
+    case Sightings::kStops:
+      return "stops";
+    case Sightings::kEnds:
+      return "ends";
+  }
+  return "all";
+}
+
+Sightings ParseSightings(const std::string& name) {
+  for (Sightings s : {Sightings::kAll, Sightings::kStops, Sightings::kEnds}) {
+    if (name == SightingsName(s)) return s;
+  }
+  throw std::invalid_argument("unknown sightings '" + name + "' (known: all, stops, ends)");
+}
 
 void ExplorationOptions::Validate() const {
   if (max_decisions < 1) throw std::invalid_argument("ExplorationOptions: max_decisions < 1");
@@ -182,8 +204,7 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
     forecast = plan->forecast;
     found.reset();
     state.new_camera.reset();
-    const std::set<int> muted =
-        options.transit_sightings ? std::set<int>{} : CamerasPassed(state, plan->route);
+    const std::set<int> muted = CamerasPassed(state, plan->route, options.sightings);
     for (int edge : plan->route.edges) {
       const int from = state.node;
       session.MuteCameras(muted);

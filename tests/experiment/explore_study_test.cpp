@@ -87,7 +87,7 @@ TEST(ExploreStudy, TheMergeRefusesWhatIsNotOneStudy) {
   cut.runs.pop_back();
   EXPECT_THROW(MergeExploreStudyShards({s0, cut}), std::invalid_argument);
   ExploreStudyFile seen = s1;
-  seen.options.transit_sightings = false;  // the same worlds, seen only at the stops
+  seen.options.sightings = Sightings::kStops;  // the same worlds, seen only at the stops
   EXPECT_THROW(MergeExploreStudyShards({s0, seen}), std::invalid_argument);
   EXPECT_NO_THROW(MergeExploreStudyShards({s1, s0}));
 }
@@ -96,11 +96,11 @@ TEST(ExploreStudy, SightingsAtStopsAreRecordedAndOnlyForThePapersStrategies) {
   ExploreStudyOptions o = SmallStudy();
   o.sizes = {4};
   o.seeds = 1;
-  o.transit_sightings = false;
+  o.sightings = Sightings::kStops;
   const ExploreStudyFile read =
       ReadExploreStudy(Write("stops.json", ExploreStudyJson(o, RunExploreStudy(o), false)));
-  EXPECT_FALSE(read.options.transit_sightings);
-  EXPECT_TRUE(Shard(0, 2, "all.json").options.transit_sightings);
+  EXPECT_EQ(read.options.sightings, Sightings::kStops);
+  EXPECT_EQ(Shard(0, 2, "all.json").options.sightings, Sightings::kAll);
   o.strategies = {"nearest", "adaptive"};
   EXPECT_THROW(o.Validate(), std::invalid_argument);
 }

@@ -136,15 +136,16 @@ TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
   EXPECT_GE(returns, 5);  // after most new cameras
 }
 
-// Seen only at its stops, the robot drives the same way (the paper's strategies read no
-// belief), every detection of a passed camera is dropped and counted, the origin still sees
-// every return, and the map that relied on sightings in transit loosens.
+// Seen only at its stops (or only where its plans end), the robot drives the same way (the
+// paper's strategies read no belief), every detection of a passed camera is dropped and
+// counted, the origin still sees every return, and the map that relied on sightings in transit
+// loosens.
 TEST(ExplorationLoop, SightingsOnlyAtAPlansStops) {
   std::map<std::string, ExploreOutcome> stops;
   for (const std::string name : {"depth", "origin"}) {
     ExploreOptions options;
     options.strategy = name;
-    options.loop.transit_sightings = false;
+    options.loop.sightings = Sightings::kStops;
     stops.emplace(name, RunExploration(SmallGraph(), options, 1));
   }
   const auto count = [](const ExploreOutcome& o, std::optional<int> cam = std::nullopt) {
@@ -172,9 +173,22 @@ TEST(ExplorationLoop, SightingsOnlyAtAPlansStops) {
   EXPECT_GT(count(stops.at("origin"), 0), count(stops.at("depth"), 0));
   EXPECT_GT(stops.at("origin").camera_sigma3_area_m2_mean,
             Outcome("origin").camera_sigma3_area_m2_mean);
+  // Seen only where its plans end, the same run loses the stops' sightings too: a superset
+  // muted, and a looser map still.
+  ExploreOptions ends;
+  ends.strategy = "origin";
+  ends.loop.sightings = Sightings::kEnds;
+  const ExploreOutcome at_ends = RunExploration(SmallGraph(), ends, 1);
+  EXPECT_EQ(at_ends.sightings, "ends");
+  EXPECT_EQ(at_ends.distance_m, Outcome("origin").distance_m);
+  EXPECT_GT(at_ends.muted_detections, stops.at("origin").muted_detections);
+  EXPECT_EQ(count(at_ends) + at_ends.muted_detections, count(Outcome("origin")));
+  EXPECT_GT(at_ends.camera_sigma3_area_m2_mean, stops.at("origin").camera_sigma3_area_m2_mean);
+  EXPECT_EQ(ParseSightings("stops"), Sightings::kStops);
+  EXPECT_THROW(ParseSightings("some"), std::invalid_argument);
   ExploreOptions adaptive;
   adaptive.strategy = "adaptive";
-  adaptive.loop.transit_sightings = false;
+  adaptive.loop.sightings = Sightings::kEnds;
   EXPECT_THROW(RunExploration(SmallGraph(), adaptive, 1), std::invalid_argument);
 }
 

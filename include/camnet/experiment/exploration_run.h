@@ -79,7 +79,7 @@ struct ExploreOutcome {
   std::string backend;
   std::uint64_t seed = 0;
   std::string knowledge;     // "edges" or "map" (ExploreOptions::building_map)
-  std::string sightings;     // "all" or "stops" (ExplorationOptions::transit_sightings)
+  std::string sightings;     // SightingsName(ExplorationOptions::sightings)
   int muted_detections = 0;  // dropped in transit (MappingSession::MuteCameras)
   ExplorationRun run;
   SessionResults results;  // the session's Finish (the smoother's refinement for kSmoother)

@@ -40,9 +40,8 @@ struct ExploreStudyOptions {
   std::string config_file;    // where `config` was read from, for the record ("" = defaults)
   bool building_map = true;   // ExploreOptions::building_map ("knowledge": "map" or "edges")
   double navigation_m = 0.0;  // the navigation test after each mapping (0: none)
-  // ExplorationOptions::transit_sightings ("sightings": "all" or "stops")
-  bool transit_sightings = true;
-  AdaptiveOptions adaptive;  // for the adaptive / bound strategies
+  Sightings sightings = Sightings::kAll;  // ExplorationOptions::sightings
+  AdaptiveOptions adaptive;               // for the adaptive / bound strategies
   int threads = 2;
   int shard_index = 0;  // this process runs the jobs with index % shard_count == shard_index
   int shard_count = 1;

@@ -16,20 +16,25 @@
 
 namespace camnet {
 
+// Which cameras see the robot (docs/exploration.md). kAll: every camera whose view it crosses,
+// the mapped cameras it passes on the way too. kStops: only at the places a plan names, the
+// place it heads for (Route::to: a return's camera, the frontier it explores from) and where
+// it ends (a camera found there). kEnds: only where a plan ends. The mapped cameras of the
+// other places it passes are muted (MappingSession::MuteCameras). The paper does not say which
+// its robot had. kStops and kEnds are for the paper's strategies: a predicting strategy's
+// forecast counts every camera passed (RunExploration refuses the pair).
+enum class Sightings { kAll, kStops, kEnds };
+const char* SightingsName(Sightings s);  // "all", "stops", "ends"
+// std::invalid_argument naming the known values otherwise.
+Sightings ParseSightings(const std::string& name);
+
 struct ExplorationOptions {
   // Decide on the live smoother's belief (the session must keep one; it is re-solved before
   // each decision of a strategy that reads covariances) instead of the EKF's.
   bool smoother_belief = false;
   int max_decisions = 100000;     // >= 1
   double max_distance_m = 1.0e7;  // > 0: stop once the robot has driven this far
-  // True: every camera that sees the robot measures it, the ones it passes on the way too.
-  // False: the robot is seen only at the places a plan names (its stops): the place it heads
-  // for (Route::to: a return's camera, the frontier it explores from) and where it ends (a
-  // camera found there). The mapped cameras of the other places it passes are muted
-  // (MappingSession::MuteCameras). The paper does not say which its robot did;
-  // docs/exploration.md measures both. For the paper's strategies only: a predicting
-  // strategy's forecast counts every camera passed (RunExploration refuses the pair).
-  bool transit_sightings = true;
+  Sightings sightings = Sightings::kAll;
   void Validate() const;  // std::invalid_argument naming the field
 };
 

@@ -123,7 +123,7 @@ class MappingSession {
   // From now on, detections of these cameras are dropped (time-checked, then neither recorded
   // nor measured), until the next call; an empty set mutes none. The explorer mutes the
   // cameras a robot passes when it is to be seen only where it stops
-  // (ExplorationOptions::transit_sightings).
+  // (ExplorationOptions::sightings).
   void MuteCameras(std::set<int> cams);
   int MutedDetections() const;  // dropped so far
 
