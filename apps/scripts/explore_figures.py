@@ -7,7 +7,8 @@ Writes into DIR (default: the working folder):
   table2.md          per world class and strategy: the mean camera 3-sigma area (world frame and
                      the first camera's frame) and the distance (means with 95 % intervals),
                      their ratios to Return-to-Nearest's, and the paper's ratios beside them
-                     (Rekleitis, Meger & Dudek 2006, Table 2)
+                     (Rekleitis, Meger & Dudek 2006, Table 2); Return-to-Origin against
+                     Return-to-Nearest seed by seed (median ratio, seeds where Origin is below)
   fig9_<world>.png   for each study holding a world of 30 nodes (else its largest), the first
                      seed's world: the graph, the true cameras and each strategy's final
                      estimates with their 3-sigma ellipses
@@ -21,6 +22,7 @@ Exits non-zero with a message naming the file when an input is missing or malfor
 import argparse
 import math
 import os
+import statistics
 import sys
 
 import study_json
@@ -79,9 +81,9 @@ def table2(studies, backend):
             ref = at.get("nearest")
             wc = next(iter(at.values()))["world_class"]
             paper = PAPER["hospital" if wc.startswith("hospital") else "graph"]
-            # A study whose robot was seen only at its stops (--sightings stops) says so.
-            world = wc + (" (sightings at stops)"
-                          if study["options"].get("sightings", "all") == "stops" else "")
+            # A study whose robot was not seen everywhere (--sightings stops|ends) says so.
+            sightings = study["options"].get("sightings", "all")
+            world = wc + ("" if sightings == "all" else f" (sightings: {sightings})")
             for s in strategies(list(at.values())):
                 c = at[s]
                 ra = rd = pa = pd = "-"
@@ -111,6 +113,7 @@ def table2(studies, backend):
             lines.append(f"| {g['world_class']} | {g['strategy']} | {g['runs']} | "
                          f"{1000 * g['slope_m_per_node']:.2f} | [{1000 * lo:.2f}, {1000 * hi:.2f}] | "
                          f"{g['intercept_m']:.3f} |")
+    lines += paired(studies, backend)
     nav = [c for _, st in studies for c in st["summary"]["cells"]
            if c["backend"] == backend and c["navigation_error_m"]["mean"] is not None]
     if nav:
@@ -121,6 +124,42 @@ def table2(studies, backend):
             lines.append(f"| {c['world_class']} | {c['size']} | {c['strategy']} | {c['runs']} | "
                          f"{fmt(c['navigation_error_m'], 3)} | {fmt(c['navigation_sigma3_area_m2'], 3)} |")
     return "\n".join(lines) + "\n"
+
+
+def paired(studies, backend):
+    """Return-to-Origin against Return-to-Nearest seed by seed (the same world and noise): the
+    median of origin / nearest and the seeds where origin is below, per score."""
+    keys = [("sigma3_area_m2_mean", "3σ area, world"),
+            ("sigma3_area_origin_frame_m2_mean", "3σ area, first camera's frame"),
+            ("camera_error_origin_frame_mean_m", "error, first camera's frame"),
+            ("camera_position_rmse_aligned_m", "aligned RMSE")]
+    rows = []
+    for _, study in studies:
+        sightings = study["options"].get("sightings", "all")
+        by = {}
+        for r in study["runs"]:
+            if backend in r["scores"] and r["strategy"] in ("nearest", "origin"):
+                by.setdefault((r["world_class"], r["size"], r["strategy"]), {})[r["seed"]] = \
+                    r["scores"][backend]
+        for (wc, size, strategy), nearest in sorted(by.items()):
+            origin = by.get((wc, size, "origin")) if strategy == "nearest" else None
+            seeds = sorted(set(nearest) & set(origin or {}))
+            if not seeds:
+                continue
+            cells = []
+            for key, _ in keys:
+                ratios = [origin[s][key] / nearest[s][key] for s in seeds
+                          if origin[s][key] is not None and nearest[s][key]]
+                below = sum(1 for x in ratios if x < 1.0)
+                cells.append(f"{statistics.median(ratios):.2f} ({below}/{len(ratios)})"
+                             if ratios else "-")
+            rows.append(f"| {wc} | {size} | {sightings} | {len(seeds)} | " + " | ".join(cells) + " |")
+    if not rows:
+        return []
+    return ["", "Return-to-Origin against Return-to-Nearest on the same seeds: the median of origin / "
+            "nearest, and in brackets the seeds where Origin is below:", "",
+            "| world | size | sightings | seeds | " + " | ".join(k[1] for k in keys) + " |",
+            "|---|---|---|---|" + "---|" * len(keys)] + rows
 
 
 def ellipse(ax, x, y, cxx, cxy, cyy, colour):
