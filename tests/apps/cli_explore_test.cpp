@@ -128,6 +128,17 @@ TEST(CamnetExplore, MistakesFailWithAMessage) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "y"));
+  // A predicting strategy with the robot seen only at its stops: refused, naming both.
+  r = RunCamnet(Cat({"explore --world ", GraphWorld(d),
+                     " --strategy adaptive --sightings stops --out ", QuotedPath(d / "z")}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("sightings 'stops'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'adaptive'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "z"));
+  r = RunCamnet(
+      Cat({"explore --world ", GraphWorld(d), " --sightings some --out ", QuotedPath(d / "z")}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--sightings"), std::string::npos) << r.output;
   // An output that would replace the world file it reads is refused before anything runs.
   const std::string world = GraphWorld(d);
   const std::string before = [&] {
