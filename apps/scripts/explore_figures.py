@@ -23,7 +23,6 @@ import argparse
 import math
 import os
 import statistics
-import sys
 
 import study_json
 
