@@ -8,6 +8,8 @@
 #include <unistd.h>
 #include <cmath>
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "camnet/config/config_node.h"
 #include "camnet/io/png.h"
@@ -128,16 +130,22 @@ TEST(CorridorNodes, NoPathOrNoClearPointIsAnErrorNamingIt) {
   }
 }
 
-// The search's radius and steps come from the file: capped.
-TEST(CorridorNodes, AnOffsetPastTheCapIsRefused) {
-  std::string text = CorridorScenario(9);
-  const std::string from = "max_offset: 1.2";
-  text.replace(text.find(from), from.size(), "max_offset: 1e9");
-  try {
-    LoadScenario(Write(CorridorDir(false), text));
-    FAIL() << "accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("max_offset must be in [0, 10] m"));
+// The search's radius and steps come from the file: both capped.
+TEST(CorridorNodes, AnOffsetOrClearancePastTheCapIsRefused) {
+  for (const auto& [key, message] :
+       {std::pair<std::string, std::string>{"max_offset", "max_offset must be in [0, 10] m"},
+        {"min_clearance", "min_clearance must be in [0, 10] m"}}) {
+    std::string text = CorridorScenario(9);
+    const std::size_t at = text.find(key + ": ");
+    ASSERT_NE(at, std::string::npos) << key;
+    const std::size_t value = at + key.size() + 2;
+    text.replace(value, text.find_first_of(",}", value) - value, "1e9");
+    try {
+      LoadScenario(Write(CorridorDir(false), text));
+      FAIL() << key << " 1e9 was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(message));
+    }
   }
 }
 
