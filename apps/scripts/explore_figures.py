@@ -8,7 +8,8 @@ Writes into DIR (default: the working folder):
                      the first camera's frame) and the distance (means with 95 % intervals),
                      their ratios to Return-to-Nearest's, and the paper's ratios beside them
                      (Rekleitis, Meger & Dudek 2006, Table 2); Return-to-Origin against
-                     Return-to-Nearest seed by seed (median ratio, seeds where Origin is below)
+                     Return-to-Nearest seed by seed (median ratio, seeds where Origin is below);
+                     for a study of two sizes or more, Fig. 10d's errors per size
   fig9_<world>.png   for each study holding a world of 30 nodes (else its largest), the first
                      seed's world: the graph, the true cameras and each strategy's final
                      estimates with their 3-sigma ellipses
@@ -112,6 +113,7 @@ def table2(studies, backend):
             lines.append(f"| {g['world_class']} | {g['strategy']} | {g['runs']} | "
                          f"{1000 * g['slope_m_per_node']:.2f} | [{1000 * lo:.2f}, {1000 * hi:.2f}] | "
                          f"{g['intercept_m']:.3f} |")
+    lines += error_by_size(studies, backend)
     lines += paired(studies, backend)
     nav = [c for _, st in studies for c in st["summary"]["cells"]
            if c["backend"] == backend and c["navigation_error_m"]["mean"] is not None]
@@ -123,6 +125,31 @@ def table2(studies, backend):
             lines.append(f"| {c['world_class']} | {c['size']} | {c['strategy']} | {c['runs']} | "
                          f"{fmt(c['navigation_error_m'], 3)} | {fmt(c['navigation_sigma3_area_m2'], 3)} |")
     return "\n".join(lines) + "\n"
+
+
+def error_by_size(studies, backend):
+    """Fig. 10d's numbers: per size and strategy, the mean camera position error in the first
+    camera's frame, mean over the runs (lowest-highest run), for studies of two sizes or more."""
+    lines = []
+    for _, study in studies:
+        cells = [c for c in study["summary"]["cells"] if c["backend"] == backend]
+        sizes = sorted({c["size"] for c in cells})
+        if len(sizes) < 2:
+            continue
+        names = strategies(cells)
+        at = {(c["size"], c["strategy"]): c for c in cells}
+        lines += ["", f"Mean camera error in the first camera's frame, m ({study['options']['world_class']}; "
+                  "mean over the runs, lowest-highest run):", "",
+                  "| size | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+        for size in sizes:
+            row = []
+            for name in names:
+                c = at.get((size, name))
+                m = c["camera_error_origin_frame_m"]["mean"] if c else None
+                row.append("-" if m is None else f"{m:.2f} ({c['camera_error_origin_frame_min_m']:.2f}-"
+                           f"{c['camera_error_origin_frame_max_m']:.2f})")
+            lines.append(f"| {size} | " + " | ".join(row) + " |")
+    return lines
 
 
 def paired(studies, backend):
