@@ -5,6 +5,7 @@
 // writes them as JSON with --out.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -68,18 +69,30 @@ int RunStudy(const FaultStudyArgs& args) {
   }
   const bool pass_test = !results.empty() && results.front().faulty.smoother_move_test;
   if (pass_test) {
+    double expected_found = 0.0;
+    int with_split = 0;
     std::printf(
         "\nsmoother per-pass test, the split after each applied move: statistic, threshold, "
-        "sigma of the before-after difference along world x y z, non-centrality of the move\n");
-    std::printf("%5s | %9s %9s | %7s %7s %7s | %9s %8s | %9s\n", "seed", "statistic", "thresh",
-                "sx m", "sy m", "sz m", "noncentr", "reported", "clean max");
+        "sigma of the before-after difference along world x y z, non-centrality of the move, "
+        "the probability the bound gives of reporting it\n");
+    std::printf("%5s | %9s %9s | %7s %7s %7s | %9s %8s %8s | %9s\n", "seed", "statistic", "thresh",
+                "sx m", "sy m", "sz m", "noncentr", "P(found)", "reported", "clean max");
     for (const FaultSeedResult& r : results) {
       double clean_max = 0.0;
       for (double t : r.clean.split_statistics) clean_max = std::max(clean_max, t);
-      std::printf("%5d | %9.2f %9.2f | %7.4f %7.4f %7.4f | %9.1f %8s | %9.2f\n", r.seed,
+      std::printf("%5d | %9.2f %9.2f | %7.4f %7.4f %7.4f | %9.1f %8.4f %8s | %9.2f\n", r.seed,
                   r.faulty.move_statistic, r.faulty.move_threshold, r.faulty.move_sigma_x_m,
                   r.faulty.move_sigma_y_m, r.faulty.move_sigma_z_m, r.faulty.move_noncentrality,
-                  r.faulty.move_split_reported ? "yes" : "no", clean_max);
+                  r.faulty.move_detection_probability, r.faulty.move_split_reported ? "yes" : "no",
+                  clean_max);
+      if (std::isfinite(r.faulty.move_detection_probability)) {
+        expected_found += r.faulty.move_detection_probability;
+        ++with_split;
+      }
+    }
+    if (with_split > 0) {
+      std::printf("the bound expects %.2f of these %d splits reported (mean P(found) %.4f)\n",
+                  expected_found, with_split, expected_found / with_split);
     }
   }
   std::printf(

@@ -77,6 +77,41 @@ double Chi2Cdf(double x, double dof) {
   return h < a + 1.0 ? GammaPSeries(a, h) : 1.0 - GammaQContinuedFraction(a, h);
 }
 
+double Chi2Sf(double x, double dof) {
+  CheckDof(dof, "Chi2Sf");
+  if (std::isnan(x)) throw std::invalid_argument("Chi2Sf: x is NaN");
+  if (x <= 0.0) return 1.0;
+  if (std::isinf(x)) return 0.0;
+  const double a = 0.5 * dof;
+  const double h = 0.5 * x;
+  return h < a + 1.0 ? 1.0 - GammaPSeries(a, h) : GammaQContinuedFraction(a, h);
+}
+
+double NoncentralChi2Sf(double x, double dof, double noncentrality) {
+  CheckDof(dof, "NoncentralChi2Sf");
+  if (!std::isfinite(noncentrality) || noncentrality < 0.0) {
+    throw std::invalid_argument(
+        "NoncentralChi2Sf: the non-centrality must be finite and >= 0, got " +
+        std::to_string(noncentrality));
+  }
+  if (std::isnan(x)) throw std::invalid_argument("NoncentralChi2Sf: x is NaN");
+  if (noncentrality == 0.0) return Chi2Sf(x, dof);
+  // Poisson weights of mean m = l / 2, in logs (e^-m underflows past m ~ 745). Beyond 40
+  // standard deviations of the mode a weight is below e^-800 of the largest: nothing.
+  const double m = 0.5 * noncentrality;
+  const double spread = 40.0 * std::sqrt(m) + 40.0;
+  const int first = static_cast<int>(std::max(0.0, std::floor(m - spread)));
+  const int last = static_cast<int>(std::ceil(m + spread));
+  const double log_m = std::log(m);
+  double sum = 0.0;
+  for (int j = first; j <= last; ++j) {
+    const double log_weight = -m + j * log_m - std::lgamma(j + 1.0);
+    if (log_weight < -745.0) continue;
+    sum += std::exp(log_weight) * Chi2Sf(x, dof + 2.0 * j);
+  }
+  return std::min(1.0, sum);
+}
+
 double NormalQuantile(double p) {
   CheckProbability(p, "NormalQuantile");
   // Acklam's coefficients: relative error 1.15e-9 before refinement.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camnet/eval/chi2.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/experiment/study_statistics.h"
 #include "camnet/geometry/pose3.h"
@@ -72,6 +73,10 @@ Mapped MapRun(const FaultStudyOptions& study, const Scenario& scenario, int seed
           r.move_sigma_y_m = std::sqrt(split.covariance(1, 1));
           r.move_sigma_z_m = std::sqrt(split.covariance(2, 2));
           r.move_noncentrality = applied.dot(split.covariance.ldlt().solve(applied));
+          if (std::isfinite(r.move_threshold) && std::isfinite(r.move_noncentrality)) {
+            r.move_detection_probability =
+                NoncentralChi2Sf(r.move_threshold, 6.0, std::max(0.0, r.move_noncentrality));
+          }
           r.move_split_reported = camera.split == static_cast<int>(k);
         }
       }
@@ -116,6 +121,7 @@ Json RunJson(const FaultRunResult& r) {
           {"move_sigma_m",
            {number(r.move_sigma_x_m), number(r.move_sigma_y_m), number(r.move_sigma_z_m)}},
           {"move_noncentrality", number(r.move_noncentrality)},
+          {"move_detection_probability", number(r.move_detection_probability)},
           {"move_split_reported", r.move_split_reported}};
 }
 

@@ -17,6 +17,19 @@ namespace camnet {
 // Throws std::invalid_argument for dof <= 0 or non-finite arguments.
 double Chi2Cdf(double x, double dof);
 
+// P(X > x), the upper tail, computed directly (no 1 - Chi2Cdf cancellation in the tail).
+// Throws as Chi2Cdf.
+double Chi2Sf(double x, double dof);
+
+// P(X > x) for X ~ non-central chi-square with `dof` degrees of freedom and non-centrality
+// `noncentrality` = sum of the squared means of the unit-variance normals (>= 0): the power of a
+// chi-square test with threshold x against a shift of that size. Summed as the Poisson mixture
+// sum_j e^(-l/2) (l/2)^j / j! * P(chi2(dof + 2j) > x), l the non-centrality, over the j whose
+// weight is not negligible (Johnson, Kotz & Balakrishnan, "Continuous Univariate Distributions",
+// vol. 2, 29.2). Throws std::invalid_argument for dof <= 0, a negative or non-finite
+// non-centrality, or x NaN.
+double NoncentralChi2Sf(double x, double dof, double noncentrality);
+
 // The p-quantile, p in (0, 1). Throws std::invalid_argument otherwise.
 double Chi2Quantile(double p, double dof);
 

@@ -51,6 +51,9 @@ struct FaultRunResult {
   double move_sigma_y_m = std::numeric_limits<double>::quiet_NaN();
   double move_sigma_z_m = std::numeric_limits<double>::quiet_NaN();
   double move_noncentrality = std::numeric_limits<double>::quiet_NaN();
+  // What the bound predicts for that split: P(chi2_6(move_noncentrality) > move_threshold), the
+  // probability that the test reports it (before forward selection).
+  double move_detection_probability = std::numeric_limits<double>::quiet_NaN();
   bool move_split_reported = false;  // the test reported that very split
 };
 
