@@ -68,9 +68,14 @@ NavigationOutcome Navigate(const ExplorationWorld& world, double path_m, int ori
 
 ForecastSummary SummarizeForecasts(const std::vector<DecisionRecord>& decisions) {
   std::vector<double> map_ratio, new_ratio, robot_ratio, reduction_ratio;
+  std::vector<double> new_ungated, robot_ungated;
+  int gated_plans = 0;
   for (const DecisionRecord& d : decisions) {
+    const bool ungated = d.detections_gated == 0;
+    if (std::isfinite(d.predicted_map_trace) && !ungated) ++gated_plans;
     if (std::isfinite(d.predicted_robot_trace) && d.predicted_robot_trace > 0.0) {
       robot_ratio.push_back(d.realized_robot_trace / d.predicted_robot_trace);
+      if (ungated) robot_ungated.push_back(robot_ratio.back());
     }
     const double predicted_cut = d.map_trace_before - d.predicted_map_trace;
     if (std::isfinite(predicted_cut) && predicted_cut >= 0.01 * d.map_trace_before) {
@@ -81,6 +86,7 @@ ForecastSummary SummarizeForecasts(const std::vector<DecisionRecord>& decisions)
     }
     if (std::isfinite(d.predicted_new_trace) && d.predicted_new_trace > 0.0) {
       new_ratio.push_back(d.realized_new_trace / d.predicted_new_trace);
+      if (ungated) new_ungated.push_back(new_ratio.back());
     }
   }
   ForecastSummary out;
@@ -90,6 +96,9 @@ ForecastSummary SummarizeForecasts(const std::vector<DecisionRecord>& decisions)
   out.robot_ratio = Median(robot_ratio);
   out.reduction_ratio = Median(reduction_ratio);
   out.reductions = static_cast<int>(reduction_ratio.size());
+  out.robot_ratio_ungated = Median(robot_ungated);
+  out.new_camera_ratio_ungated = Median(new_ungated);
+  out.gated_plans = gated_plans;
   return out;
 }
 
@@ -98,6 +107,11 @@ std::vector<std::pair<const char*, double*>> ForecastRatioFields(ForecastSummary
           {"forecast_new_camera_trace_ratio_median", &s->new_camera_ratio},
           {"forecast_robot_trace_ratio_median", &s->robot_ratio},
           {"forecast_map_reduction_ratio_median", &s->reduction_ratio}};
+}
+
+std::vector<std::pair<const char*, double*>> ForecastUngatedFields(ForecastSummary* s) {
+  return {{"forecast_new_camera_trace_ratio_median_ungated", &s->new_camera_ratio_ungated},
+          {"forecast_robot_trace_ratio_median_ungated", &s->robot_ratio_ungated}};
 }
 
 int FirstMappedCamera(const MapEstimate& map) {
@@ -246,6 +260,8 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
   ForecastSummary forecast = o.forecast;
   for (const auto& [key, value] : ForecastRatioFields(&forecast)) j[key] = Number(*value);
   j["forecast_reductions"] = o.forecast.reductions;
+  for (const auto& [key, value] : ForecastUngatedFields(&forecast)) j[key] = Number(*value);
+  j["forecast_gated_plans"] = o.forecast.gated_plans;
   if (with_timing) {
     j["planner_seconds_per_decision_mean"] = Number(o.planner_seconds_mean);
     j["planner_seconds_per_decision_max"] = o.planner_seconds_max;
@@ -275,7 +291,9 @@ std::string ExploreJson(const ExploreOutcome& o, bool with_timing) {
            {"edges", d.edges},
            {"route_m", d.route_m},
            {"cameras_mapped", d.cameras_mapped},
-           {"distance_m", d.distance_m}};
+           {"distance_m", d.distance_m},
+           {"detections_accepted", d.detections_accepted},
+           {"detections_gated", d.detections_gated}};
     if (std::isfinite(d.predicted_map_trace)) {
       r["map_trace_m2"] = Number(d.map_trace_before);
       r["predicted_map_trace_m2"] = Number(d.predicted_map_trace);

@@ -75,6 +75,8 @@ Json ExploreRunJson(const ExploreStudyRun& r, bool with_timing) {
     j["driven_by"] = r.driven_by;
     ForecastSummary forecast = r.forecast;
     for (const auto& [key, value] : ForecastRatioFields(&forecast)) j[key] = JsonNumber(*value);
+    for (const auto& [key, value] : ForecastUngatedFields(&forecast)) j[key] = JsonNumber(*value);
+    j["forecast_gated_plans"] = r.forecast.gated_plans;
     j["verdict"] = r.verdict;
   }
   if (with_timing) {
@@ -104,6 +106,11 @@ ExploreStudyRun RunFrom(const Json& j) {
     for (const auto& [key, value] : ForecastRatioFields(&r.forecast)) {
       *value = ReadNumber(j.at(key));
     }
+    // Studies written before 2026-12-25 have no split by gating: NaN, and -1 plans.
+    for (const auto& [key, value] : ForecastUngatedFields(&r.forecast)) {
+      *value = j.contains(key) ? ReadNumber(j[key]) : kJsonNaN;
+    }
+    r.forecast.gated_plans = j.value("forecast_gated_plans", -1);
     r.verdict = j.value("verdict", "");
   }
   r.planner_seconds_mean =

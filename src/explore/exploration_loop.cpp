@@ -205,6 +205,8 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
     found.reset();
     state.new_camera.reset();
     const std::set<int> muted = CamerasPassed(state, plan->route, options.sightings);
+    const int accepted_before = session.FilterStats().num_accepted;
+    const int gated_before = session.FilterStats().num_rejected;
     for (int edge : plan->route.edges) {
       const int from = state.node;
       session.MuteCameras(muted);
@@ -215,6 +217,8 @@ ExplorationRun Explore(ExplorationRobot& robot, MappingSession& session, Strateg
       if (state.new_camera) found = state.new_camera;
     }
     ++state.decisions;
+    record.detections_accepted = session.FilterStats().num_accepted - accepted_before;
+    record.detections_gated = session.FilterStats().num_rejected - gated_before;
     record.cameras_mapped = static_cast<int>(state.camera_node.size());
     record.distance_m = robot.DistanceDriven();
     run.decisions.push_back(record);

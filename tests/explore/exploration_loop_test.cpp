@@ -125,6 +125,63 @@ TEST(ExplorationLoop, AdaptiveDecidesOnTheLiveSmootherToo) {
               pooled.map_ratio, pooled.robot_ratio, pooled.new_camera_ratio);
 }
 
+// Each decision counts the EKF's detections while its plan was driven, taken and gated out.
+// With a gate nothing passes (chi2 <= 1e-9), every detection is gated out: no plan takes one,
+// every forecast plan is counted as gated, and no median is left over plans without gating.
+// With the default gate the counts add up to no more than the run's innovations, and a plan's
+// realized / predicted ratios over ungated plans are a subset of the run's.
+TEST(ExplorationLoop, EachDecisionCountsTheFiltersTakenAndGatedDetections) {
+  ExploreOptions options;
+  options.strategy = "adaptive";
+  options.config.ekf.gate_chi2 = 1e-9;
+  const ExploreOutcome shut = RunExploration(SmallGraph(), options, 1);
+  ASSERT_GE(shut.forecast.forecasts, 5);
+  int gated = 0;
+  for (const DecisionRecord& d : shut.run.decisions) {
+    EXPECT_EQ(d.detections_accepted, 0) << d.reason;
+    EXPECT_GT(d.detections_gated, 0) << d.reason;
+    gated += d.detections_gated;
+  }
+  EXPECT_LE(gated, static_cast<int>(shut.results.ekf.results.innovations.size()));
+  EXPECT_EQ(shut.forecast.gated_plans, shut.forecast.forecasts);
+  EXPECT_TRUE(std::isnan(shut.forecast.robot_ratio_ungated));
+  EXPECT_TRUE(std::isnan(shut.forecast.new_camera_ratio_ungated));
+
+  const ExploreOutcome& o = Outcome("adaptive");
+  int taken = 0, out = 0, accepted_total = 0;
+  for (const DecisionRecord& d : o.run.decisions) {
+    taken += d.detections_accepted;
+    out += d.detections_gated;
+  }
+  for (const InnovationRecord& r : o.results.ekf.results.innovations) accepted_total += r.accepted;
+  EXPECT_GT(taken, 0);
+  EXPECT_LE(taken, accepted_total);
+  EXPECT_LE(taken + out, static_cast<int>(o.results.ekf.results.innovations.size()));
+  EXPECT_LT(o.forecast.gated_plans, o.forecast.forecasts);
+  EXPECT_TRUE(std::isfinite(o.forecast.robot_ratio_ungated));
+}
+
+// The medians over plans without a gated detection leave the gated plans out, nothing else.
+TEST(ExplorationLoop, ForecastSummarySplitsPlansByGating) {
+  auto plan = [](double predicted, double realized, int gated) {
+    DecisionRecord d;
+    d.map_trace_before = d.predicted_map_trace = d.realized_map_trace = 1.0;
+    d.predicted_robot_trace = d.predicted_new_trace = predicted;
+    d.realized_robot_trace = d.realized_new_trace = realized;
+    d.detections_gated = gated;
+    return d;
+  };
+  const std::vector<DecisionRecord> decisions = {plan(1.0, 1.0, 0), plan(1.0, 1.2, 0),
+                                                 plan(1.0, 9.0, 3), plan(2.0, 40.0, 1),
+                                                 plan(1.0, 1.1, 0)};
+  const ForecastSummary s = SummarizeForecasts(decisions);
+  EXPECT_EQ(s.forecasts, 5);
+  EXPECT_EQ(s.gated_plans, 2);
+  EXPECT_DOUBLE_EQ(s.robot_ratio, 1.2);  // of 1, 1.2, 9, 20, 1.1
+  EXPECT_DOUBLE_EQ(s.robot_ratio_ungated, 1.1);
+  EXPECT_DOUBLE_EQ(s.new_camera_ratio_ungated, 1.1);
+}
+
 TEST(ExplorationLoop, DepthFirstNeverReturnsOnPurpose) {
   for (const DecisionRecord& d : Outcome("depth").run.decisions) {
     EXPECT_EQ(d.reason.find("relocalize"), std::string::npos) << d.reason;

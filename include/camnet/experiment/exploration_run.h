@@ -59,10 +59,19 @@ struct ForecastSummary {
   double reduction_ratio = 0.0;
   int forecasts = 0;   // decisions with a forecast
   int reductions = 0;  // of them forecast to cut the map's trace by 1 % or more
+  // The forecast counts every sighting as taken; the EKF gates out the ones its innovation
+  // test fails. The robot's and the new camera's medians again, over the plans during which
+  // the EKF gated out no detection, and how many plans it gated at least one out of.
+  double robot_ratio_ungated = 0.0;
+  double new_camera_ratio_ungated = 0.0;
+  int gated_plans = 0;
 };
 ForecastSummary SummarizeForecasts(const std::vector<DecisionRecord>& decisions);
 // The four medians by their JSON keys (explore.json and the study's runs), in that order.
 std::vector<std::pair<const char*, double*>> ForecastRatioFields(ForecastSummary* summary);
+// The two medians over plans without a gated detection, by their JSON keys (added 2026-12-25:
+// a study written before has neither).
+std::vector<std::pair<const char*, double*>> ForecastUngatedFields(ForecastSummary* summary);
 
 struct CameraOutcome {
   int cam = 0;

@@ -48,6 +48,11 @@ struct DecisionRecord {
   double resolve_s = 0.0;  // time the belief's refresh took (0 when none)
   int cameras_mapped = 0;  // after driving it
   double distance_m = 0.0;
+  // The EKF's detections while the plan was driven: taken into the estimate, and gated out
+  // (their innovation failed the filter's chi-square gate, EkfOptions::gate_chi2). A forecast
+  // counts every sighting as taken.
+  int detections_accepted = 0;
+  int detections_gated = 0;
   // A predicting strategy's forecast against the belief after driving the plan (read at the
   // next decision, after the smoother's re-solve): position traces (m^2) of the cameras mapped
   // when it was chosen (and that trace at the decision), of the camera it expected to find,
