@@ -9,7 +9,9 @@ Writes into DIR (default: the working folder):
                        intervals, each as a ratio to Return-to-Nearest's, and whether the
                        acceptance holds (area <= Nearest's at <= 60 % of its distance); the
                        forecasts' honesty: per back-end the median over runs of each run's
-                       median realized / predicted trace (robot, new camera, map, map reduction)
+                       median realized / predicted trace (robot, new camera, map, map reduction),
+                       and for studies that record the EKF's gate, the robot's and the new
+                       camera's again over the plans without a gated detection
   pareto_<world>_<size>_<backend>.png
                        for studies holding a lambda sweep (strategies adaptive@L; the cells of
                        all the studies given are pooled, so give studies of the same worlds and
@@ -137,6 +139,27 @@ def honesty(studies):
             vals = [r[key] for r in runs if r.get(key) is not None]
             cols.append(f"{statistics.median(vals):.3f} (n={len(vals)})" if vals else "-")
         lines.append(f"| {backend} | {len(runs)} | " + " | ".join(cols) + " |")
+    # The split by the EKF's gate (studies from 2026-12-25 on): the forecast counts every
+    # sighting as taken, the EKF gates out those whose innovation fails its test.
+    split = {b: [r for r in runs if r.get("forecast_gated_plans", -1) >= 0]
+             for b, runs in by_backend.items()}
+    if any(split.values()):
+        lines += ["", "The same over the plans during which the EKF gated out no detection, and the "
+                  "share of plans it gated at least one out of.", "",
+                  "| driven by | runs | robot x-y at the plan's end | the camera found | "
+                  "plans with a gated detection |", "|---|---|---|---|---|"]
+        for backend, runs in sorted(split.items()):
+            if not runs:
+                continue
+            cols = []
+            for key in ("forecast_robot_trace_ratio_median_ungated",
+                        "forecast_new_camera_trace_ratio_median_ungated"):
+                vals = [r[key] for r in runs if r.get(key) is not None]
+                cols.append(f"{statistics.median(vals):.3f} (n={len(vals)})" if vals else "-")
+            gated = sum(r["forecast_gated_plans"] for r in runs)
+            plans = sum(r["decisions"] for r in runs)
+            cols.append(f"{gated} of {plans} ({100.0 * gated / plans:.0f} %)" if plans else "-")
+            lines.append(f"| {backend} | {len(runs)} | " + " | ".join(cols) + " |")
     return lines
 
 

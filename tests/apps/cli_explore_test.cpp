@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -40,6 +41,11 @@ fs::path ExploreWorkspace() {
 nlohmann::json ReadJsonFile(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
+}
+
+std::string ReadTextFile(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // The JSON without its timing fields (wall-clock time differs between runs).
@@ -220,6 +226,10 @@ TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
     ++adaptive;
     EXPECT_EQ(run.at("driven_by"), "ekf");
     EXPECT_TRUE(run.at("forecast_new_camera_trace_ratio_median").is_number()) << run.dump();
+    // The split by the EKF's gate: a count of plans, at most one per decision.
+    EXPECT_GE(run.at("forecast_gated_plans").get<int>(), 0) << run.dump();
+    EXPECT_LE(run.at("forecast_gated_plans").get<int>(), run.at("decisions").get<int>());
+    EXPECT_TRUE(run.contains("forecast_robot_trace_ratio_median_ungated")) << run.dump();
   }
   EXPECT_EQ(adaptive, 4);
   EXPECT_EQ(study.at("options").at("adaptive").at("criterion"), "d");
@@ -240,6 +250,8 @@ TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("nearest"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d / "figs" / "adaptive.md"));
+  EXPECT_NE(ReadTextFile(d / "figs" / "adaptive.md").find("gated out no detection"),
+            std::string::npos);
   EXPECT_TRUE(fs::exists(d / "figs" / "pareto_delaunay_6_ekf.png"));
   for (const char* bad : {"adaptive@x", "nearest@0.1", "greedy"}) {
     r =
