@@ -85,12 +85,13 @@ MappingPipelineOptions ParsePipelineSection(const ConfigNode& node, MappingPipel
 
 EkfOptions ParseEkfSection(const ConfigNode& node, EkfOptions o) {
   node.ExpectMap();
-  node.ExpectKeys({"gate_chi2", "shared_error", "first_estimate_jacobians", "truth_jacobians",
-                   "min_cos_pitch", "symmetry_tolerance"});
+  node.ExpectKeys({"gate_chi2", "shared_error", "first_estimate_jacobians", "iterated_mean",
+                   "truth_jacobians", "min_cos_pitch", "symmetry_tolerance"});
   o.gate_chi2 = node.Get<double>("gate_chi2", o.gate_chi2);
   if (const auto n = node.Optional("shared_error")) o.shared_error = ParseSharedErrorModel(*n);
   o.first_estimate_jacobians =
       node.Get<bool>("first_estimate_jacobians", o.first_estimate_jacobians);
+  o.iterated_mean = node.Get<bool>("iterated_mean", o.iterated_mean);
   o.truth_jacobians = node.Get<bool>("truth_jacobians", o.truth_jacobians);
   o.min_cos_pitch = node.Get<double>("min_cos_pitch", o.min_cos_pitch);
   o.symmetry_tolerance = node.Get<double>("symmetry_tolerance", o.symmetry_tolerance);

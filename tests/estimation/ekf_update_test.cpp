@@ -430,6 +430,92 @@ TEST(EkfUpdateTest, ObserveAndAddCameraGoThroughTheSeam) {
   EXPECT_EQ(ekf.NumAccepted(), 1);
 }
 
+// EkfOptions::iterated_mean. Camera 0 is placed from an exactly known robot; camera 1 from
+// the robot after a drive that left it 0.6 rad unsure of its heading (it is 0.7 rad off). Back
+// at camera 0 the robot is relocalized, and camera 1's estimate moves with it, far from the
+// first estimate its Jacobian is taken at. Seen by camera 1 again, one linear step at that
+// first estimate falls short of the measurement; the iterated mean is the minimum of the
+// update's cost J(x) = |z [-] h(x)|^2 / Cw + |x - x0|^2 / P0: well below the one-step mean's
+// cost, and no step of 1e-4 along any coordinate lowers it.
+TEST(EkfUpdateTest, IteratedMeanMinimizesTheUpdatesCost) {
+  std::mt19937_64 rng(1010);
+  const Mat6 C = RandomMeasurementCovariance(rng);
+  const Vec6 camera0 = ekf_testing::CameraLookingAt(Vec3(2.0, -2.0, 2.2), Vec3(0.0, 0.0, 0.5));
+  const Vec6 camera1 = ekf_testing::CameraLookingAt(Vec3(6.0, 0.5, 2.2), Vec3(0.0, 0.0, 0.5));
+  auto seen = [&](int cam, const Vec6& camera, const Pose2& robot, std::int64_t t_ns) {
+    RelativePoseMeasurement z;
+    z.cam = cam;
+    z.t_ns = t_ns;
+    z.T_cam_robot = FromXyzRpy(camera).inverse() * Lift(robot);
+    z.covariance = C;
+    return z;
+  };
+  // The odometry reports no motion; the robot is where the measurements say (0.7 rad and a
+  // metre from the estimate from camera 1's placement on).
+  const Pose2 still{0.0, 0.0, 0.0};
+  const RelativePoseMeasurement last = seen(1, camera1, Pose2{0.9, -0.4, 0.75}, 3);
+  auto filter = [&](bool iterated) {
+    EkfOptions options;
+    options.iterated_mean = iterated;
+    options.gate_chi2 = std::numeric_limits<double>::infinity();
+    Ekf ekf(still, Mat3::Zero(), 0, options);
+    ekf.AugmentCamera(seen(0, camera0, still, 0));
+    ekf.Propagate(1, still, Eigen::Vector3d(0.09, 0.09, 0.36).asDiagonal());
+    ekf.AugmentCamera(seen(1, camera1, Pose2{0.8, -0.5, 0.7}, 1));
+    ekf.Propagate(2, still, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal());
+    ekf.Update(seen(0, camera0, Pose2{0.8, -0.5, 0.7}, 2));
+    ekf.Propagate(3, still, Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal());
+    return ekf;
+  };
+  auto state = [](const Ekf& ekf) {
+    Eigen::VectorXd x(15);
+    const Pose2 r = ekf.RobotPose();
+    x << r.x, r.y, r.theta, ekf.State().Camera(0).xyz_rpy, ekf.State().Camera(1).xyz_rpy;
+    return x;
+  };
+  const Eigen::LLT<Mat6> noise(C);
+  // The cost of the last update, about the filter's state and covariance before it.
+  auto cost_about = [&](const Ekf& before) {
+    const Eigen::VectorXd x0 = state(before);
+    const Eigen::MatrixXd P0 = before.State().Covariance();
+    return [x0, P0, &noise, &last](const Eigen::VectorXd& x) {
+      const Vec6 r =
+          BoxMinus(last.T_cam_robot, PredictRelativePose(Pose2{x[0], x[1], x[2]}, x.segment<6>(9)));
+      return r.dot(noise.solve(r)) + (x - x0).dot(Eigen::LLT<Eigen::MatrixXd>(P0).solve(x - x0));
+    };
+  };
+  Ekf plain = filter(false);
+  Ekf iterated = filter(true);
+  ASSERT_EQ(plain.State().Covariance().rows(), 15);
+  const Vec6 moved =
+      plain.State().Camera(1).xyz_rpy - plain.State().Camera(1).xyz_rpy_first_estimate;
+  std::cout << "camera 1 moved from its first estimate by " << moved.head<3>().norm() << " m, "
+            << std::abs(moved[5]) << " rad in yaw\n";
+  const auto plain_cost = cost_about(plain);
+  const auto iterated_cost = cost_about(iterated);
+  plain.Update(last);
+  iterated.Update(last);
+  const double j_plain = plain_cost(state(plain));
+  const double j_iterated = iterated_cost(state(iterated));
+  std::cout << "update cost: one step " << j_plain << ", iterated " << j_iterated << "\n";
+  EXPECT_LT(j_iterated, 0.5 * j_plain);
+  for (int k = 0; k < 15; ++k) {
+    for (double step : {-1e-4, 1e-4}) {
+      Eigen::VectorXd x = state(iterated);
+      x[k] += step;
+      EXPECT_GE(iterated_cost(x), j_iterated - 1e-9 * j_iterated)
+          << "coordinate " << k << ", " << step;
+    }
+  }
+  // The covariance update is the first-estimate one in both: the two differ only through the
+  // linearization points the earlier, different means gave the propagation.
+  const Eigen::MatrixXd dP = iterated.State().Covariance() - plain.State().Covariance();
+  const double relative =
+      dP.cwiseAbs().maxCoeff() / plain.State().Covariance().cwiseAbs().maxCoeff();
+  std::cout << "covariances after it: largest difference " << relative << " of the largest entry\n";
+  EXPECT_LT(relative, 0.05);
+}
+
 TEST(EkfUpdateTest, BadInputThrowsWithContext) {
   std::mt19937_64 rng(1008);
   const Pose2 robot{0.0, 0.0, 0.0};

@@ -38,7 +38,8 @@ TEST(MappingConfig, ValuesLandInTheirFields) {
       "  max_detection_odometry_gap_ns: 5000000\n"
       "detector: {quad_decimate: 1.0}\n"
       "pose_estimate: {max_rms_px: 1.5}\n"
-      "ekf: {gate_chi2: 1.0e12, shared_error: per_measurement, first_estimate_jacobians: false}\n",
+      "ekf: {gate_chi2: 1.0e12, shared_error: per_measurement, first_estimate_jacobians: false, "
+      "iterated_mean: true}\n",
       "map.yaml");
   EXPECT_EQ(c.pipeline.detection_source, DetectionSource::kImages);
   EXPECT_EQ(c.pipeline.calibration_images, 20);
@@ -50,6 +51,8 @@ TEST(MappingConfig, ValuesLandInTheirFields) {
   EXPECT_EQ(c.ekf.gate_chi2, 1.0e12);
   EXPECT_EQ(c.ekf.shared_error, SharedErrorModel::kPerMeasurement);
   EXPECT_FALSE(c.ekf.first_estimate_jacobians);
+  EXPECT_TRUE(c.ekf.iterated_mean);
+  EXPECT_FALSE(MappingConfig().ekf.iterated_mean);  // the paper's one step by default
 }
 
 TEST(MappingConfig, MistakesNameTheirPlace) {

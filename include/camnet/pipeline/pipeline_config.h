@@ -22,6 +22,7 @@
 //     gate_chi2: 22.4577   # chi-square (6 dof) gate on r^T S^-1 r; .inf disables gating
 //     shared_error: camera_bias   # per_measurement | camera_bias | camera_bias_in_state
 //     first_estimate_jacobians: true
+//     iterated_mean: false     # the mean by Gauss-Newton on the update's cost (EkfOptions)
 //     truth_jacobians: false   # diagnosis: Jacobians at the ground truth (the ideal EKF)
 //     min_cos_pitch: 1.0e-7
 //     symmetry_tolerance: 1.0e-9

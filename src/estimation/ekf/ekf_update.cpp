@@ -101,12 +101,48 @@ ObservationResult Ekf::Update(const RelativePoseMeasurement& z, const Mat6& shar
 
   // K = P H^T S^-1, solved as S K^T = (P H^T)^T (S is symmetric).
   const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
-  const Eigen::VectorXd dx = K * r;
+  const Eigen::VectorXd dx = options_.iterated_mean ? IteratedMeanCorrection(z, camera, C) : K * r;
   if (probe_) probe_->Update(state_, z.cam, z.t_ns, z.T_cam_robot, r, llt.matrixL(), C, K, true);
   JosephUpdate(PHt, K, S, llt.matrixL());
   if (probe_) probe_->AfterUpdate(state_);
   ApplyCorrection(dx);
   return result;
+}
+
+Eigen::VectorXd Ekf::IteratedMeanCorrection(const RelativePoseMeasurement& z,
+                                            const EkfCamera& camera, const Mat6& C) const {
+  // Gauss-Newton on |z [-] h(x)|^2_C + |x - x0|^2_P from dx = 0: with H_i, r_i the Jacobians
+  // and innovation at x0 + dx_i, the linearized minimum is
+  //   dx_{i+1} = K_i (r_i + H_i dx_i),  K_i = P H_i^T (H_i P H_i^T + C)^-1
+  // (the iterated EKF's mean; its first step is the plain EKF's at the current estimate).
+  // H_i touches the robot and this camera only, so each step costs what one update does.
+  constexpr int kMaxIterations = 20;
+  constexpr double kTolerance = 1e-10;  // on the step's largest change (m, rad)
+  const auto P = state_.Covariance();
+  const int o = camera.offset;
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(P.rows());
+  Eigen::MatrixXd PHt(P.rows(), kCameraDim);
+  for (int i = 0; i < kMaxIterations; ++i) {
+    Pose2 robot = state_.robot_;
+    robot.x += dx[0];
+    robot.y += dx[1];
+    robot.theta = WrapAngle(robot.theta + dx[2]);
+    const Vec6 cam = camera.xyz_rpy + dx.segment<kCameraDim>(o);
+    const RelativePoseJacobians H = PredictRelativePoseJacobians(robot, cam);
+    const Vec6 r = BoxMinus(z.T_cam_robot, PredictRelativePose(robot, cam));
+    PHt.noalias() = P.leftCols<kRobotDim>() * H.robot.transpose();
+    PHt.noalias() += P.middleCols<kCameraDim>(o) * H.camera.transpose();
+    Mat6 S = H.robot * PHt.topRows<kRobotDim>() + H.camera * PHt.middleRows<kCameraDim>(o) + C;
+    S = 0.5 * (S + S.transpose());
+    const Eigen::LLT<Mat6> llt(S);
+    if (llt.info() != Eigen::Success) break;  // keep the last iterate
+    const Vec6 v = r + H.robot * dx.head<kRobotDim>() + H.camera * dx.segment<kCameraDim>(o);
+    const Eigen::VectorXd next = PHt * llt.solve(v);
+    const double change = (next - dx).lpNorm<Eigen::Infinity>();
+    dx = next;
+    if (change < kTolerance) break;
+  }
+  return dx;
 }
 
 void Ekf::JosephUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& K, const Mat6& S,

@@ -97,6 +97,10 @@ class Ekf final : public Estimator {
   // pass over the upper triangle.
   void JosephUpdate(const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& K, const Mat6& S,
                     const Mat6& L);
+  // EkfOptions::iterated_mean: the correction to the whole state that minimizes the update's
+  // cost, by Gauss-Newton from the prior (h and its Jacobians at each iterate).
+  Eigen::VectorXd IteratedMeanCorrection(const RelativePoseMeasurement& z, const EkfCamera& camera,
+                                         const Mat6& C) const;
   // Adds dx to the state and brings each camera's angles back to roll, yaw in (-pi, pi] and
   // pitch in [-pi/2, pi/2] (flipping the sign of the pitch row / column of P when needed).
   void ApplyCorrection(const Eigen::VectorXd& dx);

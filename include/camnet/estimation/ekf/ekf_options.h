@@ -47,6 +47,15 @@ struct EkfOptions {
   // correction as a lever arm; false uses the step's own lever arm (the plain F).
   bool first_estimate_propagation = true;
 
+  // The mean of an accepted update found by Gauss-Newton on the update's cost
+  // |z [-] h(x)|^2 over the measurement covariance + |x - x_prior|^2 over P, relinearizing h at
+  // each iterate (the iterated EKF's mean), instead of one linear step with the Jacobians
+  // above. The covariance update and the gate are unchanged. One linear step falls short when
+  // the point its Jacobians are taken at is far from the estimate (a camera's first estimate
+  // after a long loop has moved it: docs/exploration.md); the iterated mean reaches the
+  // measurement. Off by default: the paper's filter takes one step.
+  bool iterated_mean = false;
+
   // Diagnosis only: evaluate every Jacobian (propagation, augmentation, update) at the true
   // state, which Ekf::SetTruth supplies (the "ideal EKF" of Huang, Mourikis & Roumeliotis).
   // Innovations still use the estimate. Overrides the two first-estimate switches above.
