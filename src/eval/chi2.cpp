@@ -67,25 +67,35 @@ void CheckProbability(double p, const char* where) {
 
 }  // namespace
 
-double Chi2Cdf(double x, double dof) {
-  CheckDof(dof, "Chi2Cdf");
-  if (std::isnan(x)) throw std::invalid_argument("Chi2Cdf: x is NaN");
-  if (x <= 0.0) return 0.0;
-  if (std::isinf(x)) return 1.0;
+namespace {
+
+// P(X <= x) and P(X > x), the one computed directly and the other as its complement: the
+// series where it converges fast (the lower tail), the continued fraction above (the upper).
+struct Chi2Tails {
+  double lower = 0.0;
+  double upper = 1.0;
+};
+
+Chi2Tails Tails(double x, double dof, const char* where) {
+  CheckDof(dof, where);
+  if (std::isnan(x)) throw std::invalid_argument(std::string(where) + ": x is NaN");
+  if (x <= 0.0) return {0.0, 1.0};
+  if (std::isinf(x)) return {1.0, 0.0};
   const double a = 0.5 * dof;
   const double h = 0.5 * x;
-  return h < a + 1.0 ? GammaPSeries(a, h) : 1.0 - GammaQContinuedFraction(a, h);
+  if (h < a + 1.0) {
+    const double p = GammaPSeries(a, h);
+    return {p, 1.0 - p};
+  }
+  const double q = GammaQContinuedFraction(a, h);
+  return {1.0 - q, q};
 }
 
-double Chi2Sf(double x, double dof) {
-  CheckDof(dof, "Chi2Sf");
-  if (std::isnan(x)) throw std::invalid_argument("Chi2Sf: x is NaN");
-  if (x <= 0.0) return 1.0;
-  if (std::isinf(x)) return 0.0;
-  const double a = 0.5 * dof;
-  const double h = 0.5 * x;
-  return h < a + 1.0 ? 1.0 - GammaPSeries(a, h) : GammaQContinuedFraction(a, h);
-}
+}  // namespace
+
+double Chi2Cdf(double x, double dof) { return Tails(x, dof, "Chi2Cdf").lower; }
+
+double Chi2Sf(double x, double dof) { return Tails(x, dof, "Chi2Sf").upper; }
 
 double NoncentralChi2Sf(double x, double dof, double noncentrality) {
   CheckDof(dof, "NoncentralChi2Sf");

@@ -40,13 +40,6 @@ std::string Substitute(std::string text, const std::map<std::string, std::string
   return text;
 }
 
-std::string ReadBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 // Every entry under `root` (files with their bytes, folders and links by name): what a failed
 // command must leave as it found it.
 std::map<std::string, std::string> Snapshot(const fs::path& root) {

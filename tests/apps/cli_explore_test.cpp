@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -20,6 +19,7 @@ namespace camnet {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ReadBytes;
 using testing::RunCamnet;
 
 std::string Cat(std::initializer_list<std::string> pieces) {
@@ -41,11 +41,6 @@ fs::path ExploreWorkspace() {
 nlohmann::json ReadJsonFile(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
-}
-
-std::string ReadTextFile(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // The JSON without its timing fields (wall-clock time differs between runs).
@@ -111,12 +106,8 @@ TEST(CamnetExplore, TheSameSeedGivesTheSameBytes) {
   for (const auto& entry : fs::recursive_directory_iterator(d / "a")) {
     const fs::path rel = fs::relative(entry.path(), d / "a");
     if (!entry.is_regular_file() || rel == "explore.json") continue;
-    std::ifstream a(entry.path(), std::ios::binary), b(d / "b" / rel, std::ios::binary);
-    ASSERT_TRUE(b) << rel;
-    std::stringstream sa, sb;
-    sa << a.rdbuf();
-    sb << b.rdbuf();
-    EXPECT_EQ(sa.str(), sb.str()) << rel;
+    ASSERT_TRUE(fs::is_regular_file(d / "b" / rel)) << rel;
+    EXPECT_EQ(ReadBytes(entry.path()), ReadBytes(d / "b" / rel)) << rel;
     ++files;
   }
   EXPECT_GT(files, 8);
@@ -147,19 +138,11 @@ TEST(CamnetExplore, MistakesFailWithAMessage) {
   EXPECT_NE(r.output.find("--sightings"), std::string::npos) << r.output;
   // An output that would replace the world file it reads is refused before anything runs.
   const std::string world = GraphWorld(d);
-  const std::string before = [&] {
-    std::ifstream in(d / "graph6.yaml");
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }();
+  const std::string before = ReadBytes(d / "graph6.yaml");
   r = RunCamnet(Cat({"explore --world ", world, " --out ", QuotedPath(d)}));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("graph6.yaml"), std::string::npos) << r.output;
-  std::ifstream after(d / "graph6.yaml");
-  std::stringstream text;
-  text << after.rdbuf();
-  EXPECT_EQ(text.str(), before);
+  EXPECT_EQ(ReadBytes(d / "graph6.yaml"), before);
 }
 
 TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
@@ -250,7 +233,7 @@ TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("nearest"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(d / "figs" / "adaptive.md"));
-  EXPECT_NE(ReadTextFile(d / "figs" / "adaptive.md").find("gated out no detection"),
+  EXPECT_NE(ReadBytes(d / "figs" / "adaptive.md").find("gated out no detection"),
             std::string::npos);
   EXPECT_TRUE(fs::exists(d / "figs" / "pareto_delaunay_6_ekf.png"));
   for (const char* bad : {"adaptive@x", "nearest@0.1", "greedy"}) {

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace camnet::testing {
@@ -42,6 +44,14 @@ inline CliResult RunCamnet(const std::string& args) {
   command += "' ";
   command += args;
   return RunInSourceDir(command);
+}
+
+// A file's bytes ("" when it cannot be read).
+inline std::string ReadBytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
 }
 
 }  // namespace camnet::testing
