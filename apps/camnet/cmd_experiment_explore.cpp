@@ -60,8 +60,8 @@ fs::path SharedData() {
   return fs::path("..") / "shared" / "data";
 }
 
-void PrintSummary(const std::vector<ExploreStudyRun>& runs) {
-  const ExploreStudySummary s = SummarizeExploreStudy(runs);
+void PrintSummary(const ExploreStudyResult& result) {
+  const ExploreStudySummary s = SummarizeExploreStudy(result.runs);
   std::printf("%-12s %4s %-14s %-8s %4s | %22s | %20s | %18s\n", "world", "size", "strategy",
               "backend", "runs", "3-sigma area m^2 (95%)", "distance m (95%)", "camera error m");
   for (const ExploreCell& c : s.cells) {
@@ -77,6 +77,24 @@ void PrintSummary(const std::vector<ExploreStudyRun>& runs) {
                 g.world_class.c_str(), g.strategy.c_str(), g.backend.c_str(), g.slope_m_per_node,
                 g.slope_lower, g.slope_upper, g.runs);
   }
+  for (const ExploreStudyFailure& f : result.failures) {
+    std::fprintf(stderr, "failed run: %s %d, seed %d, %s%s: %s\n", f.world_class.c_str(), f.size,
+                 f.seed, f.strategy.c_str(),
+                 f.driven_by.empty() ? "" : (" (" + f.driven_by + "-driven)").c_str(),
+                 f.error.c_str());
+  }
+}
+
+// One line on stderr when runs failed (they are listed above it and in the JSON).
+void ReportFailures(const ExploreStudyResult& result, const std::string& out) {
+  if (result.failures.empty()) return;
+  const std::size_t total = result.runs.size() + result.failures.size();
+  std::fprintf(stderr, "error: %zu of %zu runs failed%s\n", result.failures.size(), total,
+               out.empty()
+                   ? ""
+                   : ("; " + out + " holds the other " + std::to_string(result.runs.size()) +
+                      " and lists the failed ones under 'failed_runs'")
+                         .c_str());
 }
 
 int RunStudy(const ExploreStudyArgs& args) {
@@ -105,12 +123,13 @@ int RunStudy(const ExploreStudyArgs& args) {
   options.source_dir = fs::current_path();
   options.shared_data = SharedData();
   options.Validate();
-  const std::vector<ExploreStudyRun> runs = RunExploreStudy(options, [](int done, int total) {
+  const ExploreStudyResult result = RunExploreStudy(options, [](int done, int total) {
     std::fprintf(stderr, "\rjobs %d/%d%s", done, total, done == total ? "\n" : "");
   });
-  PrintSummary(runs);
-  if (!args.out.empty()) WriteFileAtomically(args.out, ExploreStudyJson(options, runs));
-  return 0;
+  PrintSummary(result);
+  if (!args.out.empty()) WriteFileAtomically(args.out, ExploreStudyJson(options, result));
+  ReportFailures(result, args.out);
+  return result.failures.empty() ? 0 : 1;
 }
 
 }  // namespace
@@ -169,8 +188,9 @@ void AddExperimentExploreCommand(CLI::App& experiment) {
     std::vector<ExploreStudyFile> shards;
     for (const std::string& f : *files) shards.push_back(ReadExploreStudy(f));
     const ExploreStudyFile study = MergeExploreStudyShards(shards);
-    PrintSummary(study.runs);
-    WriteFileAtomically(*merged, ExploreStudyJson(study.options, study.runs));
+    PrintSummary(study.result);
+    WriteFileAtomically(*merged, ExploreStudyJson(study.options, study.result));
+    // The shards' failed runs were reported when they ran: the merge itself succeeded.
     SetExitCode(0);
   });
 }

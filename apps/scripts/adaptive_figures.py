@@ -215,7 +215,7 @@ def main():
     args = parser.parse_args()
     studies = [(p, load(p)) for p in args.studies]
     os.makedirs(args.out, exist_ok=True)
-    text = "\n".join(table(studies) + honesty(studies)) + "\n"
+    text = "\n".join(table(studies) + honesty(studies) + study_json.failed_runs_lines(studies)) + "\n"
     with open(os.path.join(args.out, "adaptive.md"), "w") as f:
         f.write(text)
     print(text)

@@ -273,6 +273,9 @@ def main():
     studies = [(p, load(p)) for p in args.studies]
     os.makedirs(args.out, exist_ok=True)
     table = table2(studies, args.backend)
+    failed = study_json.failed_runs_lines(studies)
+    if failed:
+        table += "\n".join(failed) + "\n"
     with open(os.path.join(args.out, "table2.md"), "w") as f:
         f.write(table)
     print(table)

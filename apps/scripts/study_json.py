@@ -22,3 +22,17 @@ def load_study(path, prog):
         if key not in study:
             fail(prog, f"{path}: key '{key}' missing")
     return study
+
+
+def failed_runs_lines(studies):
+    """Markdown lines listing the studies' failed runs (key 'failed_runs'; none in studies
+    written before it existed): they are in no table, so the reader is told which are missing."""
+    lines = []
+    for path, study in studies:
+        for f in study.get("failed_runs", []):
+            driven = f" ({f['driven_by']}-driven)" if "driven_by" in f else ""
+            lines.append(f"- {path}: {f['world_class']} {f['size']}, seed {f['seed']}, "
+                         f"{f['strategy']}{driven}: {f['error']}")
+    if not lines:
+        return []
+    return ["", f"Failed runs, in no table above ({len(lines)}):", ""] + lines

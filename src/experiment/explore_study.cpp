@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 #include "camnet/eval/mean_interval.h"
 #include "camnet/experiment/seed_runner.h"
 #include "camnet/experiment/study_statistics.h"
+#include "camnet/pipeline/backend.h"
 #include "camnet/sim/scenario.h"
 
 namespace camnet {
@@ -91,78 +93,106 @@ bool ReadsBelief(const std::string& strategy) {
   return strategy.rfind("adaptive", 0) == 0 || strategy.rfind("bound", 0) == 0;
 }
 
-// The runs of one (size, seed): every strategy on the same world.
-std::vector<ExploreStudyRun> RunJob(const ExploreStudyOptions& options, int size, int seed) {
-  const std::string name =
-      options.world_class + std::to_string(size) + "_seed" + std::to_string(seed) + ".yaml";
-  const ExplorationWorld world = MakeExplorationWorld(
-      LoadScenarioFromString(ExploreWorldYaml(options, size, seed), name, WorldBaseDir(options)));
-  const bool smoother = std::find(options.backends.begin(), options.backends.end(),
-                                  Backend::kSmoother) != options.backends.end();
-  const bool ekf = std::find(options.backends.begin(), options.backends.end(), Backend::kEkf) !=
-                   options.backends.end();
-  std::vector<ExploreStudyRun> runs;
-  for (const std::string& strategy : options.strategies) {
-    ExploreOptions explore;
-    explore.strategy = strategy;
-    explore.adaptive = options.adaptive;
-    explore.config = options.config;
-    explore.navigation_m = options.navigation_m;
-    explore.building_map = options.building_map;
-    explore.loop.sightings = options.sightings;
-    // The paper's strategies read no covariance: one run serves both back-ends (its EKF map
-    // and, with the smoother, the session's final refinement of the same run). A strategy that
-    // reads the belief drives a run of its own on each back-end, scored on that back-end.
-    std::vector<std::pair<Backend, std::vector<std::string>>> drives;
-    if (ReadsBelief(strategy)) {
-      if (ekf) drives.push_back({Backend::kEkf, {"ekf"}});
-      if (smoother) drives.push_back({Backend::kSmoother, {"smoother"}});
+// The back-end that drives a run of `driver` (ExploreStudyDrivers) and the back-ends its maps
+// are scored for. The paper's strategies read no covariance: one run serves both back-ends
+// (its EKF map and, with the smoother, the session's final refinement of the same run). A
+// strategy that reads the belief drives a run of its own on each back-end, scored on that one.
+std::pair<Backend, std::vector<std::string>> Drive(const ExploreStudyOptions& options,
+                                                   const std::string& driver) {
+  if (!driver.empty()) return {ParseBackend(driver), {driver}};
+  const auto has = [&](Backend b) {
+    return std::find(options.backends.begin(), options.backends.end(), b) != options.backends.end();
+  };
+  std::vector<std::string> scored;
+  if (has(Backend::kEkf)) scored.push_back("ekf");
+  if (has(Backend::kSmoother)) scored.push_back("smoother");
+  return {has(Backend::kSmoother) ? Backend::kSmoother : Backend::kEkf, scored};
+}
+
+ExploreStudyRun RunOne(const ExploreStudyOptions& options, const ExplorationWorld& world, int size,
+                       int seed, const std::string& strategy, const std::string& driver,
+                       const ExploreFunction& explore_fn) {
+  const auto [backend, scored] = Drive(options, driver);
+  ExploreOptions explore;
+  explore.strategy = strategy;
+  explore.adaptive = options.adaptive;
+  explore.config = options.config;
+  explore.navigation_m = options.navigation_m;
+  explore.building_map = options.building_map;
+  explore.loop.sightings = options.sightings;
+  explore.backend = backend;
+  const auto run_seed = static_cast<std::uint64_t>(seed);
+  const ExploreOutcome o =
+      explore_fn ? explore_fn(world, explore, run_seed) : RunExploration(world, explore, run_seed);
+  ExploreStudyRun run;
+  run.world_class = options.world_class;
+  run.size = size;
+  run.seed = seed;
+  run.strategy = strategy;
+  run.driven_by = driver;
+  run.cameras_total = o.cameras_total;
+  run.decisions = static_cast<int>(o.run.decisions.size());
+  run.distance_m = o.distance_m;
+  run.planner_seconds_mean = o.planner_seconds_mean;
+  run.planner_seconds_max = o.planner_seconds_max;
+  run.run_seconds = o.seconds;
+  run.forecast = o.forecast;
+  run.verdict = o.run.verdict;
+  const GroundTruth& truth = *o.truth.groundtruth;
+  for (const std::string& b : scored) {
+    if (b == "ekf") {
+      ExploreStudyScore s =
+          Score(o, o.results.ekf.results.estimate, o.results.ekf_camera_joint_covariance, truth);
+      if (o.navigation) {
+        s.navigation_error_m = o.navigation->final_error_m;
+        s.navigation_sigma3_area_m2 = o.navigation->final_sigma3_area_m2;
+      }
+      run.scores["ekf"] = s;
     } else {
-      std::vector<std::string> scored;
-      if (ekf) scored.push_back("ekf");
-      if (smoother) scored.push_back("smoother");
-      drives.push_back({smoother ? Backend::kSmoother : Backend::kEkf, scored});
-    }
-    for (const auto& [backend, scored] : drives) {
-      explore.backend = backend;
-      const ExploreOutcome o = RunExploration(world, explore, static_cast<std::uint64_t>(seed));
-      ExploreStudyRun run;
-      run.world_class = options.world_class;
-      run.size = size;
-      run.seed = seed;
-      run.strategy = strategy;
-      if (ReadsBelief(strategy)) run.driven_by = BackendName(backend);
-      run.cameras_total = o.cameras_total;
-      run.decisions = static_cast<int>(o.run.decisions.size());
-      run.distance_m = o.distance_m;
-      run.planner_seconds_mean = o.planner_seconds_mean;
-      run.planner_seconds_max = o.planner_seconds_max;
-      run.run_seconds = o.seconds;
-      run.forecast = o.forecast;
-      run.verdict = o.run.verdict;
-      const GroundTruth& truth = *o.truth.groundtruth;
-      for (const std::string& b : scored) {
-        if (b == "ekf") {
-          ExploreStudyScore s = Score(o, o.results.ekf.results.estimate,
-                                      o.results.ekf_camera_joint_covariance, truth);
-          if (o.navigation) {
-            s.navigation_error_m = o.navigation->final_error_m;
-            s.navigation_sigma3_area_m2 = o.navigation->final_sigma3_area_m2;
-          }
-          run.scores["ekf"] = s;
-        } else {
-          run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate,
-                                         o.results.smoother->camera_joint_covariance, truth);
-        }
-      }
-      if (seed == options.first_seed) {
-        for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
-        for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});
-      }
-      runs.push_back(std::move(run));
+      run.scores["smoother"] = Score(o, o.results.smoother->run.results.estimate,
+                                     o.results.smoother->camera_joint_covariance, truth);
     }
   }
-  return runs;
+  if (seed == options.first_seed) {
+    for (const Eigen::Vector2d& p : world.graph.nodes) run.nodes.push_back({p.x(), p.y()});
+    for (const GraphEdge& e : world.graph.edges) run.edges.push_back({e.a, e.b});
+  }
+  return run;
+}
+
+// The runs of one (size, seed): every strategy on the same world. A run that throws becomes a
+// failure; a world that cannot be built, a failure of every run.
+ExploreStudyResult RunJob(const ExploreStudyOptions& options, int size, int seed,
+                          const ExploreFunction& explore_fn) {
+  ExploreStudyResult result;
+  const auto fail = [&](const std::string& strategy, const std::string& driver,
+                        const std::string& error) {
+    result.failures.push_back({options.world_class, size, seed, strategy, driver, error});
+  };
+  std::optional<ExplorationWorld> world;
+  try {
+    const std::string name =
+        options.world_class + std::to_string(size) + "_seed" + std::to_string(seed) + ".yaml";
+    world = MakeExplorationWorld(
+        LoadScenarioFromString(ExploreWorldYaml(options, size, seed), name, WorldBaseDir(options)));
+  } catch (const std::exception& e) {
+    for (const std::string& strategy : options.strategies) {
+      for (const std::string& driver : ExploreStudyDrivers(options, strategy)) {
+        fail(strategy, driver, std::string("the world: ") + e.what());
+      }
+    }
+    return result;
+  }
+  for (const std::string& strategy : options.strategies) {
+    for (const std::string& driver : ExploreStudyDrivers(options, strategy)) {
+      try {
+        result.runs.push_back(RunOne(options, *world, size, seed, strategy, driver, explore_fn));
+      } catch (const std::exception& e) {
+        fail(strategy, driver, e.what());
+      }
+    }
+  }
+  return result;
 }
 
 }  // namespace
@@ -260,8 +290,20 @@ std::string ExploreWorldYaml(const ExploreStudyOptions& options, int size, int s
   throw std::invalid_argument("unknown world class '" + c + "'");
 }
 
-std::vector<ExploreStudyRun> RunExploreStudy(const ExploreStudyOptions& options,
-                                             const std::function<void(int, int)>& progress) {
+std::vector<std::string> ExploreStudyDrivers(const ExploreStudyOptions& options,
+                                             const std::string& strategy) {
+  if (!ReadsBelief(strategy)) return {""};
+  std::vector<std::string> drivers;
+  for (Backend b : {Backend::kEkf, Backend::kSmoother}) {
+    if (std::find(options.backends.begin(), options.backends.end(), b) != options.backends.end())
+      drivers.push_back(BackendName(b));
+  }
+  return drivers;
+}
+
+ExploreStudyResult RunExploreStudy(const ExploreStudyOptions& options,
+                                   const std::function<void(int, int)>& progress,
+                                   const ExploreFunction& explore) {
   options.Validate();
   std::vector<std::pair<int, int>> jobs;  // (size, seed) of this shard
   int index = 0;
@@ -270,20 +312,15 @@ std::vector<ExploreStudyRun> RunExploreStudy(const ExploreStudyOptions& options,
       if (index++ % options.shard_count == options.shard_index) jobs.push_back({size, seed});
     }
   }
-  const std::vector<std::vector<ExploreStudyRun>> per_job = RunSeeds<std::vector<ExploreStudyRun>>(
+  const std::vector<ExploreStudyResult> per_job = RunSeeds<ExploreStudyResult>(
       static_cast<int>(jobs.size()), 0, options.threads,
-      [&](int j) {
-        try {
-          return RunJob(options, jobs[j].first, jobs[j].second);
-        } catch (const std::exception& e) {
-          throw std::runtime_error("size " + std::to_string(jobs[j].first) + ", seed " +
-                                   std::to_string(jobs[j].second) + ": " + e.what());
-        }
-      },
-      progress);
-  std::vector<ExploreStudyRun> runs;
-  for (const auto& job : per_job) runs.insert(runs.end(), job.begin(), job.end());
-  return runs;
+      [&](int j) { return RunJob(options, jobs[j].first, jobs[j].second, explore); }, progress);
+  ExploreStudyResult result;
+  for (const ExploreStudyResult& job : per_job) {
+    result.runs.insert(result.runs.end(), job.runs.begin(), job.runs.end());
+    result.failures.insert(result.failures.end(), job.failures.begin(), job.failures.end());
+  }
+  return result;
 }
 
 ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& runs) {

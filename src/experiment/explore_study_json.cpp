@@ -125,6 +125,23 @@ ExploreStudyRun RunFrom(const Json& j) {
   return r;
 }
 
+Json FailureJson(const ExploreStudyFailure& f) {
+  Json j{
+      {"world_class", f.world_class}, {"size", f.size}, {"seed", f.seed}, {"strategy", f.strategy}};
+  if (!f.driven_by.empty()) j["driven_by"] = f.driven_by;
+  j["error"] = f.error;
+  return j;
+}
+
+ExploreStudyFailure FailureFrom(const Json& j) {
+  return {j.at("world_class").get<std::string>(),
+          j.at("size").get<int>(),
+          j.at("seed").get<int>(),
+          j.at("strategy").get<std::string>(),
+          j.value("driven_by", std::string()),
+          j.at("error").get<std::string>()};
+}
+
 Json AdaptiveJson(const AdaptiveOptions& a) {
   return Json{{"criterion", InformationCriterionName(a.criterion)},
               {"lambda_start", a.lambda_start},
@@ -162,8 +179,10 @@ Json IntervalJson(const MeanInterval& m) {
               {"n", m.count}};
 }
 
-// Order of a job as one process runs them: size, seed, then the strategies' order.
-auto JobKey(const ExploreStudyRun& r, const std::vector<std::string>& strategies) {
+// Order of a run (or failed run) as one process runs them: size, seed, then the strategies'
+// order, then the back-end that drives it.
+template <typename Run>
+auto JobKey(const Run& r, const std::vector<std::string>& strategies) {
   const auto it = std::find(strategies.begin(), strategies.end(), r.strategy);
   return std::make_tuple(r.size, r.seed, static_cast<int>(it - strategies.begin()),
                          r.driven_by == "smoother" ? 1 : 0);
@@ -171,8 +190,9 @@ auto JobKey(const ExploreStudyRun& r, const std::vector<std::string>& strategies
 
 }  // namespace
 
-std::string ExploreStudyJson(const ExploreStudyOptions& options,
-                             const std::vector<ExploreStudyRun>& runs, bool with_timing) {
+std::string ExploreStudyJson(const ExploreStudyOptions& options, const ExploreStudyResult& result,
+                             bool with_timing) {
+  const std::vector<ExploreStudyRun>& runs = result.runs;
   Json j;
   j["format"] = "camnet-explore-study";
   j["version"] = 1;
@@ -227,6 +247,9 @@ std::string ExploreStudyJson(const ExploreStudyOptions& options,
   Json all = Json::array();
   for (const ExploreStudyRun& r : runs) all.push_back(ExploreRunJson(r, with_timing));
   j["runs"] = all;
+  Json failed = Json::array();
+  for (const ExploreStudyFailure& f : result.failures) failed.push_back(FailureJson(f));
+  j["failed_runs"] = failed;
   return j.dump(1) + "\n";
 }
 
@@ -270,7 +293,11 @@ ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file) {
         options.shard_index >= options.shard_count) {
       throw ConfigError(file.string() + ": options.shard '" + shard + "' is not i/n");
     }
-    for (const Json& r : j.at("runs")) study.runs.push_back(RunFrom(r));
+    for (const Json& r : j.at("runs")) study.result.runs.push_back(RunFrom(r));
+    // Studies written before 2026-12-25 have no key: a failed run ended the whole study.
+    if (j.contains("failed_runs")) {
+      for (const Json& f : j["failed_runs"]) study.result.failures.push_back(FailureFrom(f));
+    }
     return study;
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError(file.string() + ": " + e.what());
@@ -298,12 +325,32 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
     }
   }
   std::set<int> shard_seen;
-  std::set<std::tuple<int, int, std::string>> run_seen;
+  std::set<std::tuple<int, int, std::string, std::string>> run_seen;
   ExploreStudyFile merged;
   merged.file = "merged";
   merged.options = first;
   merged.options.shard_index = 0;
   merged.options.shard_count = 1;
+  // A run or a failed run, checked to be one of this shard's and not seen before.
+  const auto take = [&](const ExploreStudyFile& shard, const auto& r, const char* what) {
+    const std::string name = shard.file.string();
+    const std::string which = std::string(what) + " of size " + std::to_string(r.size) + ", seed " +
+                              std::to_string(r.seed) + ", " + r.strategy +
+                              (r.driven_by.empty() ? "" : " (" + r.driven_by + "-driven)");
+    const auto job = job_index.find({r.size, r.seed});
+    const bool known = job != job_index.end() && r.world_class == first.world_class &&
+                       std::find(first.strategies.begin(), first.strategies.end(), r.strategy) !=
+                           first.strategies.end();
+    const std::vector<std::string> drivers =
+        known ? ExploreStudyDrivers(first, r.strategy) : std::vector<std::string>{};
+    if (!known || job->second % first.shard_count != shard.options.shard_index ||
+        std::find(drivers.begin(), drivers.end(), r.driven_by) == drivers.end()) {
+      throw std::invalid_argument(name + ": the " + which + " is not a job of this shard");
+    }
+    if (!run_seen.insert({r.size, r.seed, r.strategy, r.driven_by}).second) {
+      throw std::invalid_argument(name + ": the " + which + " appears twice");
+    }
+  };
   for (const ExploreStudyFile& shard : shards) {
     const std::string name = shard.file.string();
     if (!same_study(shard.options)) {
@@ -315,22 +362,13 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
       throw std::invalid_argument(name + ": shard " + std::to_string(shard.options.shard_index) +
                                   "/" + std::to_string(first.shard_count) + " given twice");
     }
-    for (const ExploreStudyRun& r : shard.runs) {
-      const auto job = job_index.find({r.size, r.seed});
-      const bool known = job != job_index.end() && r.world_class == first.world_class &&
-                         std::find(first.strategies.begin(), first.strategies.end(), r.strategy) !=
-                             first.strategies.end();
-      if (!known || job->second % first.shard_count != shard.options.shard_index) {
-        throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
-                                    ", seed " + std::to_string(r.seed) + ", " + r.strategy +
-                                    " is not a job of this shard");
-      }
-      if (!run_seen.insert({r.size, r.seed, r.strategy}).second) {
-        throw std::invalid_argument(name + ": the run of size " + std::to_string(r.size) +
-                                    ", seed " + std::to_string(r.seed) + ", " + r.strategy +
-                                    " appears twice");
-      }
-      merged.runs.push_back(r);
+    for (const ExploreStudyRun& r : shard.result.runs) {
+      take(shard, r, "run");
+      merged.result.runs.push_back(r);
+    }
+    for (const ExploreStudyFailure& f : shard.result.failures) {
+      take(shard, f, "failed run");
+      merged.result.failures.push_back(f);
     }
   }
   for (int i = 0; i < first.shard_count; ++i) {
@@ -339,15 +377,21 @@ ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& sh
                                   std::to_string(first.shard_count) + " is missing");
     }
   }
-  const std::size_t expected = job_index.size() * first.strategies.size();
-  if (merged.runs.size() != expected) {
-    throw std::invalid_argument("the shards hold " + std::to_string(merged.runs.size()) +
-                                " runs of the study's " + std::to_string(expected));
+  std::size_t expected = 0;
+  for (const std::string& strategy : first.strategies) {
+    expected += job_index.size() * ExploreStudyDrivers(first, strategy).size();
   }
-  std::stable_sort(merged.runs.begin(), merged.runs.end(),
-                   [&](const ExploreStudyRun& a, const ExploreStudyRun& b) {
-                     return JobKey(a, first.strategies) < JobKey(b, first.strategies);
-                   });
+  const std::size_t held = merged.result.runs.size() + merged.result.failures.size();
+  if (held != expected) {
+    throw std::invalid_argument("the shards hold " + std::to_string(held) +
+                                " runs (failed ones included) of the study's " +
+                                std::to_string(expected));
+  }
+  const auto in_order = [&](const auto& a, const auto& b) {
+    return JobKey(a, first.strategies) < JobKey(b, first.strategies);
+  };
+  std::stable_sort(merged.result.runs.begin(), merged.result.runs.end(), in_order);
+  std::stable_sort(merged.result.failures.begin(), merged.result.failures.end(), in_order);
   return merged;
 }
 

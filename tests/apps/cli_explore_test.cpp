@@ -192,6 +192,38 @@ TEST(CamnetExperimentExplore, ShardsMergedGiveTheWholeStudy) {
   EXPECT_NE(r.exit_code, 0);
 }
 
+// A run that fails is reported, recorded under "failed_runs" and listed by the figure
+// scripts; the study still writes its JSON and exits non-zero. Run outside a checkout, no
+// world can be built (config/target_paper.yaml is missing), so every run fails.
+TEST(CamnetExperimentExplore, FailedRunsAreRecordedAndTheStudyExitsNonZero) {
+  const fs::path d = ExploreWorkspace();
+  fs::create_directories(d / "elsewhere");
+  auto r = testing::RunInSourceDir(
+      Cat({"cd ", QuotedPath(d / "elsewhere"), " && '", testing::CamnetBinary(),
+           "' experiment explore --world-class delaunay --sizes 4 --seeds 1 --strategies "
+           "depth,adaptive --threads 1 --out ",
+           QuotedPath(d / "failed.json")}));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("failed run: delaunay 4, seed 1, adaptive (ekf-driven): the world: "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("error: 2 of 2 runs failed"), std::string::npos) << r.output;
+  const nlohmann::json study = ReadJsonFile(d / "failed.json");
+  EXPECT_TRUE(study.at("runs").empty());
+  ASSERT_EQ(study.at("failed_runs").size(), 2u);
+  EXPECT_EQ(study["failed_runs"][0].at("strategy"), "depth");
+  EXPECT_EQ(study["failed_runs"][1].at("driven_by"), "ekf");
+  EXPECT_NE(study["failed_runs"][1].at("error").get<std::string>().find("target_paper.yaml"),
+            std::string::npos);
+  for (const char* script : {"explore_figures.py", "adaptive_figures.py"}) {
+    r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/", script, " --out ",
+                                     QuotedPath(d / "figs"), " ", QuotedPath(d / "failed.json")}));
+    ASSERT_EQ(r.exit_code, 0) << script << r.output;
+    EXPECT_NE(r.output.find("Failed runs, in no table above (2):"), std::string::npos)
+        << script << r.output;
+  }
+}
+
 // A lambda sweep of the adaptive strategy beside Return-to-Nearest: each adaptive run decides
 // on its back-end and carries its forecasts' medians and a verdict field; the script writes the
 // table, the forecasts' honesty and the Pareto plot; bad strategy specs are refused.

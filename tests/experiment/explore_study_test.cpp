@@ -32,8 +32,15 @@ ExploreStudyOptions SmallStudy() {
 }
 
 const std::vector<ExploreStudyRun>& WholeStudy() {
-  static const std::vector<ExploreStudyRun> runs = RunExploreStudy(SmallStudy());
+  static const std::vector<ExploreStudyRun> runs = RunExploreStudy(SmallStudy()).runs;
   return runs;
+}
+
+// RunExploration, except that the run of seed 2 with Return-to-Nearest throws.
+ExploreOutcome FailingNearestOfSeedTwo(const ExplorationWorld& world, const ExploreOptions& o,
+                                       std::uint64_t seed) {
+  if (seed == 2 && o.strategy == "nearest") throw std::runtime_error("injected failure");
+  return RunExploration(world, o, seed);
 }
 
 fs::path Write(const std::string& name, const std::string& text) {
@@ -42,11 +49,12 @@ fs::path Write(const std::string& name, const std::string& text) {
   return file;
 }
 
-ExploreStudyFile Shard(int index, int count, const std::string& name) {
+ExploreStudyFile Shard(int index, int count, const std::string& name,
+                       const ExploreFunction& explore = {}) {
   ExploreStudyOptions o = SmallStudy();
   o.shard_index = index;
   o.shard_count = count;
-  return ReadExploreStudy(Write(name, ExploreStudyJson(o, RunExploreStudy(o), false)));
+  return ReadExploreStudy(Write(name, ExploreStudyJson(o, RunExploreStudy(o, {}, explore), false)));
 }
 
 TEST(ExploreStudy, EveryJobOnceInProcessOrder) {
@@ -66,10 +74,10 @@ TEST(ExploreStudy, EveryJobOnceInProcessOrder) {
 }
 
 TEST(ExploreStudy, ShardsMergedAreTheStudyRunInOneProcess) {
-  const std::string whole = ExploreStudyJson(SmallStudy(), WholeStudy(), false);
+  const std::string whole = ExploreStudyJson(SmallStudy(), {WholeStudy(), {}}, false);
   const ExploreStudyFile merged = MergeExploreStudyShards(
       {Shard(1, 3, "s1.json"), Shard(0, 3, "s0.json"), Shard(2, 3, "s2.json")});
-  EXPECT_EQ(ExploreStudyJson(merged.options, merged.runs, false), whole);
+  EXPECT_EQ(ExploreStudyJson(merged.options, merged.result, false), whole);
 }
 
 TEST(ExploreStudy, TheMergeRefusesWhatIsNotOneStudy) {
@@ -81,15 +89,66 @@ TEST(ExploreStudy, TheMergeRefusesWhatIsNotOneStudy) {
   other.options.seeds = 3;  // another study's shard
   EXPECT_THROW(MergeExploreStudyShards({s0, other}), std::invalid_argument);
   ExploreStudyFile moved = s1;
-  moved.runs.push_back(s0.runs.front());  // a run of shard 0 in shard 1
+  moved.result.runs.push_back(s0.result.runs.front());  // a run of shard 0 in shard 1
   EXPECT_THROW(MergeExploreStudyShards({s0, moved}), std::invalid_argument);
   ExploreStudyFile cut = s1;
-  cut.runs.pop_back();
+  cut.result.runs.pop_back();
   EXPECT_THROW(MergeExploreStudyShards({s0, cut}), std::invalid_argument);
   ExploreStudyFile seen = s1;
   seen.options.sightings = Sightings::kStops;  // the same worlds, seen only at the stops
   EXPECT_THROW(MergeExploreStudyShards({s0, seen}), std::invalid_argument);
   EXPECT_NO_THROW(MergeExploreStudyShards({s1, s0}));
+}
+
+TEST(ExploreStudy, AFailingRunIsRecordedAndLosesNoOtherRun) {
+  const ExploreStudyResult result = RunExploreStudy(SmallStudy(), {}, FailingNearestOfSeedTwo);
+  // Sizes 4 and 5, seed 2, nearest: two failures in job order; the six other runs are the
+  // whole study's, unchanged.
+  ASSERT_EQ(result.failures.size(), 2u);
+  for (const ExploreStudyFailure& f : result.failures) {
+    EXPECT_EQ(f.seed, 2);
+    EXPECT_EQ(f.strategy, "nearest");
+    EXPECT_EQ(f.error, "injected failure");
+  }
+  EXPECT_EQ(result.failures[0].size, 4);
+  EXPECT_EQ(result.failures[1].size, 5);
+  std::vector<ExploreStudyRun> expected;
+  for (const ExploreStudyRun& r : WholeStudy()) {
+    if (!(r.seed == 2 && r.strategy == "nearest")) expected.push_back(r);
+  }
+  EXPECT_EQ(ExploreStudyJson(SmallStudy(), {result.runs, {}}, false),
+            ExploreStudyJson(SmallStudy(), {expected, {}}, false));
+  // Written and read back, and its shards merged, it is the same study.
+  const std::string bytes = ExploreStudyJson(SmallStudy(), result, false);
+  const ExploreStudyFile read = ReadExploreStudy(Write("failed.json", bytes));
+  ASSERT_EQ(read.result.failures.size(), 2u);
+  EXPECT_EQ(read.result.failures[1].error, "injected failure");
+  EXPECT_EQ(ExploreStudyJson(read.options, read.result, false), bytes);
+  const ExploreStudyFile s0 = Shard(0, 2, "f0.json", FailingNearestOfSeedTwo);
+  const ExploreStudyFile s1 = Shard(1, 2, "f1.json", FailingNearestOfSeedTwo);
+  const ExploreStudyFile merged = MergeExploreStudyShards({s1, s0});
+  EXPECT_EQ(ExploreStudyJson(merged.options, merged.result, false), bytes);
+  // A failed run counts as one of the study's: without it the shards are not the whole study.
+  ExploreStudyFile lost = s1;  // jobs 1 and 3 (seed 2) are shard 1's
+  ASSERT_EQ(lost.result.failures.size(), 2u);
+  lost.result.failures.pop_back();
+  EXPECT_THROW(MergeExploreStudyShards({s0, lost}), std::invalid_argument);
+}
+
+TEST(ExploreStudy, AWorldThatCannotBeBuiltFailsEachOfItsRuns) {
+  ExploreStudyOptions o = SmallStudy();
+  o.sizes = {4};
+  o.seeds = 1;
+  o.source_dir = fs::path(::testing::TempDir()) / "no_checkout";  // no config/target_paper.yaml
+  const ExploreStudyResult result = RunExploreStudy(o);
+  EXPECT_TRUE(result.runs.empty());
+  ASSERT_EQ(result.failures.size(), 2u);  // depth and nearest
+  EXPECT_EQ(result.failures[0].strategy, "depth");
+  EXPECT_EQ(result.failures[1].strategy, "nearest");
+  EXPECT_NE(result.failures[0].error.find("the world: "), std::string::npos)
+      << result.failures[0].error;
+  EXPECT_NE(result.failures[0].error.find("target_paper.yaml"), std::string::npos)
+      << result.failures[0].error;
 }
 
 TEST(ExploreStudy, SightingsAtStopsAreRecordedAndOnlyForThePapersStrategies) {

@@ -101,10 +101,38 @@ struct ExploreStudyRun {
   std::vector<std::array<int, 2>> edges;
 };
 
+// A run that threw: which one, and what it threw. The study records it and goes on with the
+// others, so one failing run loses no other's work.
+struct ExploreStudyFailure {
+  std::string world_class;
+  int size = 0;
+  int seed = 0;
+  std::string strategy;
+  std::string driven_by;  // as ExploreStudyRun::driven_by ("" for the paper's strategies)
+  std::string error;
+};
+
+struct ExploreStudyResult {
+  std::vector<ExploreStudyRun> runs;
+  std::vector<ExploreStudyFailure> failures;  // in job order, like the runs
+};
+
+// The runs a strategy makes of each world: one per back-end that drives it for a strategy that
+// reads the belief ("ekf", "smoother", as ExploreStudyRun::driven_by), else one ("").
+std::vector<std::string> ExploreStudyDrivers(const ExploreStudyOptions& options,
+                                             const std::string& strategy);
+
+// One closed-loop exploration (empty: RunExploration; a test may pass another to inject a
+// failure).
+using ExploreFunction = std::function<ExploreOutcome(const ExplorationWorld&, const ExploreOptions&,
+                                                     std::uint64_t seed)>;
+
 // Runs this shard's jobs on options.threads workers, in job order. `progress(done, total)` after
-// each. Throws what a job throws (with its size, seed and strategy).
-std::vector<ExploreStudyRun> RunExploreStudy(const ExploreStudyOptions& options,
-                                             const std::function<void(int, int)>& progress = {});
+// each job (a size and seed: all its strategies). A run that throws is recorded in `failures`
+// (a world that cannot be built fails all the runs of its job); nothing else is lost.
+ExploreStudyResult RunExploreStudy(const ExploreStudyOptions& options,
+                                   const std::function<void(int, int)>& progress = {},
+                                   const ExploreFunction& explore = {});
 
 // The summary of runs of one (world class, size, strategy, back-end).
 struct ExploreCell {
@@ -148,17 +176,18 @@ struct ExploreStudySummary {
 
 ExploreStudySummary SummarizeExploreStudy(const std::vector<ExploreStudyRun>& runs);
 
-// The study's JSON: the options, the summary and every run. Without timing (with_timing
-// false) the same options give the same bytes, and so do the merged shards of that study.
-std::string ExploreStudyJson(const ExploreStudyOptions& options,
-                             const std::vector<ExploreStudyRun>& runs, bool with_timing = true);
+// The study's JSON: the options, the summary, every run and every failed run
+// ("failed_runs"). Without timing (with_timing false) the same options give the same bytes,
+// and so do the merged shards of that study.
+std::string ExploreStudyJson(const ExploreStudyOptions& options, const ExploreStudyResult& result,
+                             bool with_timing = true);
 
 // A study JSON read back: its options (all but `config`, of which only config_file is
-// recorded) and its runs.
+// recorded), its runs and its failed runs (none in studies written before 2026-12-25).
 struct ExploreStudyFile {
   std::filesystem::path file;
   ExploreStudyOptions options;
-  std::vector<ExploreStudyRun> runs;
+  ExploreStudyResult result;
 };
 // ConfigError "file: ..." for a file that is not a study.
 ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file);
@@ -166,7 +195,8 @@ ExploreStudyFile ReadExploreStudy(const std::filesystem::path& file);
 // The shards of one study (`--shard i/n`, i = 0..n-1) as the study one process would have
 // written: its options with the shard 0/1 and its runs in the order one process runs them.
 // std::invalid_argument naming the file for shards of different studies (any option but the
-// shard differs), a shard given twice or missing, or a run that is not its shard's.
+// shard differs), a shard given twice or missing, or a run (or failed run) that is not its
+// shard's. Every run of the study must be there, as a run or as a failed run.
 ExploreStudyFile MergeExploreStudyShards(const std::vector<ExploreStudyFile>& shards);
 
 }  // namespace camnet
