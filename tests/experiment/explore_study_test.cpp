@@ -135,6 +135,29 @@ TEST(ExploreStudy, AFailingRunIsRecordedAndLosesNoOtherRun) {
   EXPECT_THROW(MergeExploreStudyShards({s0, lost}), std::invalid_argument);
 }
 
+// A strategy that reads the belief runs once per back-end: both runs of a world are the
+// study's, in the merge too.
+TEST(ExploreStudy, TheMergeKeepsTheRunOfEachDrivingBackEnd) {
+  ExploreStudyOptions o = SmallStudy();
+  o.sizes = {4};
+  o.strategies = {"adaptive"};
+  o.backends = {Backend::kEkf, Backend::kSmoother};
+  const std::string whole = ExploreStudyJson(o, RunExploreStudy(o), false);
+  std::vector<ExploreStudyFile> shards;
+  for (int i = 0; i < 2; ++i) {
+    ExploreStudyOptions s = o;
+    s.shard_index = i;
+    s.shard_count = 2;
+    shards.push_back(ReadExploreStudy(Write("both" + std::to_string(i) + ".json",
+                                            ExploreStudyJson(s, RunExploreStudy(s), false))));
+  }
+  ASSERT_EQ(shards[0].result.runs.size(), 2u);  // seed 1, driven by each back-end
+  EXPECT_EQ(shards[0].result.runs[0].driven_by, "ekf");
+  EXPECT_EQ(shards[0].result.runs[1].driven_by, "smoother");
+  const ExploreStudyFile merged = MergeExploreStudyShards(shards);
+  EXPECT_EQ(ExploreStudyJson(merged.options, merged.result, false), whole);
+}
+
 TEST(ExploreStudy, AWorldThatCannotBeBuiltFailsEachOfItsRuns) {
   ExploreStudyOptions o = SmallStudy();
   o.sizes = {4};
