@@ -53,6 +53,34 @@ Mat6 FitInside(const Mat6& P, const Mat6& B) {
   return S * m.eigenvectors() * clipped.asDiagonal() * m.eigenvectors().transpose() * S;
 }
 
+// Scales the held-out blocks (one per camera, at the cameras' rows) by the one factor in
+// (0, 1] that keeps the joint P - blockdiag(held) positive. FitInside keeps each camera's own
+// block positive, but the robot's and the other cameras' covariances with a camera carry its
+// bias too, so taking it out of the diagonal block alone can leave the joint indefinite (with
+// little odometry noise, where the biases are most of the map's covariance). The factor is
+// 0.999 / the largest eigenvalue of L^-1 D L^-T (P = L L^T, D = blockdiag(held)); held stays as
+// it is when the joint is positive without it.
+void KeepJointPositive(const Eigen::MatrixXd& P, std::vector<Mat6>* held) {
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(P.rows(), P.cols());
+  for (int i = 0; i < static_cast<int>(held->size()); ++i) {
+    const int r = BeliefSnapshot::Row(i);
+    D.block<6, 6>(r, r) = (*held)[i];
+  }
+  if (Eigen::LLT<Eigen::MatrixXd>(P - D).info() == Eigen::Success) return;
+  const Eigen::LLT<Eigen::MatrixXd> llt(P);
+  double alpha = 0.0;
+  if (llt.info() == Eigen::Success) {
+    const Eigen::MatrixXd half = llt.matrixL().solve(D);              // L^-1 D
+    const Eigen::MatrixXd M = llt.matrixL().solve(half.transpose());  // L^-1 D L^-T
+    const double largest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()),
+                                                                          Eigen::EigenvaluesOnly)
+                               .eigenvalues()
+                               .maxCoeff();
+    alpha = largest > 0.0 ? std::min(1.0, 0.999 / largest) : 1.0;
+  }
+  for (Mat6& h : *held) h *= alpha;
+}
+
 // Places a new camera from the robot and one image: the state grows by its six rows.
 void AddCamera(BeliefSnapshot* b, const NewCameraModel& model, bool irreducible) {
   const PlacementJacobians J = PlaceCameraJacobians(b->robot, model.T_cam_robot);
@@ -147,7 +175,11 @@ BeliefSnapshot PredictPlan(const BeliefSnapshot& before, const std::vector<PlanL
       held.push_back(camera_bias.empty()
                          ? Mat6::Zero()
                          : FitInside(b.covariance.block<6, 6>(r, r), camera_bias[i]));
-      b.covariance.block<6, 6>(r, r) -= held.back();
+    }
+    KeepJointPositive(b.covariance, &held);
+    for (int i = 0; i < static_cast<int>(held.size()); ++i) {
+      const int r = BeliefSnapshot::Row(i);
+      b.covariance.block<6, 6>(r, r) -= held[i];
     }
   }
   for (const PlanLeg& leg : legs) {

@@ -172,6 +172,43 @@ TEST(PlanPrediction, AnIrreducibleBiasStaysThroughAnyNumberOfVisits) {
   EXPECT_THROW(PredictPlan(before, {leg}, options, nullptr, {bias, bias}), std::invalid_argument);
 }
 
+// A robot localized by a camera whose error is mostly its bias: the robot's covariance with the
+// camera carries the bias, so taking the bias out of the camera's block alone would leave the
+// joint indefinite (and a visit's innovation covariance with it). The forecast stays positive.
+TEST(PlanPrediction, HoldingTheBiasOutKeepsTheJointPositive) {
+  BeliefSnapshot before = RobotAndCamera();
+  const Mat6 bias = Vec6(4e-4, 3e-4, 1e-4, 2e-5, 3e-5, 1e-5).asDiagonal();
+  const Mat6 camera = bias + 1e-8 * Mat6::Identity();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Matrix<double, 3, 6> M;
+  for (int i = 0; i < 18; ++i) M(i / 6, i % 6) = 3.0 * g(rng);
+  before.covariance.setZero();
+  before.covariance.topLeftCorner<3, 3>() = M * camera * M.transpose() + 1e-8 * Mat3::Identity();
+  before.covariance.block<3, 6>(0, 3) = M * camera;
+  before.covariance.block<6, 3>(3, 0) = (M * camera).transpose();
+  before.covariance.block<6, 6>(3, 3) = camera;
+  // The premise: the camera's block without (nearly all of) its bias, the rest as it was.
+  Eigen::MatrixXd naive = before.covariance;
+  naive.block<6, 6>(3, 3) -= 0.999 * bias;
+  ASSERT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(naive).eigenvalues().minCoeff(), 0.0);
+  PlanLeg leg;
+  leg.camera = 7;
+  leg.noise.per_image = 1e-9 * Mat6::Identity();
+  leg.noise.shared = bias;
+  leg.end_pose = before.robot;
+  PredictionOptions options;
+  options.shared_error_irreducible = true;
+  BeliefSnapshot after;
+  ASSERT_NO_THROW(after = PredictPlan(before, {leg, leg}, options, nullptr, {bias}));
+  const Eigen::VectorXd eig =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(after.covariance).eigenvalues();
+  EXPECT_GT(eig.minCoeff(), -1e-12 * eig.maxCoeff());
+  // It is still a forecast: the visits do not grow the camera's covariance.
+  const double trace_after = after.covariance.block<6, 6>(3, 3).trace();
+  EXPECT_LE(trace_after, camera.trace() * (1.0 + 1e-9));
+}
+
 TEST(PlanPrediction, RefusesALegWithAnUnknownCameraOrNoNewCameraModel) {
   PlanLeg leg;
   leg.camera = 99;
