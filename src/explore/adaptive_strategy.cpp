@@ -169,6 +169,22 @@ class Adaptive final : public Strategy {
                  " m (3 sigma, own frame; " + Summary(now, origin) + ")";
       return std::nullopt;
     }
+    // The floor no revisit lowers: the first camera's and each camera's own bias (its
+    // intrinsics' error, held irreducible below). A camera over the bound on that alone puts
+    // the bound out of reach before any driving.
+    if (excess_history_.empty()) {
+      BeliefSnapshot floor = now;
+      floor.covariance.setZero();
+      const std::vector<Mat6> bias = planner_.CameraBiases(state, now);
+      for (int i = 0; i < now.NumCameras(); ++i) {
+        floor.covariance.block<6, 6>(BeliefSnapshot::Row(i), BeliefSnapshot::Row(i)) = bias[i];
+      }
+      if (Excess(floor, origin) > 0.0) {
+        verdict_ = "bound out of reach: the cameras' own intrinsics errors alone leave " +
+                   Summary(floor, origin) + " (now: " + Summary(now, origin) + ")";
+        return std::nullopt;
+      }
+    }
     // What the revisits so far achieved: three that together removed less than 0.1 % of the
     // excess mean the map no longer shrinks as forecast.
     excess_history_.push_back(excess);

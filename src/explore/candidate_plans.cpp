@@ -237,20 +237,24 @@ BeliefSnapshot CandidatePlanner::Forecast(const ExplorationState& state, const B
   }
   PredictionOptions options = options_.prediction;
   options.shared_error_irreducible = options.shared_error_irreducible || irreducible;
-  std::vector<Mat6> bias;
-  if (options.shared_error_irreducible) {
-    // Each camera's frame error from its images' shared noise at its place.
-    for (int i = 0; i < now.NumCameras(); ++i) {
-      const VisitNoise* noise = Noise(state, now.cams[i]);
-      const auto node = state.camera_node.find(now.cams[i]);
-      bias.push_back(noise == nullptr || node == state.camera_node.end()
-                         ? Mat6::Zero()
-                         : CameraBiasCovariance(now.T_world_cam[i],
-                                                state.node_in_camera.at(node->second),
-                                                noise->shared));
-    }
-  }
+  const std::vector<Mat6> bias =
+      options.shared_error_irreducible ? CameraBiases(state, now) : std::vector<Mat6>{};
   return PredictPlan(now, legs, options, model ? &*model : nullptr, bias);
+}
+
+std::vector<Mat6> CandidatePlanner::CameraBiases(const ExplorationState& state,
+                                                 const BeliefSnapshot& now) const {
+  std::vector<Mat6> bias;
+  for (int i = 0; i < now.NumCameras(); ++i) {
+    const VisitNoise* noise = Noise(state, now.cams[i]);
+    const auto node = state.camera_node.find(now.cams[i]);
+    bias.push_back(noise == nullptr || node == state.camera_node.end()
+                       ? Mat6::Zero()
+                       : CameraBiasCovariance(now.T_world_cam[i],
+                                              state.node_in_camera.at(node->second),
+                                              noise->shared));
+  }
+  return bias;
 }
 
 }  // namespace camnet

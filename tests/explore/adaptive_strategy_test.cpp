@@ -288,9 +288,18 @@ TEST(AdaptiveStrategy, BoundModeRevisitsUntilTheBoundHoldsOrSaysItCannot) {
   }
   c->state.node = 1;
   const Pose2 at_camera{10.0, 0.0, 3.141592653589793};
+  // With intrinsics this uncertain, their error alone (which no revisit lowers) is over the
+  // bound: the verdict comes at once, before any driving.
   for (auto& [cam, k] : c->state.intrinsics) k.covariance.diagonal().head<4>() << 36, 36, 16, 16;
   AdaptiveOptions tight;
   tight.bound_sigma3_m = 1e-6;  // far below any camera's noise
+  auto floored = MakeAdaptiveStrategy(Target(), tight);
+  EXPECT_FALSE(floored->Next(c->state, c->ekf).has_value());
+  EXPECT_NE(floored->Verdict().find("intrinsics errors alone leave 1 of 1 cameras over"),
+            std::string::npos)
+      << floored->Verdict();
+  // Known intrinsics leave no floor: the revisits go on while they are forecast to help.
+  for (auto& [cam, k] : c->state.intrinsics) k.covariance.setZero();
   auto hopeless = MakeAdaptiveStrategy(Target(), tight);
   // Revisits are forecast to help for a while; the verdict comes once none does. Each plan is
   // "driven" by the visit it forecasts (camera 11's images of the robot at its node).
@@ -303,6 +312,7 @@ TEST(AdaptiveStrategy, BoundModeRevisitsUntilTheBoundHoldsOrSaysItCannot) {
   EXPECT_GT(plans, 0);
   EXPECT_NE(hopeless->Verdict().find("bound out of reach"), std::string::npos)
       << hopeless->Verdict();
+  EXPECT_EQ(hopeless->Verdict().find("alone"), std::string::npos) << hopeless->Verdict();
 }
 
 TEST(AdaptiveStrategy, SpecsAndOptionsAreChecked) {

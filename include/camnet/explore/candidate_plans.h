@@ -46,6 +46,11 @@ class CandidatePlanner {
   BeliefSnapshot Forecast(const ExplorationState& state, const BeliefSnapshot& now,
                           const CandidatePlan& plan, bool irreducible = false) const;
 
+  // Each snapshot camera's irreducible frame error (CameraBiasCovariance of the shared part of
+  // its images' noise at its place), in the order of now.cams; zero for a camera whose place
+  // or noise is not known.
+  std::vector<Mat6> CameraBiases(const ExplorationState& state, const BeliefSnapshot& now) const;
+
   // Where a visited place is in `now` (by its camera's estimate when it has one); nullopt for
   // a place never visited.
   std::optional<Pose2> PlacePose(const ExplorationState& state, const BeliefSnapshot& now,
