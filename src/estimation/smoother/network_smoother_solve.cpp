@@ -11,6 +11,7 @@
 #include "estimation/smoother/smoother_covariance.h"
 #include "estimation/smoother/smoother_impl.h"
 #include "estimation/smoother/smoother_problem.h"
+#include "estimation/smoother/smoother_start.h"
 
 namespace camnet {
 
@@ -33,6 +34,10 @@ ProblemKind MainKind(const SmootherOptions& options) {
 }  // namespace
 
 SmootherProblem& NetworkSmoother::Impl::Problem() {
+  if (MainKind(options) == ProblemKind::kCorners &&
+      smoother_internal::PlaceNodesWhereCornersEvaluate(&graph) > 0) {
+    ++generation;
+  }
   if (!problem) {
     problem = std::make_unique<SmootherProblem>(graph, options, MainKind(options));
   } else {
@@ -63,6 +68,7 @@ SmootherSummary NetworkSmoother::Solve() {
     const ceres::Solver::Summary warm_summary = warm.Solve();
     summary.iterations += static_cast<int>(warm_summary.iterations.size());
   }
+  // Problem() re-places any node whose corners the start leaves behind their camera.
   SmootherProblem& problem = s.Problem();
   const ceres::Solver::Summary solver_summary = problem.Solve();
   summary.solve_seconds = SecondsSince(start);

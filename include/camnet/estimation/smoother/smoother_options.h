@@ -118,7 +118,9 @@ struct SmootherOptions {
   bool chordal_start = true;
   // Corner mode: solve the 6-DOF pose graph first and start the corner problem from its
   // answer. The pose graph is smooth and cheap, and brings a drifted initialization within the
-  // reach of the reprojection residuals (which fail for corners behind a camera).
+  // reach of the reprojection residuals (which fail for corners behind a camera; a node left
+  // with such a corner is re-placed from that camera's measurement,
+  // estimation/smoother/smoother_start.h).
   bool pose_graph_warm_start = true;
 
   SmootherLinearSolver linear_solver = SmootherLinearSolver::kSparseNormalCholesky;
