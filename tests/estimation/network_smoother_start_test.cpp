@@ -1,6 +1,8 @@
 // Where a re-solve of the smoother starts. It must be able to evaluate every corner at its start,
 // or Ceres refuses to begin: a new robot pose that puts the target behind the solved camera that
-// saw it is re-placed from that camera's measurement (smoother_start.h).
+// saw it is re-placed from that camera's measurement (smoother_start.h). And a new camera can
+// close a loop that the solved map, drifted, keeps open: the start must let the solved part
+// move.
 
 #include <gtest/gtest.h>
 
@@ -108,6 +110,68 @@ TEST(NetworkSmootherStartTest, ANewPoseWithTheTargetBehindASolvedCameraIsPlacedI
   EXPECT_LT(std::abs(WrapAngle(solved.theta - step.truth.theta)), 0.03);
   // The marginals the planner asks for are there at the answer.
   EXPECT_TRUE(smoother.RobotCamerasCovariance({image.cam}).allFinite());
+}
+
+TEST(NetworkSmootherStartTest, ASolveAtANewCameraClosesTheLoopAsTheBatchSolveDoes) {
+  // A 100 m lap with four cameras and twice the default odometry noise (in σ): the cameras of
+  // the first lap are mapped, one solve each, from a robot drifting by metres. Camera 3 is
+  // seen only on the second lap, after the robot has come back past cameras 0, 1 and 2, so
+  // its solve is the first to see the loop closed. Holding the solved map fixed in the
+  // pose-graph warm start tore the new poses between the two ends of the loop, and the
+  // corner stage stopped 23 m from the batch optimum at its iteration cap.
+  SceneOptions scene_options;
+  scene_options.seed = 1;
+  scene_options.width_m = 30.0;
+  scene_options.height_m = 20.0;
+  scene_options.odometry_scale = 4.0;
+  const Scene scene = MakeScene(scene_options);
+  constexpr int kLate = 3;
+  const std::size_t second_lap = scene.steps.size() / 2;
+  SmootherOptions incremental_options = TestOptions();
+  incremental_options.incremental = true;
+  NetworkSmoother incremental(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target,
+                              incremental_options);
+  NetworkSmoother batch(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, TestOptions());
+  for (NetworkSmoother* smoother : {&incremental, &batch}) {
+    for (const auto& camera : scene.cameras) {
+      smoother->SetIntrinsicsPrior(camera.cam, camera.calibration_covariance);
+    }
+    for (std::size_t k = 0; k < scene.steps.size(); ++k) {
+      const SceneStep& step = scene.steps[k];
+      smoother->Propagate(step.t_ns, step.increment, step.increment_covariance);
+      for (const ImageObservation& image : step.images) {
+        if (image.cam == kLate && k < second_lap) continue;
+        const auto z = MeasurementOf(scene, image);
+        if (!z) continue;
+        if (smoother->HasCamera(image.cam)) {
+          smoother->Observe({*z, &image});
+        } else {
+          smoother->AddCamera({*z, &image}, &scene.cameras.at(image.cam).calibrated);
+        }
+      }
+    }
+  }
+  ASSERT_EQ(incremental.Cameras().size(), scene.cameras.size());
+  const SmootherSummary incremental_summary = incremental.Solve();
+  ASSERT_TRUE(incremental_summary.usable) << incremental_summary.message;
+  const SmootherSummary batch_summary = batch.Solve();
+  ASSERT_TRUE(batch_summary.usable) << batch_summary.message;
+  EXPECT_NEAR(incremental_summary.final_cost, batch_summary.final_cost,
+              1e-6 * batch_summary.final_cost);
+  for (const auto& camera : scene.cameras) {
+    const double sigma =
+        std::sqrt(batch.CameraCovariance(camera.cam).topLeftCorner<3, 3>().trace());
+    EXPECT_LT((incremental.CameraPose(camera.cam).translation() -
+               batch.CameraPose(camera.cam).translation())
+                  .norm(),
+              0.1 * sigma)
+        << "camera " << camera.cam;
+    // And the batch answer is where the truth is, within its uncertainty.
+    EXPECT_LT(
+        (batch.CameraPose(camera.cam).translation() - camera.T_world_cam.translation()).norm(),
+        3.0 * sigma)
+        << "camera " << camera.cam;
+  }
 }
 
 }  // namespace

@@ -16,7 +16,6 @@
 namespace camnet {
 
 using smoother_internal::ProblemKind;
-using smoother_internal::ProblemScope;
 using smoother_internal::SmootherMarginals;
 using smoother_internal::SmootherProblem;
 
@@ -56,15 +55,18 @@ SmootherSummary NetworkSmoother::Solve() {
   const bool new_camera = std::any_of(s.graph.cameras.begin(), s.graph.cameras.end(),
                                       [](const auto& camera) { return !camera.solved; });
   const bool first_solve = !s.graph.nodes.front().solved;
-  if (first_solve && s.options.chordal_start && !s.initial_estimate_given &&
-      s.options.initialization != SmootherInitialization::kFilter) {
+  // A new camera can close a loop: the robot back at a part of the map that its drift put
+  // metres away. The start then comes from the measurements alone, as on the first solve (unless
+  // SetInitialEstimate gave that one), not from the drifted predecessor.
+  if (s.options.chordal_start && s.options.initialization != SmootherInitialization::kFilter &&
+      (first_solve ? !s.initial_estimate_given : new_camera)) {
     // Where it fails (a camera the graph cannot reach), the recorded start stays.
     smoother_internal::InitializeChordal(&s.graph, s.options);
   }
   if (MainKind(s.options) == ProblemKind::kCorners && s.options.pose_graph_warm_start &&
       new_camera) {
-    // What is new, placed against what is solved (everything, on the first solve).
-    SmootherProblem warm(s.graph, s.options, ProblemKind::kRelativePoses, ProblemScope::kUnsolved);
+    // The whole pose graph: what is new may move what is solved (a loop closing).
+    SmootherProblem warm(s.graph, s.options, ProblemKind::kRelativePoses);
     const ceres::Solver::Summary warm_summary = warm.Solve();
     summary.iterations += static_cast<int>(warm_summary.iterations.size());
   }

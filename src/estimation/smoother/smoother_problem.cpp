@@ -31,11 +31,10 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(SmootherLoss loss, double scale) {
 }  // namespace
 
 SmootherProblem::SmootherProblem(SmootherGraph& graph, const SmootherOptions& options,
-                                 ProblemKind kind, ProblemScope scope)
+                                 ProblemKind kind)
     : graph_(graph),
       options_(options),
       kind_(kind),
-      scope_(scope),
       pose2_manifold_(NewPose2Manifold()),
       pose3_manifold_(NewPose3Manifold()),
       // The loss acts on the whitened residual (e / σ), so a pixel scale becomes scale / σ.
@@ -46,19 +45,12 @@ SmootherProblem::SmootherProblem(SmootherGraph& graph, const SmootherOptions& op
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(problem_options);
-  if (scope_ == ProblemScope::kUnsolved) {
-    AddUnsolved();
-  } else {
-    Extend();
-  }
+  Extend();
 }
 
 SmootherProblem::~SmootherProblem() = default;
 
 void SmootherProblem::Extend() {
-  if (scope_ != ProblemScope::kAll) {
-    throw std::logic_error("SmootherProblem::Extend: only a whole-graph problem grows");
-  }
   for (; nodes_added_ < graph_.nodes.size(); ++nodes_added_) {
     AddNode(static_cast<int>(nodes_added_));
   }
@@ -74,16 +66,12 @@ void SmootherProblem::AddPose2Block(RobotNode& node) {
   double* block = node.pose.data();
   if (problem_->HasParameterBlock(block)) return;
   problem_->AddParameterBlock(block, kPose2BlockSize, pose2_manifold_.get());
-  if (scope_ == ProblemScope::kUnsolved && node.solved) problem_->SetParameterBlockConstant(block);
 }
 
 void SmootherProblem::AddPose3Block(CameraRecord& camera) {
   double* block = camera.pose.data();
   if (problem_->HasParameterBlock(block)) return;
   problem_->AddParameterBlock(block, kPose3BlockSize, pose3_manifold_.get());
-  if (scope_ == ProblemScope::kUnsolved && camera.solved) {
-    problem_->SetParameterBlockConstant(block);
-  }
 }
 
 void SmootherProblem::AddNode(int i) {
@@ -94,15 +82,13 @@ void SmootherProblem::AddNode(int i) {
     // (and, while solving, loosened: see Solve), otherwise pulled toward its prior.
     if (graph_.gauge_constant) {
       problem_->SetParameterBlockConstant(node.pose.data());
-      if (scope_ == ProblemScope::kAll || !node.solved) {
-        problem_->AddResidualBlock(
-            Pose2PriorFactor::Create(
-                graph_.prior_mean,
-                Vec3(1.0 / kLooseGaugeSigmaM, 1.0 / kLooseGaugeSigmaM, 1.0 / kLooseGaugeSigmaRad)
-                    .asDiagonal()),
-            nullptr, node.pose.data());
-        loose_gauge_ = node.pose.data();
-      }
+      problem_->AddResidualBlock(
+          Pose2PriorFactor::Create(
+              graph_.prior_mean,
+              Vec3(1.0 / kLooseGaugeSigmaM, 1.0 / kLooseGaugeSigmaM, 1.0 / kLooseGaugeSigmaRad)
+                  .asDiagonal()),
+          nullptr, node.pose.data());
+      loose_gauge_ = node.pose.data();
     } else {
       problem_->AddResidualBlock(
           Pose2PriorFactor::Create(graph_.prior_mean,
@@ -200,22 +186,6 @@ void SmootherProblem::AddObservation(const ObservationRecord& observation) {
   }
 }
 
-void SmootherProblem::AddUnsolved() {
-  if (kind_ == ProblemKind::kCorners) {
-    throw std::logic_error("SmootherProblem: scope kUnsolved is for the pose-graph warm start");
-  }
-  intrinsics_free_.assign(graph_.cameras.size(), false);
-  if (!graph_.nodes.front().solved) AddNode(0);
-  for (std::size_t i = 1; i < graph_.nodes.size(); ++i) {
-    if (!graph_.nodes[i].solved || !graph_.nodes[i - 1].solved) AddNode(static_cast<int>(i));
-  }
-  for (const ObservationRecord& observation : graph_.observations) {
-    if (!graph_.nodes[observation.node].solved || !graph_.cameras[observation.camera].solved) {
-      AddObservation(observation);
-    }
-  }
-}
-
 std::vector<double*> SmootherProblem::VariableBlocks() const {
   std::vector<double*> blocks;
   problem_->GetParameterBlocks(&blocks);
@@ -270,12 +240,10 @@ void SmootherProblem::SnapGauge() {
   const Pose3 D3 = Lift(D);
   for (RobotNode& node : graph_.nodes) {
     if (!problem_->HasParameterBlock(node.pose.data())) continue;
-    if (scope_ == ProblemScope::kUnsolved && node.solved) continue;
     node.pose = ToBlock(Compose(D, Pose2FromBlock(node.pose.data())));
   }
   for (CameraRecord& camera : graph_.cameras) {
     if (!problem_->HasParameterBlock(camera.pose.data())) continue;
-    if (scope_ == ProblemScope::kUnsolved && camera.solved) continue;
     camera.pose = ToBlock(Compose(D3, Pose3FromBlock(camera.pose.data())));
   }
   graph_.nodes.front().pose = ToBlock(graph_.prior_mean);

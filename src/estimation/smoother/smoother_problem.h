@@ -13,11 +13,10 @@
 //   - the gauge: node 0 held constant, or Pose2PriorFactor;
 //   - kFreeWithPrior: IntrinsicsPriorFactor per camera.
 //
-// Scope kUnsolved (the pose-graph warm start of a re-solve) keeps only the factors that touch a
-// variable that has not been through a solve, and holds the solved variables they touch
-// constant: it places what is new against what is already solved without pulling the solved
-// part to the pose graph's optimum. On the first solve nothing is solved and it is the whole
-// graph.
+// Every problem is over the whole graph. (A pose-graph warm start of a re-solve over only the
+// factors that touch something new, the solved part held constant, cannot close a loop: when the
+// robot comes back to a part of the map that its drift put metres away, the new poses are torn
+// between the two ends of the loop, and the corner stage starts from that.)
 
 #include <array>
 #include <memory>
@@ -40,17 +39,11 @@ enum class ProblemKind {
 inline constexpr double kLooseGaugeSigmaM = 100.0;
 inline constexpr double kLooseGaugeSigmaRad = 10.0;
 
-enum class ProblemScope {
-  kAll,       // every variable and factor of the graph
-  kUnsolved,  // factors touching an unsolved variable; solved ones held constant
-};
-
 class SmootherProblem {
  public:
   // Throws std::invalid_argument when kFreeWithPrior meets a camera without a prior, or a
   // corner-mode camera has no intrinsics.
-  SmootherProblem(SmootherGraph& graph, const SmootherOptions& options, ProblemKind kind,
-                  ProblemScope scope = ProblemScope::kAll);
+  SmootherProblem(SmootherGraph& graph, const SmootherOptions& options, ProblemKind kind);
   ~SmootherProblem();
   SmootherProblem(const SmootherProblem&) = delete;
   SmootherProblem& operator=(const SmootherProblem&) = delete;
@@ -58,7 +51,7 @@ class SmootherProblem {
   ceres::Problem& problem() { return *problem_; }
 
   // Adds the nodes, cameras and observations the graph recorded since construction or the
-  // last Extend (scope kAll only: a kUnsolved problem is built for one solve).
+  // last Extend.
   void Extend();
 
   // Levenberg-Marquardt with the options' linear solver. With a constant gauge the first pose
@@ -92,9 +85,7 @@ class SmootherProblem {
   void AddObservation(const ObservationRecord& observation);
   // Moves the answer rigidly so that the first pose is the gauge's value (see Solve).
   void SnapGauge();
-  // The unsolved-scope problem: the factors touching something new.
-  void AddUnsolved();
-  // Adds the block once; `solved` blocks are held constant in scope kUnsolved.
+  // Adds the block once.
   void AddPose2Block(RobotNode& node);
   void AddPose3Block(CameraRecord& camera);
   // The entries of camera c's intrinsics that this problem estimates.
@@ -103,7 +94,6 @@ class SmootherProblem {
   SmootherGraph& graph_;
   const SmootherOptions& options_;
   ProblemKind kind_;
-  ProblemScope scope_;
   // Shared by many blocks and residuals, so the problem must not own (and delete) them: the
   // problem is declared after them and destroyed first.
   std::unique_ptr<ceres::Manifold> pose2_manifold_;
@@ -114,7 +104,7 @@ class SmootherProblem {
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<bool> intrinsics_free_;
   double* loose_gauge_ = nullptr;  // the first pose while it is held loosely (see Solve)
-  // How much of the graph is in the problem (scope kAll).
+  // How much of the graph is in the problem.
   std::size_t nodes_added_ = 0;
   std::size_t cameras_added_ = 0;
   std::size_t observations_added_ = 0;

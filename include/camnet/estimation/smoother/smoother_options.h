@@ -114,13 +114,15 @@ struct SmootherOptions {
   // SetInitialEstimate did not set from the chordal relaxation of the camera-network pose graph
   // (rotations of every pose and camera at once, then translations), which does not depend on
   // how far dead reckoning drifted before the loops closed. Later solves start from their
-  // predecessor's answer. Off: the first solve starts from the initialization above.
+  // predecessor's answer, except one that places a new camera (which can close a loop): it
+  // starts from the relaxation again. Off: the first solve starts from the initialization
+  // above, and every later one from its predecessor's answer.
   bool chordal_start = true;
-  // Corner mode: solve the 6-DOF pose graph first and start the corner problem from its
-  // answer. The pose graph is smooth and cheap, and brings a drifted initialization within the
-  // reach of the reprojection residuals (which fail for corners behind a camera; a node left
-  // with such a corner is re-placed from that camera's measurement,
-  // estimation/smoother/smoother_start.h).
+  // Corner mode: solve the 6-DOF pose graph (the whole graph) first and start the corner
+  // problem from its answer, on the first solve and on every solve that places a new camera.
+  // The pose graph is smooth and cheap, and brings a drifted initialization within the reach of
+  // the reprojection residuals (which fail for corners behind a camera; a node left with such a
+  // corner is re-placed from that camera's measurement, estimation/smoother/smoother_start.h).
   bool pose_graph_warm_start = true;
 
   SmootherLinearSolver linear_solver = SmootherLinearSolver::kSparseNormalCholesky;
