@@ -30,11 +30,14 @@ SmootherOptions TestOptions() {
   return options;
 }
 
-void Feed(const Scene& scene, std::size_t begin, std::size_t end, NetworkSmoother* smoother) {
+// Steps begin .. end of the scene; camera `late`'s images only from step `late_from` on.
+void Feed(const Scene& scene, std::size_t begin, std::size_t end, NetworkSmoother* smoother,
+          int late = -1, std::size_t late_from = 0) {
   for (std::size_t k = begin; k < end; ++k) {
     const SceneStep& step = scene.steps[k];
     smoother->Propagate(step.t_ns, step.increment, step.increment_covariance);
     for (const ImageObservation& image : step.images) {
+      if (image.cam == late && k < late_from) continue;
       const auto z = MeasurementOf(scene, image);
       if (!z) continue;
       if (smoother->HasCamera(image.cam)) {
@@ -136,20 +139,7 @@ TEST(NetworkSmootherStartTest, ASolveAtANewCameraClosesTheLoopAsTheBatchSolveDoe
     for (const auto& camera : scene.cameras) {
       smoother->SetIntrinsicsPrior(camera.cam, camera.calibration_covariance);
     }
-    for (std::size_t k = 0; k < scene.steps.size(); ++k) {
-      const SceneStep& step = scene.steps[k];
-      smoother->Propagate(step.t_ns, step.increment, step.increment_covariance);
-      for (const ImageObservation& image : step.images) {
-        if (image.cam == kLate && k < second_lap) continue;
-        const auto z = MeasurementOf(scene, image);
-        if (!z) continue;
-        if (smoother->HasCamera(image.cam)) {
-          smoother->Observe({*z, &image});
-        } else {
-          smoother->AddCamera({*z, &image}, &scene.cameras.at(image.cam).calibrated);
-        }
-      }
-    }
+    Feed(scene, 0, scene.steps.size(), smoother, kLate, second_lap);
   }
   ASSERT_EQ(incremental.Cameras().size(), scene.cameras.size());
   const SmootherSummary incremental_summary = incremental.Solve();
