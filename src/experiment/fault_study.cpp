@@ -56,6 +56,7 @@ Mapped MapRun(const FaultStudyOptions& study, const Scenario& scenario, int seed
     for (const PassMoveTest::Camera& camera : test.cameras) {
       for (const ChangePointSplit& split : camera.splits) {
         r.split_statistics.push_back(split.statistic);
+        r.split_likelihood_ratios.push_back(split.likelihood_ratio);
       }
     }
     for (const Simulator::AppliedMove& move : run.camera_moves) {
@@ -105,6 +106,8 @@ Json RunJson(const FaultRunResult& r) {
   const auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   Json statistics = Json::array();
   for (double t : r.split_statistics) statistics.push_back(number(t));
+  Json ratios = Json::array();
+  for (double t : r.split_likelihood_ratios) ratios.push_back(number(t));
   return {{"ekf_camera_position_rmse_m", number(r.ekf_camera_rmse_m)},
           {"smoother_camera_position_rmse_m", number(r.smoother_camera_rmse_m)},
           {"ekf_camera_position_rmse_aligned_m", number(r.ekf_camera_rmse_aligned_m)},
@@ -117,6 +120,7 @@ Json RunJson(const FaultRunResult& r) {
           {"move_test", r.smoother_move_test ? "smoother_passes" : "ekf_gate"},
           {"move_threshold", number(r.move_threshold)},
           {"split_statistics", statistics},
+          {"split_likelihood_ratios", ratios},
           {"move_statistic", number(r.move_statistic)},
           {"move_sigma_m",
            {number(r.move_sigma_x_m), number(r.move_sigma_y_m), number(r.move_sigma_z_m)}},

@@ -168,7 +168,8 @@ double ChangePointThreshold(double false_alarm_rate, int num_tests) {
 
 PassMoveTest DecideMoves(const std::vector<CameraPass>& passes, const std::vector<int>& ids,
                          const std::vector<Pose3>& poses, const Eigen::MatrixXd& covariance,
-                         const SmootherMoveTestOptions& options) {
+                         const SmootherMoveTestOptions& options,
+                         const SplitLikelihoodRatio& likelihood_ratio) {
   options.Validate();
   std::map<int, int> column;  // pass id -> its index in ids
   for (std::size_t i = 0; i < ids.size(); ++i) column[ids[i]] = static_cast<int>(i);
@@ -212,33 +213,54 @@ PassMoveTest DecideMoves(const std::vector<CameraPass>& passes, const std::vecto
   }
   if (test.num_tests == 0) return test;
   test.threshold = ChangePointThreshold(options.false_alarm_rate, test.num_tests);
-  // Forward selection: the largest statistic above the threshold is a move; the others are
-  // tested again with that camera split (a moved camera biases the one-pose fit of the rest).
+  // Forward selection: the largest statistic above the threshold that its likelihood ratio
+  // confirms is a move; the others are tested again with that camera split (a moved camera
+  // biases the one-pose fit of the rest).
   std::map<int, int> moved;
-  while (true) {
-    int best_camera = -1;
-    double best = test.threshold;
+  std::vector<CameraSplit> found;
+  const auto candidate_of = [&](int g, const ChangePointSplit& split) {
+    const PassMoveTest::Camera& camera = test.cameras[g];
+    return CameraSplit{camera.cam, camera.passes[split.first_after].t_begin_ns};
+  };
+  for (bool first_round = true;; first_round = false) {
+    std::vector<std::pair<int, int>> candidates;  // (camera, split) over the threshold
     for (std::size_t g = 0; g < test.cameras.size(); ++g) {
       PassMoveTest::Camera& camera = test.cameras[g];
       if (moved.count(static_cast<int>(g)) != 0) continue;
       camera.splits = model.Splits(static_cast<int>(g), moved);
+      camera.split = -1;
       for (std::size_t s = 0; s < camera.splits.size(); ++s) {
-        if (camera.splits[s].statistic > best) {
-          best = camera.splits[s].statistic;
-          best_camera = static_cast<int>(g);
-          camera.split = static_cast<int>(s);
+        ChangePointSplit& split = camera.splits[s];
+        if (likelihood_ratio && first_round && options.all_likelihood_ratios) {
+          split.likelihood_ratio =
+              likelihood_ratio(found, candidate_of(static_cast<int>(g), split));
+        }
+        if (split.statistic > test.threshold) {
+          candidates.emplace_back(static_cast<int>(g), static_cast<int>(s));
         }
       }
     }
-    if (best_camera < 0) break;
-    PassMoveTest::Camera& found = test.cameras[best_camera];
-    // Only the best camera's choice stands; the others are decided in the next round.
-    for (std::size_t g = 0; g < test.cameras.size(); ++g) {
-      if (static_cast<int>(g) != best_camera && moved.count(static_cast<int>(g)) == 0) {
-        test.cameras[g].split = -1;
+    std::sort(candidates.begin(), candidates.end(), [&](const auto& x, const auto& y) {
+      return test.cameras[x.first].splits[x.second].statistic >
+             test.cameras[y.first].splits[y.second].statistic;
+    });
+    bool accepted = false;
+    for (const auto& [g, s] : candidates) {
+      PassMoveTest::Camera& camera = test.cameras[g];
+      ChangePointSplit& split = camera.splits[s];
+      if (likelihood_ratio) {
+        if (std::isnan(split.likelihood_ratio)) {
+          split.likelihood_ratio = likelihood_ratio(found, candidate_of(g, split));
+        }
+        if (!(split.likelihood_ratio > test.threshold)) continue;
       }
+      camera.split = s;
+      moved[g] = split.first_after;
+      found.push_back(candidate_of(g, split));
+      accepted = true;
+      break;
     }
-    moved[best_camera] = found.splits[found.split].first_after;
+    if (!accepted) break;
   }
   for (PassMoveTest::Camera& camera : test.cameras) {
     if (camera.split < 0) continue;
@@ -250,7 +272,7 @@ PassMoveTest DecideMoves(const std::vector<CameraPass>& passes, const std::vecto
     report.t_detected_ns = report.t_onset_ns;
     report.window = static_cast<int>(camera.passes.size());
     report.gated = split.first_after;
-    report.median_chi2 = split.statistic;
+    report.median_chi2 = likelihood_ratio ? split.likelihood_ratio : split.statistic;
     test.moves.push_back(report);
   }
   return test;

@@ -79,7 +79,8 @@ SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions o
                    "move_test",
                    "move_pass_gap_s",
                    "move_false_alarm_rate",
-                   "move_min_pass_measurements"});
+                   "move_min_pass_measurements",
+                   "move_all_likelihood_ratios"});
   SmootherOptions& s = o.smoother;
   o.use_calibration_images = node.Get<bool>("use_calibration_images", o.use_calibration_images);
   o.alternative_starts = node.Get<bool>("alternative_starts", o.alternative_starts);
@@ -89,6 +90,7 @@ SmoothingOptions ParseSmootherSection(const ConfigNode& node, SmoothingOptions o
   m.pass_gap_s = node.Get<double>("move_pass_gap_s", m.pass_gap_s);
   m.false_alarm_rate = node.Get<double>("move_false_alarm_rate", m.false_alarm_rate);
   m.min_pass_measurements = node.Get<int>("move_min_pass_measurements", m.min_pass_measurements);
+  m.all_likelihood_ratios = node.Get<bool>("move_all_likelihood_ratios", m.all_likelihood_ratios);
   if (const auto n = node.Optional("measurements"))
     s.measurements = ParseName(*n, SmootherMeasurementNames());
   if (const auto n = node.Optional("robot_poses"))

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "camnet/pipeline/pipeline_options.h"
 #include "pipeline/smoothing_internal.h"
@@ -104,8 +107,55 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
       return q.cam == p.cam && std::find(ids.begin(), ids.end(), q.id) == ids.end();
     });
   });
-  PassMoveTest test =
-      DecideMoves(mapped, ids, poses, pass_run.camera_joint_covariance, options.move_test);
+  // The likelihood ratios, from solves of the whole run with the splits found so far (F0) and
+  // with the candidate's too (F1). F1's solve starts at F0's answer with the candidate's later
+  // measurements on a copy of its camera's pose, where its cost is F0, so F1 <= F0.
+  SmoothingOptions ratio_options = once;
+  ratio_options.use_calibration_images = false;       // measured above
+  ratio_options.smoother.compute_covariance = false;  // the costs are all they give
+  ratio_options.joint_camera_covariance = false;
+  const auto split_of = [](const std::vector<CameraSplit>& splits) {
+    return [&splits](int cam, std::int64_t t_ns) {
+      for (const CameraSplit& s : splits) {
+        if (s.cam == cam && t_ns >= s.t_onset_ns) return cam + kMovedCameraIdStride;
+      }
+      return cam;
+    };
+  };
+  using SplitKey = std::vector<std::pair<int, std::int64_t>>;
+  const auto key_of = [](const std::vector<CameraSplit>& splits) {
+    SplitKey key;
+    for (const CameraSplit& s : splits) key.emplace_back(s.cam, s.t_onset_ns);
+    return key;
+  };
+  // Every splits' solve is asked for after the one without its last split (F0 before F1, and
+  // a candidate accepted is the next round's F0), so that one is always here.
+  std::map<SplitKey, SmoothingRun> ratio_solves;
+  const auto solved = [&](const std::vector<CameraSplit>& splits) -> const SmoothingRun& {
+    const SplitKey key = key_of(splits);
+    if (const auto it = ratio_solves.find(key); it != ratio_solves.end()) return it->second;
+    if (splits.empty()) {
+      return ratio_solves
+          .emplace(key, solve_from(measured, ratio_options, plain.run.results.estimate))
+          .first->second;
+    }
+    const SplitKey before(key.begin(), key.end() - 1);
+    MapEstimate start = ratio_solves.at(before).run.results.estimate;
+    CopyCamera(&start, splits.back().cam, splits.back().cam + kMovedCameraIdStride);
+    return ratio_solves
+        .emplace(key, solve_from(Relabelled(measured, split_of(splits)), ratio_options, start))
+        .first->second;
+  };
+  const SplitLikelihoodRatio likelihood_ratio = [&](const std::vector<CameraSplit>& found,
+                                                    const CameraSplit& candidate) {
+    const double f0 = solved(found).summary.final_cost;
+    std::vector<CameraSplit> with = found;
+    with.push_back(candidate);
+    const double f1 = solved(with).summary.final_cost;
+    return 2.0 * (f0 - f1);
+  };
+  PassMoveTest test = DecideMoves(mapped, ids, poses, pass_run.camera_joint_covariance,
+                                  options.move_test, likelihood_ratio);
   const double test_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - test_start).count();
 

@@ -126,6 +126,106 @@ TEST(PassPoseModel, RefusesAMatrixThatIsNotACovariance) {
                std::invalid_argument);
 }
 
+// The passes of kCamera / kPass, 100 s apart, identified as the per-pass solve identifies them.
+std::vector<CameraPass> Passes() {
+  std::vector<CameraPass> passes;
+  for (std::size_t i = 0; i < kCamera.size(); ++i) {
+    CameraPass p;
+    p.cam = kCamera[i];
+    p.index = kPass[i];
+    p.id = p.cam + p.index * kMovedCameraIdStride;
+    p.t_begin_ns = (100 * p.index + 10 * p.cam) * 1'000'000'000LL;
+    p.t_end_ns = p.t_begin_ns + 5'000'000'000LL;
+    p.num_measurements = 10;
+    passes.push_back(p);
+  }
+  return passes;
+}
+
+// The noise-free per-pass poses with camera 1 moved by 20 cm at its pass 1.
+std::vector<Pose3> MovedCameraOne() {
+  const std::vector<Pose3> truth = TruePoses();
+  Vec6 move;
+  move << 0.2, 0.0, 0.0, 0.0, 0.0, 0.0;
+  std::vector<Pose3> poses;
+  for (std::size_t i = 0; i < kCamera.size(); ++i) {
+    poses.push_back(kCamera[i] == 1 && kPass[i] >= 1 ? BoxPlus(truth[1], move) : truth[kCamera[i]]);
+  }
+  return poses;
+}
+
+std::vector<int> PassIds() {
+  std::vector<int> ids;
+  for (const CameraPass& p : Passes()) ids.push_back(p.id);
+  return ids;
+}
+
+TEST(DecideMoves, TheStatisticScreensAndTheLikelihoodRatioConfirms) {
+  std::mt19937_64 rng(3);
+  const Eigen::MatrixXd S = JointCovariance(rng);
+  const std::vector<CameraPass> passes = Passes();
+  const std::vector<Pose3> poses = MovedCameraOne();
+  const SmootherMoveTestOptions options;
+  const std::int64_t t_after = passes[4].t_begin_ns;  // camera 1, pass 1
+
+  // The statistic alone: camera 1 at its pass 1, the statistic as the evidence.
+  const PassMoveTest alone = DecideMoves(passes, PassIds(), poses, S, options);
+  ASSERT_EQ(alone.moves.size(), 1u);
+  EXPECT_EQ(alone.moves[0].cam, 1);
+  EXPECT_EQ(alone.moves[0].t_onset_ns, t_after);
+  const ChangePointSplit& split = alone.cameras[1].splits[alone.cameras[1].split];
+  EXPECT_GT(split.statistic, alone.threshold);
+  EXPECT_EQ(alone.moves[0].median_chi2, split.statistic);
+
+  // A likelihood ratio under the threshold refuses every candidate: no move.
+  std::vector<CameraSplit> asked;
+  const PassMoveTest refused =
+      DecideMoves(passes, PassIds(), poses, S, options,
+                  [&](const std::vector<CameraSplit>& found, const CameraSplit& candidate) {
+                    EXPECT_TRUE(found.empty());
+                    asked.push_back(candidate);
+                    return 1.0;
+                  });
+  EXPECT_TRUE(refused.moves.empty());
+  ASSERT_FALSE(asked.empty());
+  EXPECT_EQ(asked[0].cam, 1);  // the largest statistic first
+  EXPECT_EQ(asked[0].t_onset_ns, t_after);
+  EXPECT_EQ(refused.cameras[1].splits[0].likelihood_ratio, 1.0);
+  for (const PassMoveTest::Camera& camera : refused.cameras) EXPECT_EQ(camera.split, -1);
+
+  // One over it confirms camera 1; the next round asks with camera 1 found, and the report
+  // carries the likelihood ratio.
+  std::vector<std::size_t> found_sizes;
+  const PassMoveTest confirmed =
+      DecideMoves(passes, PassIds(), poses, S, options,
+                  [&](const std::vector<CameraSplit>& found, const CameraSplit& candidate) {
+                    found_sizes.push_back(found.size());
+                    if (!found.empty()) {
+                      EXPECT_EQ(found[0].cam, 1);
+                      EXPECT_EQ(found[0].t_onset_ns, t_after);
+                    }
+                    return candidate.cam == 1 ? 100.0 : 0.5;
+                  });
+  ASSERT_EQ(confirmed.moves.size(), 1u);
+  EXPECT_EQ(confirmed.moves[0].cam, 1);
+  EXPECT_EQ(confirmed.moves[0].median_chi2, 100.0);
+  EXPECT_EQ(found_sizes.front(), 0u);
+
+  // The diagnostic asks for every split of the first round (camera 0: two, camera 1: one).
+  SmootherMoveTestOptions all = options;
+  all.all_likelihood_ratios = true;
+  int calls = 0;
+  const PassMoveTest every =
+      DecideMoves(passes, PassIds(), poses, S, all,
+                  [&](const std::vector<CameraSplit>& found, const CameraSplit&) {
+                    calls += found.empty() ? 1 : 0;
+                    return 0.0;
+                  });
+  EXPECT_EQ(calls, 3);
+  EXPECT_TRUE(every.moves.empty());
+  for (const ChangePointSplit& s : every.cameras[0].splits) EXPECT_EQ(s.likelihood_ratio, 0.0);
+}
+
 TEST(ChangePointThreshold, IsTheBonferroniQuantileOfChiSquareSix) {
   // Printed tables: chi-square(6) at 0.999 is 22.458, at 0.9999 27.856.
   EXPECT_NEAR(ChangePointThreshold(1e-3, 1), 22.458, 1e-3);

@@ -21,6 +21,8 @@
 // chi-square with non-centrality m^T C^-1 m.
 
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -41,6 +43,10 @@ struct SmootherMoveTestOptions {
   // Passes with fewer measurements than this are merged into the pass before them (their pose
   // would rest on one or two images), >= 1.
   int min_pass_measurements = 3;
+  // Diagnostic: solve the likelihood ratio of every split of the first round, not only of the
+  // ones the statistic puts over the threshold (for the false-alarm law of clean runs; one
+  // nonlinear solve per split, slow).
+  bool all_likelihood_ratios = false;
   // Throws std::invalid_argument naming the value that is out of range.
   void Validate() const;
 };
@@ -71,6 +77,9 @@ struct ChangePointSplit {
   Vec6 difference;         // d = b - a, in BoxMinus' tangent (dt world, dphi world)
   Mat6 covariance;         // C = Cov(d)
   double statistic = 0.0;  // d^T C^-1 d
+  // The likelihood ratio of the same split from two nonlinear solves, 2 (F0 - F1), F the final
+  // cost (1/2 sum of squared whitened residuals) without and with the split; NaN when not solved.
+  double likelihood_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The per-pass poses of one solve (every pass of every camera its own pose) with their joint
@@ -102,6 +111,21 @@ class PassPoseModel {
 // The chi-square(6) quantile at 1 - false_alarm_rate / num_tests (num_tests >= 1).
 double ChangePointThreshold(double false_alarm_rate, int num_tests);
 
+// A split as the solves see it: camera `cam`'s measurements from t_onset_ns on are a new
+// identity (cam + kMovedCameraIdStride).
+struct CameraSplit {
+  int cam = 0;
+  std::int64_t t_onset_ns = 0;
+};
+
+// The likelihood ratio of adding `candidate` to the splits `found`, 2 (F0 - F1): F0 the final
+// cost (1/2 sum of squared whitened residuals) of the nonlinear solve with the splits `found`,
+// F1 with `found` and `candidate`. Chi-square(6) when only the cameras of `found` moved, like
+// the statistic, but from the nonlinear problem rather than its linearization at the per-pass
+// solve.
+using SplitLikelihoodRatio =
+    std::function<double(const std::vector<CameraSplit>& found, const CameraSplit& candidate)>;
+
 // What the test computed on one run.
 struct PassMoveTest {
   struct Camera {
@@ -117,12 +141,17 @@ struct PassMoveTest {
 };
 
 // Decides from the per-pass solve's poses and joint covariance (in the order of `ids`) which
-// cameras moved. Each found split becomes a CameraMoveReport: t_onset_ns = t_detected_ns =
-// the first measurement of the later pass, window = the camera's passes, gated = the index of
-// the later pass, median_chi2 = the statistic. Throws std::invalid_argument for a pass whose
-// identity is not in `ids`.
+// cameras moved. Forward selection: in each round the splits whose statistic passes the
+// threshold are the candidates, largest first; with `likelihood_ratio` given, a candidate is
+// a move only when its likelihood ratio passes the threshold too (the statistic, linearized,
+// screens; the nonlinear solves confirm), and the next candidate is tried when it does not.
+// Each found split becomes a CameraMoveReport: t_onset_ns = t_detected_ns = the first
+// measurement of the later pass, window = the camera's passes, gated = the index of the later
+// pass, median_chi2 = its likelihood ratio (its statistic without `likelihood_ratio`). Throws
+// std::invalid_argument for a pass whose identity is not in `ids`.
 PassMoveTest DecideMoves(const std::vector<CameraPass>& passes, const std::vector<int>& ids,
                          const std::vector<Pose3>& poses, const Eigen::MatrixXd& covariance,
-                         const SmootherMoveTestOptions& options);
+                         const SmootherMoveTestOptions& options,
+                         const SplitLikelihoodRatio& likelihood_ratio = {});
 
 }  // namespace camnet
