@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "camnet/commands.h"
 #include "camnet/core/limits.h"
+#include "camnet/eval/chi2.h"
 #include "camnet/experiment/fault_study.h"
 #include "camnet/experiment/seed_runner.h"
 #include "camnet/io/atomic_file.h"
@@ -72,19 +74,27 @@ int RunStudy(const FaultStudyArgs& args) {
     double expected_found = 0.0;
     int with_split = 0;
     std::printf(
-        "\nsmoother per-pass test, the split after each applied move: statistic, threshold, "
-        "sigma of the before-after difference along world x y z, non-centrality of the move, "
-        "the probability the bound gives of reporting it\n");
-    std::printf("%5s | %9s %9s | %7s %7s %7s | %9s %8s %8s | %9s\n", "seed", "statistic", "thresh",
-                "sx m", "sy m", "sz m", "noncentr", "P(found)", "reported", "clean max");
+        "\nsmoother per-pass test, the split after each applied move: statistic, its likelihood "
+        "ratio (nan: not solved), threshold, sigma of the before-after difference along world x "
+        "y z, non-centrality of the move, the probability the bound gives of reporting it; the "
+        "clean run's largest statistic and likelihood ratio\n");
+    std::printf("%5s | %9s %9s %9s | %7s %7s %7s | %9s %8s %8s | %9s %9s\n", "seed", "statistic",
+                "LR", "thresh", "sx m", "sy m", "sz m", "noncentr", "P(found)", "reported",
+                "clean max", "max LR");
     for (const FaultSeedResult& r : results) {
       double clean_max = 0.0;
+      double clean_max_ratio = std::numeric_limits<double>::quiet_NaN();
       for (double t : r.clean.split_statistics) clean_max = std::max(clean_max, t);
-      std::printf("%5d | %9.2f %9.2f | %7.4f %7.4f %7.4f | %9.1f %8.4f %8s | %9.2f\n", r.seed,
-                  r.faulty.move_statistic, r.faulty.move_threshold, r.faulty.move_sigma_x_m,
-                  r.faulty.move_sigma_y_m, r.faulty.move_sigma_z_m, r.faulty.move_noncentrality,
+      for (double t : r.clean.split_likelihood_ratios) {
+        if (!std::isnan(t))
+          clean_max_ratio = std::isnan(clean_max_ratio) ? t : std::max(clean_max_ratio, t);
+      }
+      std::printf("%5d | %9.2f %9.2f %9.2f | %7.4f %7.4f %7.4f | %9.1f %8.4f %8s | %9.2f %9.2f\n",
+                  r.seed, r.faulty.move_statistic, r.faulty.move_likelihood_ratio,
+                  r.faulty.move_threshold, r.faulty.move_sigma_x_m, r.faulty.move_sigma_y_m,
+                  r.faulty.move_sigma_z_m, r.faulty.move_noncentrality,
                   r.faulty.move_detection_probability, r.faulty.move_split_reported ? "yes" : "no",
-                  clean_max);
+                  clean_max, clean_max_ratio);
       if (std::isfinite(r.faulty.move_detection_probability)) {
         expected_found += r.faulty.move_detection_probability;
         ++with_split;
@@ -94,6 +104,32 @@ int RunStudy(const FaultStudyArgs& args) {
       std::printf("the bound expects %.2f of these %d splits reported (mean P(found) %.4f)\n",
                   expected_found, with_split, expected_found / with_split);
     }
+    // The clean runs' law: chi-square(6) has mean 6, 5 % above its 95 % quantile and 0.1 %
+    // above its 99.9 % one.
+    const auto law = [&](const char* name, std::vector<double> FaultRunResult::*values) {
+      std::vector<double> all;
+      for (const FaultSeedResult& r : results) {
+        for (double t : r.clean.*values) {
+          if (!std::isnan(t)) all.push_back(t);
+        }
+      }
+      if (all.empty()) return;
+      const double q95 = Chi2Quantile(0.95, 6.0), q999 = Chi2Quantile(0.999, 6.0);
+      double sum = 0.0;
+      int above95 = 0, above999 = 0;
+      for (double t : all) {
+        sum += t;
+        above95 += t > q95 ? 1 : 0;
+        above999 += t > q999 ? 1 : 0;
+      }
+      const double n = static_cast<double>(all.size());
+      std::printf(
+          "clean runs, the %s of %zu splits: mean %.2f (chi-square(6): 6), %.1f %% above its "
+          "95 %% quantile (5 %%), %.1f %% above its 99.9 %% quantile (0.1 %%)\n",
+          name, all.size(), sum / n, 100.0 * above95 / n, 100.0 * above999 / n);
+    };
+    law("statistics", &FaultRunResult::split_statistics);
+    law("likelihood ratios", &FaultRunResult::split_likelihood_ratios);
   }
   std::printf(
       "\ncamera position RMSE, mean over seeds: ekf %.4f m clean, %.4f m faulty (x%.3f); "

@@ -70,6 +70,7 @@ Mapped MapRun(const FaultStudyOptions& study, const Scenario& scenario, int seed
           if (!(last_before.t_end_ns < move.t_ns && after.t_begin_ns >= move.t_ns)) continue;
           const Vec6 applied = BoxMinus(move.T_world_cam_after, before->T_world_cam);
           r.move_statistic = split.statistic;
+          r.move_likelihood_ratio = split.likelihood_ratio;
           r.move_sigma_x_m = std::sqrt(split.covariance(0, 0));
           r.move_sigma_y_m = std::sqrt(split.covariance(1, 1));
           r.move_sigma_z_m = std::sqrt(split.covariance(2, 2));
@@ -122,6 +123,7 @@ Json RunJson(const FaultRunResult& r) {
           {"split_statistics", statistics},
           {"split_likelihood_ratios", ratios},
           {"move_statistic", number(r.move_statistic)},
+          {"move_likelihood_ratio", number(r.move_likelihood_ratio)},
           {"move_sigma_m",
            {number(r.move_sigma_x_m), number(r.move_sigma_y_m), number(r.move_sigma_z_m)}},
           {"move_noncentrality", number(r.move_noncentrality)},

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "camnet/eval/chi2.h"
@@ -276,10 +277,22 @@ SessionOptions WithSmootherMoveTest() {
 TEST(SmootherMoveTest, AMovedCameraIsFoundAtItsPassAndMappedBeforeAndAfter) {
   constexpr std::uint64_t kSeed = 1;
   const ScenarioRun clean = RunScenario(testing::SmallLoop(), kSeed);
-  const MappingOutcome clean_map = RunMapping(clean.dataset, {}, WithSmootherMoveTest(), true);
+  SessionOptions every_ratio = WithSmootherMoveTest();
+  every_ratio.config.smoothing.move_test.all_likelihood_ratios = true;
+  const MappingOutcome clean_map = RunMapping(clean.dataset, {}, every_ratio, true);
   ASSERT_TRUE(clean_map.session.smoother && clean_map.session.smoother->move_test);
   EXPECT_TRUE(clean_map.session.smoother->run.results.camera_moves.empty());
   EXPECT_GT(clean_map.session.smoother->move_test->num_tests, 0);
+  // Each split's model holds the one without it (the split camera's two poses equal), and its
+  // solve starts there: its cost is never higher, so no likelihood ratio is negative.
+  int ratios = 0;
+  for (const PassMoveTest::Camera& camera : clean_map.session.smoother->move_test->cameras) {
+    for (const ChangePointSplit& split : camera.splits) {
+      EXPECT_GE(split.likelihood_ratio, -1e-6) << "camera " << camera.cam;
+      ratios += std::isnan(split.likelihood_ratio) ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(ratios, clean_map.session.smoother->move_test->num_tests);
 
   Scenario scenario = testing::SmallLoop();
   CameraMove move;
@@ -302,6 +315,16 @@ TEST(SmootherMoveTest, AMovedCameraIsFoundAtItsPassAndMappedBeforeAndAfter) {
   EXPECT_GE(report.t_onset_ns, t_move);
   EXPECT_LT(report.t_onset_ns - t_move, 150'000'000'000);
   EXPECT_GT(report.median_chi2, smoothed.move_test->threshold);
+  // The report carries the likelihood ratio of two nonlinear solves. The small loop is nearly
+  // linear at its odometry noise, so it agrees with the statistic from the per-pass solve's
+  // covariance, a separate computation (41.1 and 42.8 here).
+  const PassMoveTest::Camera& tested =
+      *std::find_if(smoothed.move_test->cameras.begin(), smoothed.move_test->cameras.end(),
+                    [](const PassMoveTest::Camera& c) { return c.cam == 1; });
+  ASSERT_GE(tested.split, 0);
+  const ChangePointSplit& split = tested.splits[tested.split];
+  EXPECT_EQ(report.median_chi2, split.likelihood_ratio);
+  EXPECT_NEAR(split.likelihood_ratio, split.statistic, 0.15 * split.statistic);
 
   // Both identities mapped, one lens: the old one where the camera was, the new one moved by
   // about the true move (the robot's error common to both mostly cancels).

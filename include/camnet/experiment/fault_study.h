@@ -49,6 +49,7 @@ struct FaultRunResult {
   // before-minus-after translation difference along world x, y, z (the detectability bound)
   // and the non-centrality m^T C^-1 m of the applied move m. NaN when there is no such split.
   double move_statistic = std::numeric_limits<double>::quiet_NaN();
+  double move_likelihood_ratio = std::numeric_limits<double>::quiet_NaN();  // NaN: not solved
   double move_sigma_x_m = std::numeric_limits<double>::quiet_NaN();
   double move_sigma_y_m = std::numeric_limits<double>::quiet_NaN();
   double move_sigma_z_m = std::numeric_limits<double>::quiet_NaN();
