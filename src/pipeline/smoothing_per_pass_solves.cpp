@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -108,51 +109,57 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
     });
   });
   // The likelihood ratios, from solves of the whole run with the splits found so far (F0) and
-  // with the candidate's too (F1). F1's solve starts at F0's answer with the candidate's later
-  // measurements on a copy of its camera's pose, where its cost is F0, so F1 <= F0.
+  // with the candidate's too (F1), each kept by its set of splits: a candidate accepted is the
+  // next round's F0, and the last one's solve starts the answer.
   SmoothingOptions ratio_options = once;
   ratio_options.use_calibration_images = false;       // measured above
   ratio_options.smoother.compute_covariance = false;  // the costs are all they give
   ratio_options.joint_camera_covariance = false;
-  const auto split_of = [](const std::vector<CameraSplit>& splits) {
-    return [&splits](int cam, std::int64_t t_ns) {
-      for (const CameraSplit& s : splits) {
-        if (s.cam == cam && t_ns >= s.t_onset_ns) return cam + kMovedCameraIdStride;
+  using SplitKey = std::set<std::pair<int, std::int64_t>>;  // (camera, onset), in any order
+  const auto relabelled = [&](const SplitKey& key) {
+    return Relabelled(measured, [&key](int cam, std::int64_t t_ns) {
+      for (const auto& [c, t_onset_ns] : key) {
+        if (c == cam && t_ns >= t_onset_ns) return cam + kMovedCameraIdStride;
       }
       return cam;
-    };
+    });
   };
-  using SplitKey = std::vector<std::pair<int, std::int64_t>>;
-  const auto key_of = [](const std::vector<CameraSplit>& splits) {
-    SplitKey key;
-    for (const CameraSplit& s : splits) key.emplace_back(s.cam, s.t_onset_ns);
-    return key;
-  };
-  // Every splits' solve is asked for after the one without its last split (F0 before F1, and
-  // a candidate accepted is the next round's F0), so that one is always here.
-  std::map<SplitKey, SmoothingRun> ratio_solves;
-  const auto solved = [&](const std::vector<CameraSplit>& splits) -> const SmoothingRun& {
-    const SplitKey key = key_of(splits);
-    if (const auto it = ratio_solves.find(key); it != ratio_solves.end()) return it->second;
-    if (splits.empty()) {
-      return ratio_solves
-          .emplace(key, solve_from(measured, ratio_options, plain.run.results.estimate))
-          .first->second;
+  const auto pass_pose = [&](const CameraSplit& split) -> const Pose3* {
+    for (const CameraPass& p : passes) {
+      if (p.cam != split.cam || p.t_begin_ns != split.t_onset_ns) continue;
+      const auto it = std::find(ids.begin(), ids.end(), p.id);
+      return it == ids.end() ? nullptr : &poses[it - ids.begin()];
     }
-    const SplitKey before(key.begin(), key.end() - 1);
-    MapEstimate start = ratio_solves.at(before).run.results.estimate;
-    CopyCamera(&start, splits.back().cam, splits.back().cam + kMovedCameraIdStride);
-    return ratio_solves
-        .emplace(key, solve_from(Relabelled(measured, split_of(splits)), ratio_options, start))
-        .first->second;
+    return nullptr;
   };
+  std::map<SplitKey, SmoothingRun> ratio_solves;
   const SplitLikelihoodRatio likelihood_ratio = [&](const std::vector<CameraSplit>& found,
                                                     const CameraSplit& candidate) {
-    const double f0 = solved(found).summary.final_cost;
-    std::vector<CameraSplit> with = found;
-    with.push_back(candidate);
-    const double f1 = solved(with).summary.final_cost;
-    return 2.0 * (f0 - f1);
+    SplitKey key;
+    for (const CameraSplit& s : found) key.emplace(s.cam, s.t_onset_ns);
+    if (key.empty() && ratio_solves.count(key) == 0) {
+      ratio_solves.emplace(key, solve_from(measured, ratio_options, plain.run.results.estimate));
+    }
+    const SmoothingRun& h0 = ratio_solves.at(key);  // a found set was a candidate's before
+    key.emplace(candidate.cam, candidate.t_onset_ns);
+    if (ratio_solves.count(key) == 0) {
+      // Two starts, the lower cost is F1: F0's answer with the candidate's later measurements on
+      // a copy of its camera's pose (where the cost is F0, so F1 <= F0), and the same with them
+      // at the per-pass solve's pose of that pass (the better start for a large move).
+      const PreparedRun run = relabelled(key);
+      const int new_id = candidate.cam + kMovedCameraIdStride;
+      MapEstimate same = h0.run.results.estimate;
+      CopyCamera(&same, candidate.cam, new_id);
+      SmoothingRun best = solve_from(run, ratio_options, same);
+      if (const Pose3* moved_pose = pass_pose(candidate)) {
+        MapEstimate moved = h0.run.results.estimate;
+        CopyCamera(&moved, candidate.cam, new_id, moved_pose);
+        SmoothingRun other = solve_from(run, ratio_options, moved);
+        if (other.summary.final_cost < best.summary.final_cost) best = std::move(other);
+      }
+      ratio_solves.emplace(key, std::move(best));
+    }
+    return 2.0 * (h0.summary.final_cost - ratio_solves.at(key).summary.final_cost);
   };
   PassMoveTest test = DecideMoves(mapped, ids, poses, pass_run.camera_joint_covariance,
                                   options.move_test, likelihood_ratio);
@@ -160,29 +167,18 @@ SmoothingRun RunSmoothingWithMoveTest(const MappingPipeline& pipeline, const Dat
       std::chrono::duration<double>(std::chrono::steady_clock::now() - test_start).count();
 
   // 4. With moves, the run again, split where the test found one and nowhere else, from the
-  // per-pass answer.
+  // likelihood ratio's solve of those splits (its lower-cost start).
   SmoothingRun out;
   if (test.moves.empty()) {
     out = std::move(plain);
   } else {
-    const PreparedRun split = Relabelled(measured, [&](int cam, std::int64_t t_ns) {
-      for (const CameraMoveReport& m : test.moves) {
-        if (m.cam == cam && t_ns >= m.t_onset_ns) return m.new_cam;
-      }
-      return cam;
-    });
-    // Start from the per-pass answer: a moved camera's new identity at its later pass's pose.
-    MapEstimate split_start = pass_run.run.results.estimate;
-    split_start.source = "per_pass";
-    std::erase_if(split_start.cameras,
-                  [](const CameraPoseEstimate& c) { return c.cam >= kMovedCameraIdStride; });
-    for (const CameraMoveReport& m : test.moves) {
-      const auto it = std::find(ids.begin(), ids.end(), m.cam + m.gated * kMovedCameraIdStride);
-      CopyCamera(&split_start, m.cam, m.new_cam, &poses[it - ids.begin()]);
-    }
+    SplitKey key;
+    for (const CameraMoveReport& m : test.moves) key.emplace(m.cam, m.t_onset_ns);
+    MapEstimate split_start = ratio_solves.at(key).run.results.estimate;
+    split_start.source = "split";
     SmoothingOptions split_options = once;
     split_options.use_calibration_images = false;  // measured above
-    out = solve_from(split, split_options, split_start);
+    out = solve_from(relabelled(key), split_options, split_start);
     out.starts.insert(out.starts.begin(), plain.starts.begin(), plain.starts.end());
   }
   out.run.results.camera_moves = test.moves;
