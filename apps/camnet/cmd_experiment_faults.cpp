@@ -106,6 +106,8 @@ int RunStudy(const FaultStudyArgs& args) {
     }
     // The clean runs' law: chi-square(6) has mean 6, 5 % above its 95 % quantile and 0.1 %
     // above its 99.9 % one.
+    std::size_t splits = 0;
+    for (const FaultSeedResult& r : results) splits += r.clean.split_statistics.size();
     const auto law = [&](const char* name, std::vector<double> FaultRunResult::*values) {
       std::vector<double> all;
       for (const FaultSeedResult& r : results) {
@@ -124,11 +126,12 @@ int RunStudy(const FaultStudyArgs& args) {
       }
       const double n = static_cast<double>(all.size());
       std::printf(
-          "clean runs, the %s of %zu splits: mean %.2f (chi-square(6): 6), %.1f %% above its "
-          "95 %% quantile (5 %%), %.1f %% above its 99.9 %% quantile (0.1 %%)\n",
-          name, all.size(), sum / n, 100.0 * above95 / n, 100.0 * above999 / n);
+          "clean runs, the %s of %zu of their %zu splits: mean %.2f (chi-square(6): 6), %.1f %% "
+          "above its 95 %% quantile (5 %%), %.1f %% above its 99.9 %% quantile (0.1 %%)\n",
+          name, all.size(), splits, sum / n, 100.0 * above95 / n, 100.0 * above999 / n);
     };
     law("statistics", &FaultRunResult::split_statistics);
+    // Only the candidates' are solved, unless move_all_likelihood_ratios.
     law("likelihood ratios", &FaultRunResult::split_likelihood_ratios);
   }
   std::printf(

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "camnet/eval/chi2.h"
@@ -16,6 +17,7 @@
 #include "camnet/pipeline/pipeline_options.h"
 #include "camnet/pipeline/run_mapping.h"
 #include "camnet/pipeline/smoother_move_test.h"
+#include "camnet/sim/scenario.h"
 #include "camnet/sim/scenario_runner.h"
 #include "pipeline_scenario.h"
 
@@ -347,6 +349,37 @@ TEST(SmootherMoveTest, AMovedCameraIsFoundAtItsPassAndMappedBeforeAndAfter) {
       *clean.dataset.groundtruth, clean_map.session.smoother->run.results.estimate, nullptr);
   EXPECT_LT(metrics.cameras[1].position_error_m,
             1.5 * clean_metrics.cameras[1].position_error_m + 0.03);
+}
+
+// The office, camera 2 bumped 20 cm and tilted 1 degree (config/faults/camera_moved_20cm_tilted
+// .yaml), seed 3: the move is found, and the split answer maps the network as well as the clean
+// run does. Started from the per-pass answer, as it once was, its old identities ended 4.6 m
+// off (SE(2)-aligned RMSE) against 0.17 m clean: that start lies in another basin here.
+TEST(SmootherMoveTest, TheSplitAnswerOnTheOfficeIsAsGoodAsTheCleanMap) {
+  constexpr std::uint64_t kSeed = 3;
+  const std::filesystem::path config = testing::SourceDir() / "config";
+  Scenario scenario = LoadScenario(config / "office.yaml");
+  const ScenarioRun clean = RunScenario(scenario, kSeed);
+  LoadFaults(config / "faults" / "camera_moved_20cm_tilted.yaml", &scenario);
+  const ScenarioRun moved = RunScenario(scenario, kSeed);
+  ASSERT_EQ(moved.camera_moves.size(), 1u);
+
+  const MappingOutcome clean_map = RunMapping(clean.dataset, {}, WithSmootherMoveTest(), true);
+  const MappingOutcome outcome = RunMapping(moved.dataset, {}, WithSmootherMoveTest(), true);
+  ASSERT_TRUE(clean_map.session.smoother && outcome.session.smoother);
+  EXPECT_TRUE(clean_map.session.smoother->run.results.camera_moves.empty());
+  const MappingResults& results = outcome.session.smoother->run.results;
+  ASSERT_EQ(results.camera_moves.size(), 1u);
+  EXPECT_EQ(results.camera_moves[0].cam, 2);
+  EXPECT_GE(results.camera_moves[0].t_onset_ns, moved.camera_moves[0].t_ns);
+
+  const double clean_rmse =
+      ComputeMapMetrics(*clean.dataset.groundtruth,
+                        clean_map.session.smoother->run.results.estimate, nullptr)
+          .camera_position_rmse_aligned_m;
+  const double moved_rmse = ComputeMapMetrics(*moved.dataset.groundtruth, results.estimate, nullptr)
+                                .camera_position_rmse_aligned_m;
+  EXPECT_LT(moved_rmse, 1.5 * clean_rmse + 0.03) << "clean " << clean_rmse;
 }
 
 }  // namespace
