@@ -42,8 +42,8 @@ struct FaultRunResult {
   // every camera (for the false-alarm law on clean runs: chi-square with 6 dof).
   double move_threshold = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> split_statistics;
-  std::vector<double>
-      split_likelihood_ratios;  // the same splits' likelihood ratios (NaN: not solved)
+  // The same splits' likelihood ratios (NaN: not solved).
+  std::vector<double> split_likelihood_ratios;
   // The smoother's test on a faulty run, at the split right after an applied move (the first
   // pass of the moved camera after it): its statistic, the standard deviations of the
   // before-minus-after translation difference along world x, y, z (the detectability bound)
