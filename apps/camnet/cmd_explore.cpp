@@ -134,6 +134,12 @@ void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* a) {
                  "(default " +
                      std::to_string(PredictionOptions{}.images_per_visit) + ")")
       ->check(CLI::Range(1, 100000));
+  cmd.add_option("--forecast-bias", a->forecast_bias,
+                 "adaptive: each camera's shared image error (its intrinsics) in the forecasts, "
+                 "'reducible' (noise of each visit) or 'irreducible' (a constant error of its "
+                 "frame no visit removes, as the bound mode always forecasts)")
+      ->check(CLI::IsMember({"reducible", "irreducible"}))
+      ->capture_default_str();
 }
 
 AdaptiveOptions ToAdaptiveOptions(const AdaptiveArgs& a) {
@@ -146,6 +152,7 @@ AdaptiveOptions ToAdaptiveOptions(const AdaptiveArgs& a) {
   o.robot_sigma_cap_m = a.robot_sigma_cap_m;
   o.bound_sigma3_m = a.bound_m;
   if (a.images_per_visit > 0) o.prediction.images_per_visit = a.images_per_visit;
+  o.prediction.shared_error_irreducible = a.forecast_bias == "irreducible";
   o.Validate();
   return o;
 }

@@ -44,6 +44,7 @@ struct AdaptiveArgs {
   double robot_sigma_cap_m = 1.0e9;
   double bound_m = 0.10;
   int images_per_visit = -1;  // < 0: the default
+  std::string forecast_bias = "reducible";
 };
 void AddAdaptiveOptions(CLI::App& cmd, AdaptiveArgs* args);
 // Throws std::invalid_argument for settings out of range.

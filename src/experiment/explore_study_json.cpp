@@ -153,7 +153,8 @@ Json AdaptiveJson(const AdaptiveOptions& a) {
               {"arrivals", a.arrivals},
               {"robot_sigma_cap_m", a.robot_sigma_cap_m},
               {"bound_sigma3_m", a.bound_sigma3_m},
-              {"images_per_visit", a.prediction.images_per_visit}};
+              {"images_per_visit", a.prediction.images_per_visit},
+              {"shared_error_irreducible", a.prediction.shared_error_irreducible}};
 }
 
 AdaptiveOptions AdaptiveFrom(const Json& j) {
@@ -169,6 +170,7 @@ AdaptiveOptions AdaptiveFrom(const Json& j) {
   a.robot_sigma_cap_m = j.at("robot_sigma_cap_m").get<double>();
   a.bound_sigma3_m = j.at("bound_sigma3_m").get<double>();
   a.prediction.images_per_visit = j.at("images_per_visit").get<int>();
+  a.prediction.shared_error_irreducible = j.value("shared_error_irreducible", false);
   return a;
 }
 
