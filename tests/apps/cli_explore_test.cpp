@@ -249,16 +249,18 @@ TEST(CamnetExperimentExplore, AnAdaptiveSweepGivesItsTableAndParetoPlot) {
   EXPECT_EQ(adaptive, 4);
   EXPECT_EQ(study.at("options").at("adaptive").at("criterion"), "d");
   EXPECT_EQ(study.at("options").at("adaptive").at("lambda_relative"), false);
-  // Another criterion and relative units are recorded with the study.
+  EXPECT_EQ(study.at("options").at("adaptive").at("shared_error_irreducible"), false);
+  // Another criterion, relative units and the forecasts' bias are recorded with the study.
   r =
       RunCamnet(Cat({"experiment explore --world-class delaunay --sizes 6 --seeds 1 "
                      "--strategies adaptive@1.6 --criterion m --lambda-units relative "
-                     "--threads 1 --out ",
+                     "--forecast-bias irreducible --threads 1 --out ",
                      QuotedPath(d / "m.json")}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json m = ReadJsonFile(d / "m.json");
   EXPECT_EQ(m.at("options").at("adaptive").at("criterion"), "m");
   EXPECT_EQ(m.at("options").at("adaptive").at("lambda_relative"), true);
+  EXPECT_EQ(m.at("options").at("adaptive").at("shared_error_irreducible"), true);
   EXPECT_EQ(m.at("runs").size(), 1u);
   r = testing::RunInSourceDir(Cat({"/usr/bin/python3 apps/scripts/adaptive_figures.py --out ",
                                    QuotedPath(d / "figs"), " ", QuotedPath(d / "sweep.json")}));
