@@ -18,6 +18,7 @@
 namespace camnet {
 namespace {
 
+using smoother_testing::LargestCameraOffsetInSigmas;
 using smoother_testing::MakeScene;
 using smoother_testing::MeasurementOf;
 using smoother_testing::Scene;
@@ -148,14 +149,10 @@ TEST(NetworkSmootherStartTest, ASolveAtANewCameraClosesTheLoopAsTheBatchSolveDoe
   ASSERT_TRUE(batch_summary.usable) << batch_summary.message;
   EXPECT_NEAR(incremental_summary.final_cost, batch_summary.final_cost,
               1e-6 * batch_summary.final_cost);
+  EXPECT_LT(LargestCameraOffsetInSigmas(scene, incremental, batch), 0.1);
   for (const auto& camera : scene.cameras) {
     const double sigma =
         std::sqrt(batch.CameraCovariance(camera.cam).topLeftCorner<3, 3>().trace());
-    EXPECT_LT((incremental.CameraPose(camera.cam).translation() -
-               batch.CameraPose(camera.cam).translation())
-                  .norm(),
-              0.1 * sigma)
-        << "camera " << camera.cam;
     // And the batch answer is where the truth is, within its uncertainty.
     EXPECT_LT(
         (batch.CameraPose(camera.cam).translation() - camera.T_world_cam.translation()).norm(),

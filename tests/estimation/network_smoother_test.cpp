@@ -20,6 +20,7 @@ namespace {
 
 using smoother_testing::Ate;
 using smoother_testing::FeedScene;
+using smoother_testing::LargestCameraOffsetInSigmas;
 using smoother_testing::MakeScene;
 using smoother_testing::PerStep;
 using smoother_testing::Scene;
@@ -187,14 +188,7 @@ TEST(NetworkSmootherTest, IncrementalModeSolvesAtEveryNewCamera) {
   ASSERT_TRUE(batch.Solve().usable);
   // Within a tenth of a standard deviation: the two stop at slightly different points of the
   // same minimum (the solver's tolerances), not at different minima.
-  for (const auto& camera : scene.cameras) {
-    const double sigma =
-        std::sqrt(batch.CameraCovariance(camera.cam).topLeftCorner<3, 3>().trace());
-    EXPECT_LT((incremental.CameraPose(camera.cam).translation() -
-               batch.CameraPose(camera.cam).translation())
-                  .norm(),
-              0.1 * sigma);
-  }
+  EXPECT_LT(LargestCameraOffsetInSigmas(scene, incremental, batch), 0.1);
 }
 
 TEST(NetworkSmootherTest, CovarianceBetweenSolvesGrowsWithOdometry) {

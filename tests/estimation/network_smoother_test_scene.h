@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -253,6 +254,23 @@ inline std::vector<Pose2> FeedScene(const Scene& scene, Estimator& estimator) {
     online.push_back(estimator.RobotPose());
   }
   return online;
+}
+
+// The largest distance between two smoothers' positions of a scene camera, in units of the
+// reference's own position uncertainty (the square root of its 3x3 position covariance's
+// trace): two solves of the same problem that end at one minimum give a small fraction.
+inline double LargestCameraOffsetInSigmas(const Scene& scene, const NetworkSmoother& smoother,
+                                          const NetworkSmoother& reference) {
+  double largest = 0.0;
+  for (const SceneCamera& camera : scene.cameras) {
+    const double sigma =
+        std::sqrt(reference.CameraCovariance(camera.cam).topLeftCorner<3, 3>().trace());
+    const double offset = (smoother.CameraPose(camera.cam).translation() -
+                           reference.CameraPose(camera.cam).translation())
+                              .norm();
+    largest = std::max(largest, offset / sigma);
+  }
+  return largest;
 }
 
 // RMSE of the position error against the scene's truth, step by step (no alignment: the
