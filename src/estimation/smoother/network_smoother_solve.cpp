@@ -33,10 +33,6 @@ ProblemKind MainKind(const SmootherOptions& options) {
 }  // namespace
 
 SmootherProblem& NetworkSmoother::Impl::Problem() {
-  if (MainKind(options) == ProblemKind::kCorners &&
-      smoother_internal::PlaceNodesWhereCornersEvaluate(&graph) > 0) {
-    ++generation;
-  }
   if (!problem) {
     problem = std::make_unique<SmootherProblem>(graph, options, MainKind(options));
   } else {
@@ -70,7 +66,12 @@ SmootherSummary NetworkSmoother::Solve() {
     const ceres::Solver::Summary warm_summary = warm.Solve();
     summary.iterations += static_cast<int>(warm_summary.iterations.size());
   }
-  // Problem() re-places any node whose corners the start leaves behind their camera.
+  // A node whose corners the start leaves behind their camera is re-placed first (only a solve
+  // moves the estimate; a marginals query reads it as it is).
+  if (MainKind(s.options) == ProblemKind::kCorners &&
+      smoother_internal::PlaceNodesWhereCornersEvaluate(&s.graph) > 0) {
+    ++s.generation;
+  }
   SmootherProblem& problem = s.Problem();
   const ceres::Solver::Summary solver_summary = problem.Solve();
   summary.solve_seconds = SecondsSince(start);

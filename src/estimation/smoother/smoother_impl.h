@@ -34,8 +34,8 @@ struct NetworkSmoother::Impl {
   // (SmootherProblem::Extend), so a re-solve adds only the new residual blocks. Dropped
   // (rebuilt at the next use) when something already in it changes: an intrinsics prior.
   std::unique_ptr<smoother_internal::SmootherProblem> problem;
-  // The problem, extended to everything recorded so far, with every node placed where its
-  // corners can be evaluated (smoother_start.h).
+  // The problem, extended to everything recorded so far. Solve places every node where its
+  // corners can be evaluated first (smoother_start.h).
   smoother_internal::SmootherProblem& Problem();
 
   // Bumped by every change of the graph (a node, an observation, a camera, new start values
