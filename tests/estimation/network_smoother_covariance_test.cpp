@@ -28,7 +28,9 @@ using smoother_testing::FeedScene;
 using smoother_testing::MakeScene;
 using smoother_testing::MeasurementOf;
 using smoother_testing::Scene;
+using smoother_testing::SceneCamera;
 using smoother_testing::SceneOptions;
+using smoother_testing::SceneStep;
 
 // r = L⁻¹ (k_S − k̄_S) with L Lᵀ = Σ_SS over the free entries S: whitening by the inverse
 // lower Cholesky factor of the covariance, written independently of the smoother's U.
@@ -294,6 +296,62 @@ TEST(NetworkSmootherCovarianceTest, DenseSvdAgreesWithSparseQr) {
               1e-6 * b.CameraCovariance(cam).norm());
   }
   EXPECT_LT((a.RobotCovariance() - b.RobotCovariance()).norm(), 1e-6 * b.RobotCovariance().norm());
+}
+
+// Feeds the scene with camera 1's images given as poses only (no corners), so nothing but a
+// prior speaks to its intrinsics.
+void FeedWithoutCameraOnesCorners(const Scene& scene, NetworkSmoother& smoother) {
+  for (const SceneCamera& camera : scene.cameras) {
+    smoother.SetIntrinsicsPrior(camera.cam, camera.calibration_covariance);
+  }
+  for (const SceneStep& step : scene.steps) {
+    smoother.Propagate(step.t_ns, step.increment, step.increment_covariance);
+    for (const ImageObservation& image : step.images) {
+      const auto z = MeasurementOf(scene, image);
+      if (!z) continue;
+      const Observation observation{*z, image.cam == 1 ? nullptr : &image};
+      if (smoother.HasCamera(image.cam)) {
+        smoother.Observe(observation);
+      } else {
+        smoother.AddCamera(observation, &scene.cameras.at(image.cam).calibrated);
+      }
+    }
+  }
+}
+
+TEST(NetworkSmootherCovarianceTest, ASingularHessianNamesTheBlockItStoppedAt) {
+  // Free intrinsics with no prior that no corner measures: the Hessian is singular in them,
+  // and the failure says at which block the factorization stopped.
+  SceneOptions scene_options;
+  scene_options.laps = 1;
+  scene_options.step_m = 0.25;
+  scene_options.num_cameras = 2;
+  scene_options.seed = 3;
+  const Scene scene = MakeScene(scene_options);
+  SmootherOptions options;
+  options.intrinsics = SmootherIntrinsics::kFree;
+  NetworkSmoother smoother(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
+  FeedWithoutCameraOnesCorners(scene, smoother);
+  const SmootherSummary summary = smoother.Solve();
+  EXPECT_FALSE(summary.covariance_ok);
+  EXPECT_NE(summary.message.find("not positive definite"), std::string::npos) << summary.message;
+  EXPECT_NE(summary.message.find("first dependent block in elimination order: camera 1's "
+                                 "intrinsics"),
+            std::string::npos)
+      << summary.message;
+  try {
+    smoother.RobotCamerasCovariance({0});
+    ADD_FAILURE() << "a singular Hessian gave covariances";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("camera 1's intrinsics"), std::string::npos) << e.what();
+  }
+  // The calibration's prior is information enough.
+  SmootherOptions with_prior = options;
+  with_prior.intrinsics = SmootherIntrinsics::kFreeWithPrior;
+  NetworkSmoother priored(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, with_prior);
+  FeedWithoutCameraOnesCorners(scene, priored);
+  EXPECT_TRUE(priored.Solve().covariance_ok);
+  EXPECT_NO_THROW(priored.RobotCamerasCovariance({0, 1}));
 }
 
 }  // namespace

@@ -43,6 +43,7 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
                              std::string* message, double min_reciprocal_condition) {
   offsets_.clear();
   Z_.resize(0, 0);
+  failed_block_ = nullptr;
 
   // --- The variable blocks: R (everything else) first, then S in the order given. ---
   std::vector<double*> all;
@@ -308,6 +309,13 @@ bool BlockMarginals::Compute(ceres::Problem& problem, const std::vector<const do
   }
   if (!cholmod_factorize(&H, L, c) || c->status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
     *message = "the Hessian is not positive definite (rank-deficient Jacobian?)";
+    // The scalar column the factorization stopped at lies in one block: name it to the caller.
+    const int minor = static_cast<int>(L->minor);
+    if (minor < n) {
+      const int k =
+          static_cast<int>(std::upper_bound(start.begin(), start.end(), minor) - start.begin()) - 1;
+      failed_block_ = variables[order[k]];
+    }
     return false;
   }
   // (min diag / max diag)² of L: the square of the reciprocal condition ceres::Covariance

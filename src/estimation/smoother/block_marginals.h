@@ -38,6 +38,10 @@ class BlockMarginals {
                std::string* message, double min_reciprocal_condition = 1e-14);
 
   bool Empty() const { return offsets_.empty(); }
+  // After a Compute that found H not positive definite: the block whose column the
+  // factorization stopped at (in the elimination order, the first that depends linearly on
+  // those before it), or nullptr.
+  const double* FailedBlock() const { return failed_block_; }
   bool Has(const double* block) const { return offsets_.count(block) != 0; }
 
   // The covariance between blocks a and b of S in their tangent spaces (rows: a's tangent
@@ -57,6 +61,7 @@ class BlockMarginals {
   // Z = L_SS⁻¹ (lower triangular): block (a, b) of the covariance is Z(:, a)ᵀ Z(:, b), and since
   // Z is lower triangular only the rows from max(a, b) down contribute.
   Eigen::MatrixXd Z_;
+  const double* failed_block_ = nullptr;
 };
 
 }  // namespace camnet::smoother_internal

@@ -3,6 +3,7 @@
 #include <ceres/manifold.h>
 
 #include <memory>
+#include <string>
 #include <utility>
 
 namespace camnet::smoother_internal {
@@ -81,6 +82,33 @@ const double* CameraBlock(SmootherGraph& graph, int camera) {
   return graph.cameras.at(camera).pose.data();
 }
 
+// What a parameter block of the problem is, for a message: a robot node, a camera's pose or
+// its intrinsics.
+std::string DescribeBlock(SmootherGraph& graph, const double* block) {
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) {
+    if (graph.nodes[i].pose.data() == block) {
+      return "robot node " + std::to_string(i) + " (t = " + std::to_string(graph.nodes[i].t_ns) +
+             " ns)";
+    }
+  }
+  for (const CameraRecord& camera : graph.cameras) {
+    if (camera.pose.data() == block) return "camera " + std::to_string(camera.cam) + "'s pose";
+    if (camera.model.params.data() == block) {
+      return "camera " + std::to_string(camera.cam) + "'s intrinsics";
+    }
+  }
+  return "a block of the problem";
+}
+
+// A failed factorization's message, with the block it stopped at when it knows it.
+bool Fail(SmootherGraph& graph, const BlockMarginals& factored, std::string* message) {
+  if (factored.FailedBlock() != nullptr) {
+    *message += ", first dependent block in elimination order: " +
+                DescribeBlock(graph, factored.FailedBlock());
+  }
+  return false;
+}
+
 Eigen::MatrixXd AssembleJoint(const Reader& reader, const std::vector<const double*>& blocks,
                               const std::vector<int>& sizes) {
   int n = 0;
@@ -124,7 +152,7 @@ bool ComputeMarginals(SmootherProblem& problem, SmootherGraph& graph, int robot_
       own_factor = std::make_unique<BlockMarginals>();
       target = own_factor.get();
     }
-    if (!target->Compute(p, blocks, message)) return false;
+    if (!target->Compute(p, blocks, message)) return Fail(graph, *target, message);
     cholesky = target;
   } else {
     std::vector<std::pair<const double*, const double*>> blocks;
@@ -189,7 +217,7 @@ bool ComputeJointCovariance(SmootherProblem& problem, SmootherGraph& graph,
   }
   if (UseCholesky(options)) {
     BlockMarginals factored;
-    if (!factored.Compute(p, variables, message)) return false;
+    if (!factored.Compute(p, variables, message)) return Fail(graph, factored, message);
     *joint = AssembleJoint(Reader(p, &factored, nullptr), blocks, sizes);
     return true;
   }
