@@ -174,6 +174,11 @@ struct MappingSession::Impl {
     if (options.live_smoother) {
       SmootherOptions smoother_options = options.config.smoothing.smoother;
       if (setup.pixel_sigma > 0.0) smoother_options.pixel_sigma_px = setup.pixel_sigma;
+      // The calibration images stay out of the live smoother: their calibration's prior
+      // stands in for them (SessionOptions::live_smoother).
+      if (smoother_options.intrinsics == SmootherIntrinsics::kFree) {
+        smoother_options.intrinsics = SmootherIntrinsics::kFreeWithPrior;
+      }
       smoother = std::make_unique<NetworkSmoother>(setup.initial_pose, Mat3::Zero(), t0_ns,
                                                    setup.target.get(), smoother_options);
       smoother_feed =
@@ -212,6 +217,9 @@ struct MappingSession::Impl {
     feed->Measure(observation, intrinsics, placement ? &*placement : nullptr);
     if (smoother_feed) {
       const bool was_mapped = smoother->HasCamera(cam);
+      if (!was_mapped && smoother_priors.insert(cam).second) {
+        smoother->SetIntrinsicsPrior(cam, tracker.Outcome(cam).result.intrinsics_covariance);
+      }
       smoother_feed->Measure(observation, intrinsics, nullptr);
       if (!was_mapped && smoother->HasCamera(cam) && options.resolve_on_new_camera) Resolve();
     }
@@ -236,7 +244,8 @@ struct MappingSession::Impl {
   std::map<int, pipeline_internal::CameraMeasurement> placements;
   std::map<int, std::size_t> placement_detection;
   int dropped_before_start = 0;
-  std::set<int> muted;  // MuteCameras
+  std::set<int> muted;            // MuteCameras
+  std::set<int> smoother_priors;  // cameras whose intrinsics prior the live smoother holds
   int muted_detections = 0;
   bool any_event = false;
   std::int64_t t_latest_ns = 0;

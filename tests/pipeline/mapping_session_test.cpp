@@ -8,11 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "camnet/estimation/smoother/network_smoother.h"
 #include "camnet/eval/metrics.h"
 #include "camnet/pipeline/backend.h"
 #include "camnet/pipeline/ekf_ground_truth.h"
@@ -221,6 +224,20 @@ TEST(MappingSession, LiveSmootherResolvesOnNewCamerasAndMapsNearTheTruth) {
                        dataset.groundtruth->FindCamera(cam)->T_world_cam.translation();
     const Mat3 P = smoother->CameraCovariance(cam).topLeftCorner<3, 3>();
     EXPECT_LT(std::sqrt(error.dot(P.ldlt().solve(error))), 5.0) << "camera " << cam;
+  }
+  // The calibration images stay out of the live smoother, so its free intrinsics carry the
+  // calibration's covariance as a prior: later views can only add information, and each
+  // camera's intrinsics covariance is at most the calibration's (in the Loewner order). Without
+  // the prior they rest on the few views after the calibration alone, and come out less certain.
+  const auto* network = dynamic_cast<const NetworkSmoother*>(smoother);
+  ASSERT_NE(network, nullptr);
+  for (int cam : cams) {
+    const IntrinsicsCovariance prior = session.Calibration(cam)->intrinsics_covariance;
+    const IntrinsicsCovariance posterior = network->IntrinsicsCovarianceOf(cam);
+    const double scale = prior.diagonal().maxCoeff();
+    const Eigen::SelfAdjointEigenSolver<IntrinsicsCovariance> gain(prior - posterior);
+    EXPECT_GT(gain.eigenvalues()(0), -1e-9 * scale) << "camera " << cam;
+    EXPECT_LT(posterior(0, 0), prior(0, 0)) << "camera " << cam;  // fx: the views did add
   }
 }
 

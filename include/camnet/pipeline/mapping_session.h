@@ -70,6 +70,10 @@ SessionSetup SessionSetupOf(const Dataset& dataset, const std::filesystem::path&
 struct SessionOptions {
   MappingConfig config;  // pipeline, EKF and smoother settings (`camnet map --config`)
   // Keep a live smoother (fed what the EKF is fed; no delayed placement) and re-solve it.
+  // It never measures a camera's calibration images (they come before the calibration), so
+  // free intrinsics (`smoother: intrinsics: free`, the offline default, which counts on those
+  // images) get the calibration's covariance as their prior in it instead: without either, a
+  // camera passed once has intrinsics its few views cannot determine (kFreeWithPrior).
   bool live_smoother = false;
   bool resolve_on_new_camera = true;
   double resolve_every_s = 0.0;  // run time between re-solves (s, >= 0; 0: never)
