@@ -28,9 +28,7 @@ using smoother_testing::FeedScene;
 using smoother_testing::MakeScene;
 using smoother_testing::MeasurementOf;
 using smoother_testing::Scene;
-using smoother_testing::SceneCamera;
 using smoother_testing::SceneOptions;
-using smoother_testing::SceneStep;
 
 // r = L⁻¹ (k_S − k̄_S) with L Lᵀ = Σ_SS over the free entries S: whitening by the inverse
 // lower Cholesky factor of the covariance, written independently of the smoother's U.
@@ -298,27 +296,6 @@ TEST(NetworkSmootherCovarianceTest, DenseSvdAgreesWithSparseQr) {
   EXPECT_LT((a.RobotCovariance() - b.RobotCovariance()).norm(), 1e-6 * b.RobotCovariance().norm());
 }
 
-// Feeds the scene with camera 1's images given as poses only (no corners), so nothing but a
-// prior speaks to its intrinsics.
-void FeedWithoutCameraOnesCorners(const Scene& scene, NetworkSmoother& smoother) {
-  for (const SceneCamera& camera : scene.cameras) {
-    smoother.SetIntrinsicsPrior(camera.cam, camera.calibration_covariance);
-  }
-  for (const SceneStep& step : scene.steps) {
-    smoother.Propagate(step.t_ns, step.increment, step.increment_covariance);
-    for (const ImageObservation& image : step.images) {
-      const auto z = MeasurementOf(scene, image);
-      if (!z) continue;
-      const Observation observation{*z, image.cam == 1 ? nullptr : &image};
-      if (smoother.HasCamera(image.cam)) {
-        smoother.Observe(observation);
-      } else {
-        smoother.AddCamera(observation, &scene.cameras.at(image.cam).calibrated);
-      }
-    }
-  }
-}
-
 TEST(NetworkSmootherCovarianceTest, ASingularHessianNamesTheBlockItStoppedAt) {
   // Free intrinsics with no prior that no corner measures: the Hessian is singular in them,
   // and the failure says at which block the factorization stopped.
@@ -331,7 +308,7 @@ TEST(NetworkSmootherCovarianceTest, ASingularHessianNamesTheBlockItStoppedAt) {
   SmootherOptions options;
   options.intrinsics = SmootherIntrinsics::kFree;
   NetworkSmoother smoother(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, options);
-  FeedWithoutCameraOnesCorners(scene, smoother);
+  FeedScene(scene, smoother, {1});  // camera 1 without corners
   const SmootherSummary summary = smoother.Solve();
   EXPECT_FALSE(summary.covariance_ok);
   EXPECT_NE(summary.message.find("not positive definite"), std::string::npos) << summary.message;
@@ -349,7 +326,7 @@ TEST(NetworkSmootherCovarianceTest, ASingularHessianNamesTheBlockItStoppedAt) {
   SmootherOptions with_prior = options;
   with_prior.intrinsics = SmootherIntrinsics::kFreeWithPrior;
   NetworkSmoother priored(scene.start, Mat3::Zero(), scene.t0_ns, &scene.target, with_prior);
-  FeedWithoutCameraOnesCorners(scene, priored);
+  FeedScene(scene, priored, {1});
   EXPECT_TRUE(priored.Solve().covariance_ok);
   EXPECT_NO_THROW(priored.RobotCamerasCovariance({0, 1}));
 }

@@ -17,6 +17,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "camnet/calib/calibration_options.h"
@@ -231,8 +232,10 @@ inline std::optional<RelativePoseMeasurement> MeasurementOf(const Scene& scene,
 
 // Feeds the whole scene to a back-end in time order, as the pipeline does. Returns the
 // back-end's online robot pose after each step (the filter's answer; a smoother's final
-// trajectory comes from a solve). kFreeWithPrior smoothers get their priors here.
-inline std::vector<Pose2> FeedScene(const Scene& scene, Estimator& estimator) {
+// trajectory comes from a solve). kFreeWithPrior smoothers get their priors here. The cameras
+// in `poses_only` give their measurements without the image (no corners).
+inline std::vector<Pose2> FeedScene(const Scene& scene, Estimator& estimator,
+                                    const std::set<int>& poses_only = {}) {
   if (auto* smoother = dynamic_cast<NetworkSmoother*>(&estimator)) {
     for (const SceneCamera& camera : scene.cameras) {
       smoother->SetIntrinsicsPrior(camera.cam, camera.calibration_covariance);
@@ -244,7 +247,7 @@ inline std::vector<Pose2> FeedScene(const Scene& scene, Estimator& estimator) {
     for (const ImageObservation& image : step.images) {
       const auto z = MeasurementOf(scene, image);
       if (!z) continue;
-      const Observation observation{*z, &image};
+      const Observation observation{*z, poses_only.count(image.cam) != 0 ? nullptr : &image};
       if (estimator.HasCamera(image.cam)) {
         estimator.Observe(observation);
       } else {
