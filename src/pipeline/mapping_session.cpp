@@ -217,7 +217,8 @@ struct MappingSession::Impl {
     feed->Measure(observation, intrinsics, placement ? &*placement : nullptr);
     if (smoother_feed) {
       const bool was_mapped = smoother->HasCamera(cam);
-      if (!was_mapped && smoother_priors.insert(cam).second) {
+      // Before the camera is mapped (its prior must come first); the calibration is final.
+      if (!was_mapped) {
         smoother->SetIntrinsicsPrior(cam, tracker.Outcome(cam).result.intrinsics_covariance);
       }
       smoother_feed->Measure(observation, intrinsics, nullptr);
@@ -244,8 +245,7 @@ struct MappingSession::Impl {
   std::map<int, pipeline_internal::CameraMeasurement> placements;
   std::map<int, std::size_t> placement_detection;
   int dropped_before_start = 0;
-  std::set<int> muted;            // MuteCameras
-  std::set<int> smoother_priors;  // cameras whose intrinsics prior the live smoother holds
+  std::set<int> muted;  // MuteCameras
   int muted_detections = 0;
   bool any_event = false;
   std::int64_t t_latest_ns = 0;
